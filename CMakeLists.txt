@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.20)
+project(pendular VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+add_library(pendular_warnings INTERFACE)
+target_compile_options(pendular_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+
+# Every dependency comes from Debian's packages (see README).
+find_package(SUNDIALS 6 REQUIRED)
+find_package(GSL REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+
+execute_process(COMMAND git describe --always --dirty
+                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE PENDULAR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT PENDULAR_GIT_REVISION)
+  set(PENDULAR_GIT_REVISION "unknown")
+endif()
+configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular/version.hpp @ONLY)
+
+add_subdirectory(src)
+add_subdirectory(reference)
+add_subdirectory(src/cli)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+
+option(PENDULAR_BUILD_BENCH "Build the Google Benchmark programs" ON)
+if(PENDULAR_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

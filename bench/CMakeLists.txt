@@ -1,0 +1,2 @@
+add_executable(bench_reference bench_reference.cpp)
+target_link_libraries(bench_reference PRIVATE pendular_reference benchmark::benchmark)

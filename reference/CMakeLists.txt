@@ -1,0 +1,12 @@
+add_library(pendular_reference
+  reference_solver.cpp
+  closed_form.cpp
+  critical.cpp
+  solve.cpp
+  sweep.cpp
+)
+add_library(pendular::reference ALIAS pendular_reference)
+target_link_libraries(pendular_reference
+  PUBLIC pendular_core SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+         SUNDIALS::sunnonlinsolfixedpoint_shared GSL::gsl
+  PRIVATE pendular_warnings)

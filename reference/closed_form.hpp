@@ -1,0 +1,22 @@
+#pragma once
+/// The closed-form solution of DESIGN.md §2: through a viscous phase v(h)/v0 = 1 - I(h/h0)/St,
+/// so with switch-off at h_in, rebound at e_dry v(h_in) and switch-on at h_out,
+///   e = e_dry (1 - I(h_in/h0)/St) - I(h_out/h0)/St,
+/// e = 0 where this is <= 0 or v reaches zero first. For the glass-transition and max criteria
+/// h_in and h_out are roots of h = h_gt(v(h)) (GSL Brent). This generalises Ennis, Tardos &
+/// Pfeffer (1991), St_c = (1 + 1/e_dry) ln(h0/h_a), to the Davis factor.
+/// Valid for contact laws whose restitution does not depend on the impact speed: instantaneous
+/// and Hertz in both damping modes (`limited` is calibrated to realise e_dry).
+#include "src/case.hpp"
+#include "src/outcome.hpp"
+
+namespace pendular {
+
+/// Outcome with e, the outcome, final velocities, the events (gap and approach speed; times are
+/// NaN), the closest gap, the signed outcome and the energy account. Solver stats are zero.
+Outcome solve_closed_form(const Case& c, double v0);
+
+/// The film integral I(u) of the case's lubrication law (0 for `none`).
+double film_integral(Lubrication law, double u);
+
+}  // namespace pendular

@@ -1,0 +1,19 @@
+#pragma once
+/// One entry point for a collision solve by any of the solvers, and for the searches over St.
+#include <string_view>
+
+#include "src/case.hpp"
+#include "src/outcome.hpp"
+
+namespace pendular {
+
+enum class SolverKind { reference, closed_form };
+
+std::string_view to_string(SolverKind s);
+/// Parses "reference" | "closed-form"; throws InputError naming --solver otherwise.
+SolverKind parse_solver(std::string_view name);
+
+/// One collision at impact speed v0 [m/s].
+Outcome solve(const Case& c, double v0, SolverKind solver);
+
+}  // namespace pendular

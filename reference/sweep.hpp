@@ -1,0 +1,28 @@
+#pragma once
+/// e(St) tables: a range or list of St (or of impact speeds), solved one by one, and the table
+/// with the metadata that says how it was made.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "reference/solve.hpp"
+#include "src/io/table.hpp"
+
+namespace pendular {
+
+/// Parses "start:stop:count" (count >= 2 points, inclusive; log-spaced if `log`) or a comma
+/// list "a,b,c". Every value must be finite and > 0. Throws InputError naming `option`.
+std::vector<double> parse_values(const std::string& spec, bool log, const std::string& option);
+
+/// Called after each point with (done, total).
+using Progress = std::function<void(std::size_t, std::size_t)>;
+
+/// Solves the collision at each impact speed.
+std::vector<Outcome> sweep(const Case& c, const std::vector<double>& speeds, SolverKind solver,
+                           const Progress& progress = {});
+
+/// The table of a sweep: St, v0, e, outcome and the rest of each Outcome, with metadata (case,
+/// model switches, solver and tolerance, summed solver statistics, versions).
+io::Table outcome_table(const Case& c, const std::vector<Outcome>& rows, SolverKind solver);
+
+}  // namespace pendular

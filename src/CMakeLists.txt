@@ -1,0 +1,19 @@
+add_library(pendular_core
+  case.cpp
+  case_io.cpp
+  presets.cpp
+  damping_calibration.cpp
+  collision_model.cpp
+  outcome.cpp
+  io/table.cpp
+  io/metadata.cpp
+  io/atomic_file.cpp
+)
+add_library(pendular::core ALIAS pendular_core)
+target_include_directories(pendular_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/..
+  ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(pendular_core
+  PUBLIC GSL::gsl fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+         SUNDIALS::cvode_shared
+  PRIVATE pendular_warnings HDF5::HDF5)

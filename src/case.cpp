@@ -1,0 +1,136 @@
+#include "src/case.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "src/errors.hpp"
+
+namespace pendular {
+namespace {
+
+using std::numbers::pi;
+
+/// Throws InputError "FIELD = VALUE is out of range; allowed: RANGE" unless `ok`.
+void require(bool ok, std::string_view field, double value, std::string_view range) {
+  if (!ok || std::isnan(value)) {
+    throw InputError(fmt::format("{} = {} is out of range; allowed: {}", field, value, range));
+  }
+}
+
+bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
+
+void validate_sphere(const Sphere& s, std::string_view table) {
+  auto name = [&](std::string_view key) { return fmt::format("{}.{}", table, key); };
+  require(positive_finite(s.radius) && s.radius < 10.0, name("radius"), s.radius,
+          "0 < radius < 10 m");
+  require(positive_finite(s.density), name("density"), s.density, "density > 0 kg/m^3");
+  require(positive_finite(s.youngs_modulus), name("youngs_modulus"), s.youngs_modulus,
+          "youngs_modulus > 0 Pa");
+  require(std::isfinite(s.poisson_ratio) && s.poisson_ratio > -1.0 && s.poisson_ratio < 0.5,
+          name("poisson_ratio"), s.poisson_ratio, "-1 < poisson_ratio < 0.5");
+}
+
+}  // namespace
+
+void validate(const Case& c) {
+  validate_sphere(c.striker, "sphere");
+  validate_sphere(c.target, "target");
+  require(std::isfinite(c.restitution_dry) && c.restitution_dry > 0.0 && c.restitution_dry <= 1.0,
+          "sphere.restitution_dry", c.restitution_dry, "0 < restitution_dry <= 1");
+  const Liquid& l = c.liquid;
+  require(positive_finite(l.viscosity), "liquid.viscosity", l.viscosity, "viscosity > 0 Pa s");
+  const double r_star = reduced_radius(c);
+  require(positive_finite(l.film_thickness) && l.film_thickness < r_star,
+          "liquid.film_thickness", l.film_thickness,
+          fmt::format("0 < film_thickness < reduced radius ({} m)", r_star));
+  require(positive_finite(l.surface_tension), "liquid.surface_tension", l.surface_tension,
+          "surface_tension > 0 N/m");
+  require(positive_finite(l.density), "liquid.density", l.density, "density > 0 kg/m^3");
+  const Model& m = c.model;
+  require(positive_finite(m.glass_transition_pressure), "model.glass_transition_pressure",
+          m.glass_transition_pressure, "glass_transition_pressure > 0 Pa");
+  const bool needs_roughness = m.min_separation != MinSeparation::glass_transition;
+  if (needs_roughness) {
+    require(positive_finite(m.roughness) && m.roughness < l.film_thickness, "model.roughness",
+            m.roughness, fmt::format("0 < roughness < film_thickness ({} m) for min_separation = {}",
+                                     l.film_thickness, to_string(m.min_separation)));
+  } else {
+    require(std::isfinite(m.roughness) && m.roughness >= 0.0, "model.roughness", m.roughness,
+            "roughness >= 0 m");
+  }
+  if (m.time_limit) {
+    require(positive_finite(*m.time_limit), "model.time_limit", *m.time_limit,
+            "time_limit > 0 s");
+  }
+  require(std::isfinite(c.solver.rtol) && c.solver.rtol >= 1e-14 && c.solver.rtol <= 1e-3,
+          "solver.rtol", c.solver.rtol, "1e-14 <= rtol <= 1e-3");
+}
+
+double mass(const Sphere& s) { return s.density * 4.0 / 3.0 * pi * s.radius * s.radius * s.radius; }
+
+double reduced_radius(const Case& c) {
+  return c.striker.radius * c.target.radius / (c.striker.radius + c.target.radius);
+}
+
+double reduced_mass(const Case& c) {
+  const double mi = mass(c.striker);
+  const double mj = mass(c.target);
+  return mi * mj / (mi + mj);
+}
+
+double effective_modulus(const Case& c) {
+  auto compliance = [](const Sphere& s) {
+    return (1.0 - s.poisson_ratio * s.poisson_ratio) / s.youngs_modulus;
+  };
+  return 1.0 / (compliance(c.striker) + compliance(c.target));
+}
+
+double stokes_number(const Case& c, double v0) {
+  const double r = reduced_radius(c);
+  return reduced_mass(c) * v0 / (6.0 * pi * c.liquid.viscosity * r * r);
+}
+
+double impact_speed(const Case& c, double St) {
+  const double r = reduced_radius(c);
+  return St * 6.0 * pi * c.liquid.viscosity * r * r / reduced_mass(c);
+}
+
+double capillary_number(const Case& c, double v0) {
+  return 3.0 * c.liquid.viscosity * v0 * reduced_radius(c) /
+         (c.liquid.surface_tension * c.liquid.film_thickness);
+}
+
+std::string_view to_string(ContactLaw v) {
+  switch (v) {
+    case ContactLaw::hertz: return "hertz";
+    case ContactLaw::instantaneous: return "instantaneous";
+  }
+  return "?";
+}
+std::string_view to_string(Damping v) {
+  switch (v) {
+    case Damping::liggghts: return "liggghts";
+    case Damping::limited: return "limited";
+  }
+  return "?";
+}
+std::string_view to_string(Lubrication v) {
+  switch (v) {
+    case Lubrication::davis: return "davis";
+    case Lubrication::reynolds: return "reynolds";
+    case Lubrication::none: return "none";
+  }
+  return "?";
+}
+std::string_view to_string(MinSeparation v) {
+  switch (v) {
+    case MinSeparation::constant: return "constant";
+    case MinSeparation::glass_transition: return "glass-transition";
+    case MinSeparation::max: return "max";
+  }
+  return "?";
+}
+
+}  // namespace pendular

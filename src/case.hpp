@@ -1,0 +1,76 @@
+#pragma once
+/// A collision case: the two spheres, the liquid film and the model switches (DESIGN.md §2, §4).
+/// SI units throughout. Sphere i is the dry striker, sphere j the wetted target at rest.
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace pendular {
+
+/// One sphere's material and size.
+struct Sphere {
+  double radius = 12.7e-3;         ///< r [m]
+  double density = 7960.0;         ///< rho_s [kg/m^3]
+  double youngs_modulus = 200e9;   ///< E [Pa]
+  double poisson_ratio = 0.265;    ///< nu [-]
+};
+
+/// The liquid film on the target sphere.
+struct Liquid {
+  double viscosity = 3.0;          ///< mu [Pa s]
+  double film_thickness = 168e-6;  ///< h0 [m], the total film between the surfaces (Eq. 6)
+  double surface_tension = 0.021;  ///< sigma [N/m], enters only Ca (Eq. 1)
+  double density = 970.0;          ///< rho_f [kg/m^3], recorded, not used by the DEM model
+};
+
+enum class ContactLaw { hertz, instantaneous };
+enum class Damping { liggghts, limited };
+enum class Lubrication { davis, reynolds, none };
+enum class MinSeparation { constant, glass_transition, max };
+
+/// The model switches of DESIGN.md §4 `[model]`.
+struct Model {
+  ContactLaw contact = ContactLaw::hertz;
+  Damping damping = Damping::liggghts;
+  Lubrication lubrication = Lubrication::davis;
+  MinSeparation min_separation = MinSeparation::glass_transition;
+  double glass_transition_pressure = 9e6;  ///< P_gt [Pa] (Eq. 7); seed's best fit, smooth steel
+  double roughness = 1e-6;                 ///< Ra [m], the constant h_min
+  /// Optional stop at this time after film contact [s] (the seed's DEM used 0.2 s). Unset: the
+  /// model's own outcome, however long the exit takes (see README, "time limit").
+  std::optional<double> time_limit;
+};
+
+/// Numerical settings of the reference solver.
+struct SolverSettings {
+  double rtol = 1e-12;  ///< CVODE relative tolerance; absolute tolerances are scaled from it
+};
+
+struct Case {
+  std::string name = "stainless-steel-smooth";  ///< preset name or file it came from
+  Sphere striker;                  ///< sphere i, dry, moving at v0
+  Sphere target;                   ///< sphere j, wetted, at rest
+  double restitution_dry = 0.90;   ///< e_dry of the pair [-], in (0, 1]
+  Liquid liquid;
+  Model model;
+  SolverSettings solver;
+};
+
+/// Validates every field; throws InputError naming the field, its value and the allowed range.
+void validate(const Case& c);
+
+// Derived quantities: functions, never cached (DESIGN.md §2).
+double mass(const Sphere& s);                       ///< m = rho 4/3 pi r^3 [kg]
+double reduced_radius(const Case& c);               ///< r* = r_i r_j / (r_i + r_j) [m]
+double reduced_mass(const Case& c);                 ///< m* = m_i m_j / (m_i + m_j) [kg]
+double effective_modulus(const Case& c);            ///< Y*: 1/Y* = sum (1 - nu^2)/E [Pa]
+double stokes_number(const Case& c, double v0);     ///< St = m* v0 / (6 pi mu r*^2), Eq. 2
+double impact_speed(const Case& c, double St);      ///< inverse of stokes_number
+double capillary_number(const Case& c, double v0);  ///< Ca = 3 mu v0 r* / (sigma h0), Eq. 1
+
+std::string_view to_string(ContactLaw v);
+std::string_view to_string(Damping v);
+std::string_view to_string(Lubrication v);
+std::string_view to_string(MinSeparation v);
+
+}  // namespace pendular

@@ -1,0 +1,211 @@
+#include "src/case_io.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "src/errors.hpp"
+#include "src/presets.hpp"
+
+namespace pendular {
+namespace {
+
+double number(const toml::node& node, const std::string& field) {
+  if (auto v = node.value<double>()) return *v;  // accepts integers too
+  throw InputError(fmt::format("{} must be a number", field));
+}
+
+std::string text(const toml::node& node, const std::string& field) {
+  if (auto v = node.value<std::string>()) return *v;
+  throw InputError(fmt::format("{} must be a string", field));
+}
+
+template <class Enum, std::size_t N>
+Enum choice(const toml::node& node, const std::string& field,
+            const std::array<std::pair<std::string_view, Enum>, N>& options) {
+  const std::string value = text(node, field);
+  std::string allowed;
+  for (const auto& [name, e] : options) {
+    if (name == value) return e;
+    allowed += allowed.empty() ? "" : ", ";
+    allowed += name;
+  }
+  throw InputError(fmt::format("{} = \"{}\" is not allowed; allowed: {}", field, value, allowed));
+}
+
+void unknown_key(const std::string& field) {
+  throw InputError(fmt::format("{} is not a known case key", field));
+}
+
+void apply_sphere_key(Sphere& s, double* restitution, const std::string& table,
+                      const std::string& key, const toml::node& node) {
+  const std::string field = table + "." + key;
+  if (key == "radius") s.radius = number(node, field);
+  else if (key == "density") s.density = number(node, field);
+  else if (key == "youngs_modulus") s.youngs_modulus = number(node, field);
+  else if (key == "poisson_ratio") s.poisson_ratio = number(node, field);
+  else if (key == "restitution_dry" && restitution) *restitution = number(node, field);
+  else unknown_key(field);
+}
+
+void apply_liquid_key(Liquid& l, const std::string& key, const toml::node& node) {
+  const std::string field = "liquid." + key;
+  if (key == "viscosity") l.viscosity = number(node, field);
+  else if (key == "film_thickness") l.film_thickness = number(node, field);
+  else if (key == "surface_tension") l.surface_tension = number(node, field);
+  else if (key == "density") l.density = number(node, field);
+  else unknown_key(field);
+}
+
+void apply_model_key(Model& m, const std::string& key, const toml::node& node) {
+  const std::string field = "model." + key;
+  if (key == "contact") {
+    m.contact = choice(node, field, std::array{std::pair{std::string_view("hertz"), ContactLaw::hertz},
+                                               std::pair{std::string_view("instantaneous"),
+                                                         ContactLaw::instantaneous}});
+  } else if (key == "damping") {
+    m.damping = choice(node, field, std::array{std::pair{std::string_view("liggghts"), Damping::liggghts},
+                                               std::pair{std::string_view("limited"), Damping::limited}});
+  } else if (key == "lubrication") {
+    m.lubrication = choice(node, field,
+                           std::array{std::pair{std::string_view("davis"), Lubrication::davis},
+                                      std::pair{std::string_view("reynolds"), Lubrication::reynolds},
+                                      std::pair{std::string_view("none"), Lubrication::none}});
+  } else if (key == "min_separation") {
+    m.min_separation = choice(
+        node, field,
+        std::array{std::pair{std::string_view("constant"), MinSeparation::constant},
+                   std::pair{std::string_view("glass-transition"), MinSeparation::glass_transition},
+                   std::pair{std::string_view("max"), MinSeparation::max}});
+  } else if (key == "glass_transition_pressure") {
+    m.glass_transition_pressure = number(node, field);
+  } else if (key == "roughness") {
+    m.roughness = number(node, field);
+  } else if (key == "time_limit") {
+    m.time_limit = number(node, field);
+  } else {
+    unknown_key(field);
+  }
+}
+
+/// Applies one table of keys; target keys are collected for after [sphere] is known.
+void apply_table(Case& c, toml::table& target_overrides, const std::string& table,
+                 const toml::table& keys) {
+  for (const auto& [k, node] : keys) {
+    const std::string key(k.str());
+    if (table == "sphere") apply_sphere_key(c.striker, &c.restitution_dry, table, key, node);
+    else if (table == "target") {
+      Sphere probe;
+      apply_sphere_key(probe, nullptr, table, key, node);  // checks name and type now
+      target_overrides.insert_or_assign(key, node);
+    } else if (table == "liquid") apply_liquid_key(c.liquid, key, node);
+    else if (table == "model") apply_model_key(c.model, key, node);
+    else if (table == "solver") {
+      if (key == "rtol") c.solver.rtol = number(node, "solver.rtol");
+      else unknown_key("solver." + key);
+    } else {
+      throw InputError(fmt::format("[{}] is not a known case table; allowed: sphere, target, "
+                                   "liquid, model, solver", table));
+    }
+  }
+}
+
+void require_keys(const toml::table& file, const std::string& table,
+                  std::initializer_list<const char*> keys, const std::string& path) {
+  const toml::table* t = file[table].as_table();
+  for (const char* key : keys) {
+    if (!t || !t->contains(key)) {
+      throw InputError(fmt::format("case file {}: {}.{} is missing (every key of [sphere] and "
+                                   "[liquid] must be given)", path, table, key));
+    }
+  }
+}
+
+/// Parses "table.key=value"; the value is read as a TOML value, or else as a bare string.
+std::pair<std::string, toml::table> parse_set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const auto dot = assignment.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+    throw InputError(fmt::format("--set {} is malformed; expected table.key=value", assignment));
+  }
+  const std::string table = assignment.substr(0, dot);
+  const std::string key = assignment.substr(dot + 1, eq - dot - 1);
+  const std::string value = assignment.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};
+  }
+  toml::table one;
+  one.insert_or_assign(key, *parsed.get("v"));
+  return {table, one};
+}
+
+}  // namespace
+
+Case load_case(const CaseSource& source) {
+  if (source.file && source.preset) throw InputError("give either --case or --preset, not both");
+  Case c = source.preset ? preset(*source.preset) : default_case();
+  toml::table target_overrides;
+  if (source.file) {
+    toml::table file;
+    try {
+      file = toml::parse_file(*source.file);
+    } catch (const toml::parse_error& err) {
+      throw InputError(fmt::format("case file {}: {} (line {})", *source.file, err.description(),
+                                   err.source().begin.line));
+    }
+    require_keys(file, "sphere",
+                 {"radius", "density", "youngs_modulus", "poisson_ratio", "restitution_dry"},
+                 *source.file);
+    require_keys(file, "liquid", {"viscosity", "film_thickness", "surface_tension", "density"},
+                 *source.file);
+    for (const auto& [name, node] : file) {
+      const toml::table* t = node.as_table();
+      if (!t) throw InputError(fmt::format("case file {}: {} must be a table", *source.file,
+                                           name.str()));
+      apply_table(c, target_overrides, std::string(name.str()), *t);
+    }
+    c.name = *source.file;
+  }
+  for (const std::string& s : source.sets) {
+    const auto [table, keys] = parse_set(s);
+    apply_table(c, target_overrides, table, keys);
+  }
+  c.target = c.striker;
+  for (const auto& [k, node] : target_overrides) {
+    apply_sphere_key(c.target, nullptr, "target", std::string(k.str()), node);
+  }
+  validate(c);
+  return c;
+}
+
+nlohmann::json to_json(const Case& c) {
+  auto sphere = [](const Sphere& s) {
+    return nlohmann::json{{"radius", s.radius},
+                          {"density", s.density},
+                          {"youngs_modulus", s.youngs_modulus},
+                          {"poisson_ratio", s.poisson_ratio}};
+  };
+  nlohmann::json j;
+  j["name"] = c.name;
+  j["sphere"] = sphere(c.striker);
+  j["sphere"]["restitution_dry"] = c.restitution_dry;
+  j["target"] = sphere(c.target);
+  j["liquid"] = {{"viscosity", c.liquid.viscosity},
+                 {"film_thickness", c.liquid.film_thickness},
+                 {"surface_tension", c.liquid.surface_tension},
+                 {"density", c.liquid.density}};
+  j["model"] = {{"contact", to_string(c.model.contact)},
+                {"damping", to_string(c.model.damping)},
+                {"lubrication", to_string(c.model.lubrication)},
+                {"min_separation", to_string(c.model.min_separation)},
+                {"glass_transition_pressure", c.model.glass_transition_pressure},
+                {"roughness", c.model.roughness}};
+  j["model"]["time_limit"] = c.model.time_limit ? nlohmann::json(*c.model.time_limit) : nullptr;
+  j["solver"] = {{"rtol", c.solver.rtol}};
+  return j;
+}
+
+}  // namespace pendular

@@ -1,0 +1,197 @@
+#include "src/cli/commands.hpp"
+
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "reference/critical.hpp"
+#include "reference/sweep.hpp"
+#include "src/cli/main_job.hpp"
+#include "src/cli/progress.hpp"
+#include "src/errors.hpp"
+#include "src/io/metadata.hpp"
+#include "src/presets.hpp"
+
+namespace pendular::cli {
+namespace {
+
+/// Options shared by the subcommands that solve a case.
+struct CaseOptions {
+  std::optional<std::string> file, preset;
+  std::vector<std::string> sets;
+  std::string solver = "reference";
+  bool json = false;
+
+  void add_to(CLI::App& cmd) {
+    cmd.add_option("--case", file, "TOML case file (DESIGN.md §4)");
+    cmd.add_option("--preset", preset, "built-in preset (see `pendular presets`)");
+    cmd.add_option("--set", sets, "override a case key, table.key=value (repeatable)");
+    cmd.add_option("--solver", solver, "reference | closed-form");
+    cmd.add_flag("--json", json, "print one JSON object on stdout");
+  }
+  [[nodiscard]] Case load() const { return load_case({file, preset, sets}); }
+};
+
+/// Exactly one of --St / --v0 as a positive finite number.
+double impact_speed_from(const Case& c, const std::optional<double>& St, const std::optional<double>& v0) {
+  if (St.has_value() == v0.has_value()) throw InputError("give exactly one of --St and --v0");
+  const double x = St ? *St : *v0;
+  if (!std::isfinite(x) || x <= 0.0) {
+    throw InputError(fmt::format("{} = {} is out of range; allowed: finite values > 0", St ? "--St" : "--v0", x));
+  }
+  return St ? impact_speed(c, *St) : *v0;
+}
+
+void print_outcome_text(const Case& c, const Outcome& o) {
+  fmt::print("case {}: St = {:.10g}, v0 = {:.10g} m/s, Ca = {:.4g}\n", c.name, o.St, o.v0, o.Ca);
+  fmt::print("outcome: {}, e = {:.12f}\n", outcome_label(o), o.e);
+  fmt::print("final velocities: striker {:.12g} m/s, target {:.12g} m/s\n", o.v_striker_final, o.v_target_final);
+  fmt::print("{:>14} {:>22} {:>22} {:>22}\n", "event", "t [s]", "h [m]", "v [m/s]");
+  for (const EventRecord& ev : o.events) {
+    fmt::print("{:>14} {:>22.15g} {:>22.15g} {:>22.15g}\n", to_string(ev.kind), ev.t, ev.h, ev.v);
+  }
+  fmt::print("contact duration {:.6g} s, max overlap {:.6g} m, closest gap {:.6g} m\n", o.contact_duration,
+             o.max_overlap, o.closest_gap);
+  fmt::print("energy: KE0 {:.6g} J, viscous {:.6g} J, contact {:.6g} J, residual {:.2e} of KE0\n",
+             o.energy.initial_kinetic, o.energy.viscous_work, o.energy.contact_work, o.energy.relative_residual());
+  fmt::print("solver: rtol {:.1e}, {} steps, {} rhs, {} root evaluations, {} error-test failures\n", o.rtol,
+             o.stats.steps, o.stats.rhs_evals, o.stats.root_evals, o.stats.error_test_failures);
+}
+
+void add_collide(CLI::App& app) {
+  auto opts = std::make_shared<CaseOptions>();
+  auto St = std::make_shared<std::optional<double>>();
+  auto v0 = std::make_shared<std::optional<double>>();
+  CLI::App* cmd = app.add_subcommand("collide", "solve one collision");
+  opts->add_to(*cmd);
+  cmd->add_option("--St", *St, "Stokes number (Eq. 2)");
+  cmd->add_option("--v0", *v0, "impact speed [m/s]");
+  cmd->callback([opts, St, v0] {
+    const SolverKind solver = parse_solver(opts->solver);
+    const Case c = opts->load();
+    const Outcome o = solve(c, impact_speed_from(c, *St, *v0), solver);
+    if (opts->json) {
+      nlohmann::json j = to_json(o);
+      j["solver"] = std::string(to_string(solver));
+      j["case"] = to_json(c);
+      j["build"] = io::build_metadata();
+      std::cout << j.dump(2) << '\n';
+    } else {
+      print_outcome_text(c, o);
+    }
+  });
+}
+
+void add_table(CLI::App& app) {
+  auto opts = std::make_shared<CaseOptions>();
+  auto St = std::make_shared<std::optional<std::string>>();
+  auto v0 = std::make_shared<std::optional<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto log = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("table", "e(St) table to CSV or HDF5");
+  opts->add_to(*cmd);
+  cmd->add_option("--St", *St, "start:stop:count or a comma list");
+  cmd->add_option("--v0", *v0, "impact speeds [m/s]: start:stop:count or a comma list");
+  cmd->add_flag("--log", *log, "log spacing for start:stop:count");
+  cmd->add_option("--out", *out, "output file, .csv or .h5")->required();
+  cmd->callback([opts, St, v0, out, log] {
+    const SolverKind solver = parse_solver(opts->solver);
+    const Case c = opts->load();
+    io::table_format(*out);  // reject a bad extension before any solve
+    if (St->has_value() == v0->has_value()) throw InputError("give exactly one of --St and --v0");
+    std::vector<double> speeds = St->has_value() ? parse_values(**St, *log, "--St") : parse_values(**v0, *log, "--v0");
+    if (St->has_value()) {
+      for (double& s : speeds) s = impact_speed(c, s);
+    }
+    ProgressReporter progress("table", false);
+    const auto rows = sweep(c, speeds, solver, std::ref(progress));
+    io::write_table(*out, outcome_table(c, rows, solver));
+    if (opts->json) {
+      std::cout << nlohmann::json{{"out", *out}, {"rows", rows.size()}}.dump() << '\n';
+    } else {
+      fmt::print("wrote {} rows to {}\n", rows.size(), *out);
+    }
+  });
+}
+
+void add_critical(CLI::App& app) {
+  auto opts = std::make_shared<CaseOptions>();
+  auto rel_tol = std::make_shared<double>(1e-11);
+  CLI::App* cmd = app.add_subcommand("critical", "critical Stokes number St_c (GSL Brent)");
+  opts->add_to(*cmd);
+  cmd->add_option("--rel-tol", *rel_tol, "relative accuracy of St_c (default 1e-11)");
+  cmd->callback([opts, rel_tol] {
+    const SolverKind solver = parse_solver(opts->solver);
+    const Case c = opts->load();
+    if (!(*rel_tol >= 1e-15 && *rel_tol <= 1e-2)) {
+      throw InputError(fmt::format("--rel-tol = {} is out of range; allowed: 1e-15 <= rel-tol <= 1e-2", *rel_tol));
+    }
+    const CriticalResult r = find_critical(c, solver, *rel_tol);
+    if (opts->json) {
+      std::cout << nlohmann::json{{"St_c", r.St_c},         {"v0_c", r.v0_c},
+                                  {"solves", r.solves},     {"iterations", r.iterations},
+                                  {"bracket", {r.bracket_lo, r.bracket_hi}},
+                                  {"rel_tol", r.rel_tol},   {"solver", to_string(solver)},
+                                  {"case", to_json(c)},     {"build", io::build_metadata()}}
+                       .dump(2)
+                << '\n';
+    } else {
+      fmt::print("case {}: St_c = {:.12g} (v0 = {:.10g} m/s), {} solves, solver {}\n", c.name, r.St_c, r.v0_c,
+                 r.solves, to_string(solver));
+    }
+  });
+}
+
+void add_presets(CLI::App& app) {
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("presets", "list the built-in presets (seed Table I, III.B-C)");
+  cmd->add_flag("--json", *json, "print JSON");
+  cmd->callback([json] {
+    if (*json) {
+      nlohmann::json all = nlohmann::json::array();
+      for (const Preset& p : presets()) {
+        nlohmann::json j = to_json(p.value);
+        j["material"] = p.material;
+        all.push_back(j);
+      }
+      std::cout << all.dump(2) << '\n';
+      return;
+    }
+    fmt::print("{:<28} {:>8} {:>6} {:>8} {:>6} {:>10} {:>6} {:>12}\n", "name", "rho", "E/GPa", "nu", "e_dry",
+               "h0/um", "mu", "roughness/um");
+    for (const Preset& p : presets()) {
+      const Case& c = p.value;
+      fmt::print("{:<28} {:>8.0f} {:>6.0f} {:>8.3f} {:>6.2f} {:>10.0f} {:>6.1f} {:>12.1f}\n", p.name, c.striker.density,
+                 c.striker.youngs_modulus / 1e9, c.striker.poisson_ratio, c.restitution_dry,
+                 c.liquid.film_thickness * 1e6, c.liquid.viscosity, c.model.roughness * 1e6);
+    }
+  });
+}
+
+void add_run(CLI::App& app) {
+  auto out = std::make_shared<std::string>("results");
+  auto points = std::make_shared<int>(200);
+  CLI::App* cmd = app.add_subcommand("run", "the main job: e(St) and St_c for every preset and criterion");
+  cmd->add_option("--out", *out, "results folder (default: results)");
+  cmd->add_option("--points", *points, "St points per table, 0.5 to 20 (default 200)");
+  cmd->callback([out, points] {
+    if (*points < 2 || *points > 100000) {
+      throw InputError(fmt::format("--points = {} is out of range; allowed: 2 <= points <= 100000", *points));
+    }
+    run_main_job(*out, *points);
+  });
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app) {
+  add_collide(app);
+  add_table(app);
+  add_critical(app);
+  add_presets(app);
+  add_run(app);
+}
+
+}  // namespace pendular::cli

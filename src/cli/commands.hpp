@@ -1,0 +1,17 @@
+#pragma once
+/// The `pendular` subcommands (DESIGN.md §4; issue 2's command-line contract).
+#include <optional>
+#include <string>
+
+#include "src/case_io.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace pendular::cli {
+
+/// Registers every subcommand on the app; each one runs from its callback.
+void register_commands(CLI::App& app);
+
+}  // namespace pendular::cli

@@ -1,0 +1,43 @@
+/// pendular: wet binary collisions of liquid-coated spheres. Exit status 0 on success, 2 for bad
+/// input (the message names the field, its value and the allowed range), 1 for a numerical
+/// failure (with the solver's own diagnosis).
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <gsl/gsl_errno.h>
+#include <hdf5.h>
+
+#include "pendular/version.hpp"
+#include "src/cli/commands.hpp"
+#include "src/errors.hpp"
+
+int main(int argc, char** argv) {
+  gsl_set_error_handler_off();
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  CLI::App app{"pendular: wet binary collisions of liquid-coated spheres, e(St) and St_c"};
+  app.set_version_flag("--version", std::string(pendular::build::version) + " (" + pendular::build::git_revision + ")");
+  app.require_subcommand(1);
+  pendular::cli::register_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "pendular: " << e.what() << '\n';
+    return 2;
+  } catch (const pendular::InputError& e) {
+    std::cerr << "pendular: bad input: " << e.what() << '\n';
+    return 2;
+  } catch (const pendular::NumericalError& e) {
+    std::cerr << "pendular: numerical failure: " << e.what() << '\n';
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "pendular: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,21 @@
+#pragma once
+/// Progress of long runs on stderr (stdout stays clean for --json): a rewritten line on a
+/// terminal, a line every 10 % otherwise.
+#include <cstddef>
+#include <string>
+
+namespace pendular::cli {
+
+class ProgressReporter {
+ public:
+  ProgressReporter(std::string label, bool quiet);
+  void operator()(std::size_t done, std::size_t total);
+
+ private:
+  std::string label_;
+  bool quiet_;
+  bool terminal_;
+  std::size_t last_decile_ = 0;
+};
+
+}  // namespace pendular::cli

@@ -1,0 +1,222 @@
+#include "src/collision_model.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "src/damping_calibration.hpp"
+#include "src/kernels/lubrication.hpp"
+#include "src/kernels/min_separation.hpp"
+
+namespace pendular {
+namespace {
+
+/// Free flight before film contact, as a fraction of h0: short, and exact for any integrator.
+constexpr double pre_film_fraction = 1e-2;
+
+constexpr EventSpec free_approach_events[] = {{EventKind::film_contact, -1}};
+constexpr EventSpec film_approach_events[] = {{EventKind::switch_off, -1}, {EventKind::arrest, -1}};
+constexpr EventSpec cutoff_approach_events[] = {{EventKind::solid_contact, -1}};
+constexpr EventSpec contact_events[] = {{EventKind::contact_end, -1}, {EventKind::max_overlap, -1}};
+constexpr EventSpec cutoff_recede_events[] = {{EventKind::switch_on, +1}, {EventKind::separation, +1}};
+constexpr EventSpec cutoff_recede_dry_events[] = {{EventKind::separation, +1}};
+constexpr EventSpec film_recede_events[] = {{EventKind::separation, +1}, {EventKind::arrest, -1}};
+
+}  // namespace
+
+std::string_view to_string(EventKind k) {
+  switch (k) {
+    case EventKind::film_contact: return "film-contact";
+    case EventKind::switch_off: return "switch-off";
+    case EventKind::solid_contact: return "solid-contact";
+    case EventKind::max_overlap: return "max-overlap";
+    case EventKind::contact_end: return "contact-end";
+    case EventKind::switch_on: return "switch-on";
+    case EventKind::separation: return "separation";
+    case EventKind::arrest: return "arrest";
+    case EventKind::time_limit: return "time-limit";
+  }
+  return "?";
+}
+
+std::string_view to_string(Phase p) {
+  switch (p) {
+    case Phase::free_approach: return "free-approach";
+    case Phase::film_approach: return "film-approach";
+    case Phase::cutoff_approach: return "cutoff-approach";
+    case Phase::contact: return "contact";
+    case Phase::cutoff_recede: return "cutoff-recede";
+    case Phase::film_recede: return "film-recede";
+    case Phase::finished: return "finished";
+  }
+  return "?";
+}
+
+CollisionModel::CollisionModel(const Case& c, double v0)
+    : case_(c),
+      v0_(v0),
+      r_star_(reduced_radius(c)),
+      m_striker_(mass(c.striker)),
+      m_target_(mass(c.target)),
+      start_gap_(c.liquid.film_thickness * (1.0 + pre_film_fraction)) {
+  double beta = 0.0;
+  if (c.model.contact == ContactLaw::hertz) {
+    beta = c.model.damping == Damping::limited ? limited_beta(c.restitution_dry)
+                                               : kernels::liggghts_beta(c.restitution_dry);
+  }
+  hertz_ = kernels::HertzParams{effective_modulus(c), r_star_, reduced_mass(c), beta};
+}
+
+double CollisionModel::initial_kinetic_energy() const noexcept {
+  return 0.5 * m_striker_ * v0_ * v0_;
+}
+
+double CollisionModel::initial_time() const noexcept {
+  return -(start_gap_ - film_thickness()) / v0_;
+}
+
+State CollisionModel::initial_state() const noexcept {
+  State y{};
+  y[state::v_striker] = v0_;
+  return y;
+}
+
+double CollisionModel::gap(std::span<const double> y) const noexcept {
+  return start_gap_ + (y[state::x_target] - y[state::x_striker]);
+}
+
+double CollisionModel::approach_speed(std::span<const double> y) const noexcept {
+  return y[state::v_striker] - y[state::v_target];
+}
+
+double CollisionModel::min_separation(double speed) const noexcept {
+  const Model& m = case_.model;
+  if (m.min_separation == MinSeparation::constant) return m.roughness;
+  const double h_gt = kernels::glass_transition_gap(case_.liquid.viscosity, r_star_, speed,
+                                                    m.glass_transition_pressure);
+  if (m.min_separation == MinSeparation::glass_transition) return h_gt;
+  return kernels::max_criterion_gap(m.roughness, h_gt);
+}
+
+double CollisionModel::viscous_force(double h, double v) const noexcept {
+  const Liquid& l = case_.liquid;
+  switch (case_.model.lubrication) {
+    case Lubrication::davis: return kernels::davis_force(l.viscosity, r_star_, l.film_thickness, h, v);
+    case Lubrication::reynolds: return kernels::reynolds_force(l.viscosity, r_star_, h, v);
+    case Lubrication::none: return 0.0;
+  }
+  return 0.0;
+}
+
+double CollisionModel::contact_force(double overlap, double overlap_rate) const noexcept {
+  if (overlap <= 0.0) return 0.0;
+  return case_.model.damping == Damping::limited
+             ? kernels::hertz_force_limited(hertz_, overlap, overlap_rate)
+             : kernels::hertz_force(hertz_, overlap, overlap_rate);
+}
+
+void CollisionModel::rhs(Phase p, std::span<const double> y, std::span<double> ydot) const noexcept {
+  const double h = gap(y);
+  const double v = approach_speed(y);
+  double f_visc = 0.0;
+  double f_contact = 0.0;
+  if (p == Phase::film_approach || p == Phase::film_recede) {
+    f_visc = viscous_force(h, v);
+  } else if (p == Phase::contact) {
+    // Trial steps can overshoot the end of contact slightly: no force at negative overlap.
+    f_contact = contact_force(-h, v);
+  }
+  const double f = f_visc + f_contact;  // pushes the spheres apart
+  ydot[state::x_striker] = y[state::v_striker];
+  ydot[state::x_target] = y[state::v_target];
+  ydot[state::v_striker] = -f / m_striker_;
+  ydot[state::v_target] = f / m_target_;
+  ydot[state::viscous_work] = f_visc * v;
+  ydot[state::contact_work] = f_contact * v;
+}
+
+std::span<const EventSpec> CollisionModel::events(Phase p) const noexcept {
+  switch (p) {
+    case Phase::free_approach: return free_approach_events;
+    case Phase::film_approach: return film_approach_events;
+    case Phase::cutoff_approach: return cutoff_approach_events;
+    case Phase::contact: return contact_events;
+    case Phase::cutoff_recede:
+      if (case_.model.lubrication == Lubrication::none) return cutoff_recede_dry_events;
+      return cutoff_recede_events;
+    case Phase::film_recede: return film_recede_events;
+    case Phase::finished: return {};
+  }
+  return {};
+}
+
+double CollisionModel::event_value(EventKind k, double t, std::span<const double> y) const noexcept {
+  const double h = gap(y);
+  const double v = approach_speed(y);
+  switch (k) {
+    case EventKind::film_contact: return h - film_thickness();
+    case EventKind::switch_off: return h - min_separation(v);
+    case EventKind::solid_contact: return h;
+    case EventKind::max_overlap: return v;
+    case EventKind::contact_end:
+      // Unclipped Hertz: the contact lasts while the spheres overlap. Clipped: it ends when the
+      // force reaches zero (it cannot turn positive again, see README); before that, at the
+      // start of contact, the force is positive.
+      if (case_.model.damping == Damping::limited && case_.model.contact == ContactLaw::hertz) {
+        return h < 0.0 ? kernels::hertz_force(hertz_, -h, v) : h;
+      }
+      return -h;
+    case EventKind::switch_on: return h - min_separation(v);
+    case EventKind::separation: return h - film_thickness();
+    case EventKind::arrest: return std::abs(v) - arrest_fraction * v0_;
+    case EventKind::time_limit:
+      return case_.model.time_limit ? *case_.model.time_limit - t
+                                    : std::numeric_limits<double>::infinity();
+  }
+  return 1.0;
+}
+
+Phase CollisionModel::next_phase(Phase p, EventKind k, std::span<double> y) const noexcept {
+  switch (k) {
+    case EventKind::film_contact: return Phase::film_approach;
+    case EventKind::switch_off: return Phase::cutoff_approach;
+    case EventKind::solid_contact: {
+      if (case_.model.contact == ContactLaw::hertz) return Phase::contact;
+      // Instantaneous rebound: momentum conserved, relative velocity reversed and scaled.
+      const double v = approach_speed(y);
+      const double v_after = kernels::instantaneous_rebound(case_.restitution_dry, v);
+      const double m_total = m_striker_ + m_target_;
+      const double v_cm = (m_striker_ * y[state::v_striker] + m_target_ * y[state::v_target]) / m_total;
+      y[state::v_striker] = v_cm + v_after * m_target_ / m_total;
+      y[state::v_target] = v_cm - v_after * m_striker_ / m_total;
+      const double m_red = m_striker_ * m_target_ / m_total;
+      y[state::contact_work] += 0.5 * m_red * (v * v - v_after * v_after);
+      return Phase::cutoff_recede;
+    }
+    case EventKind::max_overlap: return p;
+    case EventKind::contact_end: return Phase::cutoff_recede;
+    case EventKind::switch_on: return Phase::film_recede;
+    case EventKind::separation:
+    case EventKind::arrest:
+    case EventKind::time_limit: return Phase::finished;
+  }
+  return Phase::finished;
+}
+
+std::optional<CollisionModel::Immediate> CollisionModel::immediate(
+    Phase p, std::span<const double> y) const noexcept {
+  const bool dry = case_.model.lubrication == Lubrication::none;
+  const double h = gap(y);
+  const double v = approach_speed(y);
+  if (p == Phase::film_approach && (dry || h <= min_separation(v))) {
+    return Immediate{EventKind::switch_off, Phase::cutoff_approach};
+  }
+  if (p == Phase::cutoff_recede && !dry && h >= min_separation(v)) {
+    return Immediate{EventKind::switch_on, Phase::film_recede};
+  }
+  if (p == Phase::film_recede && h >= film_thickness()) {
+    return Immediate{EventKind::separation, Phase::finished};
+  }
+  return std::nullopt;
+}
+
+}  // namespace pendular

@@ -1,0 +1,116 @@
+#pragma once
+/// The wet binary collision as a sequence of phases (DESIGN.md §2): film contact -> viscous
+/// approach -> h_min switch-off -> solid contact -> contact end -> h_min switch-on -> separation
+/// at h = h0, or arrest in the film. Solver-neutral: integrators see a state vector, a
+/// right-hand side per phase, the phase's event functions and the transition at each event.
+#include <array>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "src/case.hpp"
+#include "src/kernels/contact.hpp"
+
+namespace pendular {
+
+enum class Phase {
+  free_approach,    ///< h > h0: no force
+  film_approach,    ///< h_min < h < h0, approaching: viscous force on
+  cutoff_approach,  ///< 0 < h < h_min, approaching: viscous force off, free flight
+  contact,          ///< solid contact (Hertz), viscous force off
+  cutoff_recede,    ///< 0 < h < h_min, separating: viscous force off
+  film_recede,      ///< h_min < h < h0, separating: viscous force on
+  finished,
+};
+
+enum class EventKind {
+  film_contact,    ///< h = h0 while approaching
+  switch_off,      ///< h = h_min(v) while approaching: viscous force off
+  solid_contact,   ///< h = 0 while approaching
+  max_overlap,     ///< d(delta)/dt = 0 in contact (recorded, changes nothing)
+  contact_end,     ///< contact force back to zero (h = 0, or F = 0 when clipped)
+  switch_on,       ///< h = h_min(v) while separating: viscous force on
+  separation,      ///< h = h0 while separating: e is read here
+  arrest,          ///< relative speed below arrest_fraction * v0 in the film
+  time_limit,      ///< t reaches model.time_limit
+};
+
+std::string_view to_string(EventKind k);
+std::string_view to_string(Phase p);
+
+/// The relative speed, as a fraction of v0, below which a collision counts as arrested in the
+/// film. It only decays exponentially (or algebraically near h0 with the Davis factor) and never
+/// reaches zero; any exit speed it could still reach is below this, i.e. e < 1e-12, under the
+/// 1e-9 accuracy the reference claims.
+inline constexpr double arrest_fraction = 1e-12;
+
+/// Layout of the state vector: displacements of both spheres from their starting positions,
+/// their velocities, and two work integrals for the energy account.
+namespace state {
+inline constexpr int x_striker = 0;    ///< displacement of sphere i [m]
+inline constexpr int x_target = 1;     ///< displacement of sphere j [m]
+inline constexpr int v_striker = 2;    ///< velocity of sphere i [m/s]
+inline constexpr int v_target = 3;     ///< velocity of sphere j [m/s]
+inline constexpr int viscous_work = 4; ///< integral of F_visc v dt [J]
+inline constexpr int contact_work = 5; ///< integral of F_contact d(delta)/dt dt [J]
+inline constexpr int size = 6;
+}  // namespace state
+using State = std::array<double, state::size>;
+
+struct EventSpec {
+  EventKind kind;
+  int direction;  ///< -1: only decreasing crossings, +1: only increasing (CVodeSetRootDirection)
+};
+
+class CollisionModel {
+ public:
+  /// Precondition: validate(c) passed and v0 > 0.
+  CollisionModel(const Case& c, double v0);
+
+  [[nodiscard]] const Case& collision_case() const noexcept { return case_; }
+  [[nodiscard]] double v0() const noexcept { return v0_; }
+  [[nodiscard]] double film_thickness() const noexcept { return case_.liquid.film_thickness; }
+  [[nodiscard]] double initial_kinetic_energy() const noexcept;
+
+  /// Start in free flight a little before film contact, placed so that film contact is at t = 0.
+  [[nodiscard]] double initial_time() const noexcept;
+  [[nodiscard]] State initial_state() const noexcept;
+
+  [[nodiscard]] double gap(std::span<const double> y) const noexcept;             ///< h [m]
+  [[nodiscard]] double approach_speed(std::span<const double> y) const noexcept;  ///< v = -dh/dt
+
+  /// h_min for the instantaneous relative speed, by the case's criterion (seed Eq. 7).
+  [[nodiscard]] double min_separation(double speed) const noexcept;
+  /// Viscous (lubrication) force by the case's law (seed Eq. 6), as the formula stands: the
+  /// phases decide where the film acts (h_min < h < h0), so a trial step a rounding error past
+  /// a switch sees a smooth force.
+  [[nodiscard]] double viscous_force(double gap, double speed) const noexcept;
+  /// Solid contact force for an overlap (Hertz, by the damping mode).
+  [[nodiscard]] double contact_force(double overlap, double overlap_rate) const noexcept;
+  [[nodiscard]] const kernels::HertzParams& hertz() const noexcept { return hertz_; }
+
+  /// dy/dt in a phase. Never throws.
+  void rhs(Phase p, std::span<const double> y, std::span<double> ydot) const noexcept;
+  /// The events watched in a phase, in priority order for simultaneous roots.
+  [[nodiscard]] std::span<const EventSpec> events(Phase p) const noexcept;
+  /// The signed event function g(t, y); the event happens where it crosses zero.
+  [[nodiscard]] double event_value(EventKind k, double t, std::span<const double> y) const noexcept;
+
+  /// The phase after event k in phase p; may change y (the instantaneous rebound).
+  /// Returns Phase::finished for separation, arrest and the time limit.
+  [[nodiscard]] Phase next_phase(Phase p, EventKind k, std::span<double> y) const noexcept;
+  /// Whether entering phase p at state y switches on at once (zero-length phase), e.g. a film
+  /// whose h_min is already above h0. Gives the immediate event and phase, or nothing.
+  struct Immediate { EventKind kind; Phase next; };
+  [[nodiscard]] std::optional<Immediate> immediate(Phase p, std::span<const double> y) const noexcept;
+
+ private:
+  Case case_;
+  double v0_;
+  double r_star_;
+  double m_striker_, m_target_;
+  double start_gap_;
+  kernels::HertzParams hertz_;
+};
+
+}  // namespace pendular

@@ -1,0 +1,116 @@
+#include "src/damping_calibration.hpp"
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include <fmt/format.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+
+#include "src/errors.hpp"
+#include "src/gsl_raii.hpp"
+#include "src/kernels/contact.hpp"
+
+namespace pendular {
+namespace {
+
+struct DryParams {
+  double damping;  ///< sqrt(5) |beta|
+  bool limited;
+};
+
+/// Dimensionless dry Hertz contact; y = (x, x'). Before the first step x may be 0.
+int dry_rhs(double /*tau*/, const double y[], double dydt[], void* params) {
+  const auto* p = static_cast<const DryParams*>(params);
+  const double x = std::max(y[0], 0.0);
+  double force = std::pow(x, 1.5) + p->damping * std::pow(x, 0.25) * y[1];
+  if (p->limited) force = std::max(force, 0.0);
+  dydt[0] = y[1];
+  dydt[1] = -force;
+  return GSL_SUCCESS;
+}
+
+struct DriverDeleter {
+  void operator()(gsl_odeiv2_driver* d) const noexcept { gsl_odeiv2_driver_free(d); }
+};
+
+}  // namespace
+
+double realised_restitution(double beta, bool limited) {
+  gsl_set_error_handler_off();
+  DryParams params{std::sqrt(5.0) * std::abs(beta), limited};
+  gsl_odeiv2_system sys{dry_rhs, nullptr, 2, &params};
+  std::unique_ptr<gsl_odeiv2_driver, DriverDeleter> driver(
+      gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-4, 1e-14, 1e-14));
+  if (!driver) throw NumericalError("gsl_odeiv2_driver_alloc_y_new failed");
+  // March in small output intervals until the contact ends (x back to 0, or the clipped force
+  // back to 0), then locate the end by bisection on a restarted driver; the speed after the end
+  // is constant in the clipped mode.
+  double y[2] = {0.0, 1.0};
+  double tau = 0.0;
+  const double dtau = 1e-2;
+  auto ended = [&](const double* s) {
+    if (s[0] <= 0.0) return true;
+    if (!limited) return false;
+    return std::pow(s[0], 1.5) + params.damping * std::pow(s[0], 0.25) * s[1] <= 0.0;
+  };
+  for (int i = 0; i < 100000; ++i) {
+    double trial[2] = {y[0], y[1]};
+    double t = tau;
+    gsl::check(gsl_odeiv2_driver_apply(driver.get(), &t, tau + dtau, trial), "dry Hertz contact");
+    if (i > 0 && ended(trial)) {
+      // Bisection on the end of contact inside [tau, tau + dtau].
+      double lo = 0.0, hi = dtau;
+      double end_state[2] = {trial[0], trial[1]};
+      for (int k = 0; k < 60; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        double s[2] = {y[0], y[1]};
+        double ts = tau;
+        gsl_odeiv2_driver_reset(driver.get());
+        gsl::check(gsl_odeiv2_driver_apply(driver.get(), &ts, tau + mid, s), "dry Hertz contact");
+        if (ended(s)) {
+          hi = mid;
+          end_state[0] = s[0];
+          end_state[1] = s[1];
+        } else {
+          lo = mid;
+        }
+      }
+      return -end_state[1];
+    }
+    y[0] = trial[0];
+    y[1] = trial[1];
+    tau = t;
+  }
+  throw NumericalError("dry Hertz contact did not end within 1000 contact time units");
+}
+
+double limited_beta(double e_dry) {
+  static std::mutex mutex;
+  static std::map<double, double> cache;
+  {
+    std::lock_guard lock(mutex);
+    if (auto it = cache.find(e_dry); it != cache.end()) return it->second;
+  }
+  if (e_dry >= 1.0) return 0.0;
+  // Clipping raises the restitution, so |beta| must exceed the unclipped value: bracket
+  // between it and a value that damps enough (expanded until the sign changes).
+  const double hi = kernels::liggghts_beta(e_dry);  // realised restitution > e_dry here
+  double lo = 2.0 * hi - 0.5;
+  while (realised_restitution(lo, true) > e_dry) {
+    lo *= 2.0;
+    if (lo < -1e3) {
+      throw NumericalError(fmt::format("limited damping: no beta realises e_dry = {}", e_dry));
+    }
+  }
+  const double beta = gsl::brent_root(
+      [e_dry](double b) { return realised_restitution(b, true) - e_dry; }, lo, hi, 1e-15, 1e-14,
+      "limited damping calibration");
+  std::lock_guard lock(mutex);
+  cache.emplace(e_dry, beta);
+  return beta;
+}
+
+}  // namespace pendular

@@ -1,0 +1,25 @@
+#pragma once
+/// Write-then-rename: an output file appears whole or not at all. Write to temp(), then
+/// commit(); if commit() is never reached (an exception), the temporary file is removed.
+#include <filesystem>
+
+namespace pendular::io {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path final_path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  [[nodiscard]] const std::filesystem::path& temp() const noexcept { return temp_; }
+  /// Renames the temporary file onto the final path.
+  void commit();
+
+ private:
+  std::filesystem::path final_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+}  // namespace pendular::io

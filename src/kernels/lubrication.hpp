@@ -1,0 +1,50 @@
+#pragma once
+/// Lubrication force kernels (DESIGN.md §2) and their closed-form integrals.
+/// A positive force pushes the spheres apart; v is the approach speed -dh/dt.
+#include <cmath>
+#include <numbers>
+
+namespace pendular::kernels {
+
+/// 6 pi mu r*^2 [N s], the coefficient shared by every lubrication law here.
+[[nodiscard]] inline double lubrication_coefficient(double viscosity, double reduced_radius) noexcept {
+  return 6.0 * std::numbers::pi * viscosity * reduced_radius * reduced_radius;
+}
+
+/// Davis finite-film factor f(h) = (1 - h/(2 h0 - h))^2 of seed Eq. 6 (Davis et al., ref. [12]
+/// of the seed); f(h0) = 0, f(0) = 1.
+[[nodiscard]] inline double davis_factor(double gap, double film_thickness) noexcept {
+  const double q = 1.0 - gap / (2.0 * film_thickness - gap);
+  return q * q;
+}
+
+/// Davis lubrication force, seed Eq. 6: F = 6 pi mu r*^2 v / h * (1 - h/(2 h0 - h))^2.
+/// The film acts only for h_min < h < h0; the formula is evaluated as it stands for any
+/// 0 < h < 2 h0, and callers switch it off outside the film (so that an integrator's trial
+/// step just past h0 sees a smooth force).
+[[nodiscard]] inline double davis_force(double viscosity, double reduced_radius,
+                                        double film_thickness, double gap,
+                                        double approach_speed) noexcept {
+  return lubrication_coefficient(viscosity, reduced_radius) * approach_speed / gap *
+         davis_factor(gap, film_thickness);
+}
+
+/// Reynolds lubrication force between two spheres, F = 6 pi mu r*^2 v / h (Reynolds 1886;
+/// the seed's Eq. 6 without the finite-film factor). Precondition 0 < h; as for davis_force,
+/// callers switch it off outside the film.
+[[nodiscard]] inline double reynolds_force(double viscosity, double reduced_radius, double gap,
+                                           double approach_speed) noexcept {
+  return lubrication_coefficient(viscosity, reduced_radius) * approach_speed / gap;
+}
+
+/// I(u) = integral_u^1 f(w h0)/w dw for the Davis factor (u = h/h0, 0 < u <= 1):
+///   I(u) = 2 - ln u - 3 ln(2 - u) - 2/(2 - u)    (DESIGN.md §2).
+/// With it, v(h)/v0 = 1 - I(h/h0)/St through a viscous phase.
+[[nodiscard]] inline double davis_integral(double u) noexcept {
+  return 2.0 - std::log(u) - 3.0 * std::log(2.0 - u) - 2.0 / (2.0 - u);
+}
+
+/// I(u) = -ln u for the Reynolds law (DESIGN.md §2).
+[[nodiscard]] inline double reynolds_integral(double u) noexcept { return -std::log(u); }
+
+}  // namespace pendular::kernels
