@@ -40,7 +40,7 @@ double stopping_gap(const Dimensionless& d) {
   if (d.law == Lubrication::none) return 0.0;
   const double s_lo = -d.St - 10.0;  // I(e^s) > -s - 1.08 there, so I - St > 0
   const double s = gsl::brent_root([&](double x) { return d.I(std::exp(x)) - d.St; }, s_lo, 0.0,
-                                   1e-15, 0.0, "closed form: stopping gap");
+                                   0.0, 1e-14, "closed form: stopping gap");
   return std::exp(s);
 }
 
@@ -58,7 +58,7 @@ std::optional<double> glass_transition_switch_off(const Dimensionless& d, double
     dist *= ratio;
     const double u = u_stop + dist;
     if (F(u) <= 0.0) {
-      return gsl::brent_root(F, u, u_prev, 0.0, 1e-15, "closed form: glass-transition switch-off");
+      return gsl::brent_root(F, u, u_prev, 0.0, 1e-14, "closed form: glass-transition switch-off");
     }
     u_prev = u;
   }
@@ -68,7 +68,7 @@ std::optional<double> glass_transition_switch_off(const Dimensionless& d, double
 /// u where the receding speed W(u) = W_out - (I(u_out) - I(u))/St reaches zero.
 double receding_arrest_gap(const Dimensionless& d, double u_out, double w_out) {
   const double target = d.I(u_out) - d.St * w_out;  // I(u_arr) = target, I decreasing in u
-  return gsl::brent_root([&](double u) { return d.I(u) - target; }, u_out, 1.0, 0.0, 1e-15,
+  return gsl::brent_root([&](double u) { return d.I(u) - target; }, u_out, 1.0, 0.0, 1e-14,
                          "closed form: receding arrest gap");
 }
 

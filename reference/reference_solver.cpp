@@ -13,17 +13,23 @@ namespace pendular {
 namespace {
 
 /// Everything the CVODE callbacks need; exceptions never cross CVODE's C frames.
+/// The independent variable is t, except in Hertz contact, where it is the Sundman time sigma
+/// of ContactFrame and the state is in contact coordinates.
 struct Integration {
   const CollisionModel* model;
   Phase phase;
+  bool contact_coordinates = false;
+  ContactFrame frame{};
   std::vector<EventSpec> active;
   std::string last_error;
 };
 
 int rhs_callback(realtype /*t*/, N_Vector y, N_Vector ydot, void* user_data) {
   auto* in = static_cast<Integration*>(user_data);
-  in->model->rhs(in->phase, {N_VGetArrayPointer(y), state::size},
-                 {N_VGetArrayPointer(ydot), state::size});
+  const std::span<const double> state_view{N_VGetArrayPointer(y), state::size};
+  const std::span<double> rate{N_VGetArrayPointer(ydot), state::size};
+  if (in->contact_coordinates) in->model->contact_rhs(in->frame, state_view, rate);
+  else in->model->rhs(in->phase, state_view, rate);
   return 0;
 }
 
@@ -31,7 +37,8 @@ int root_callback(realtype t, N_Vector y, realtype* g, void* user_data) {
   auto* in = static_cast<Integration*>(user_data);
   const std::span<const double> state_view{N_VGetArrayPointer(y), state::size};
   for (std::size_t i = 0; i < in->active.size(); ++i) {
-    g[i] = in->model->event_value(in->active[i].kind, t, state_view);
+    g[i] = in->contact_coordinates ? in->model->contact_event_value(in->active[i].kind, state_view)
+                                   : in->model->event_value(in->active[i].kind, t, state_view);
   }
   return 0;
 }
@@ -46,13 +53,20 @@ void error_callback(int /*code*/, const char* module, const char* function, char
 }
 
 /// Absolute tolerances per state component, scaled from rtol by the problem's own sizes: the
-/// smallest gap that matters, v0, and the initial kinetic energy.
-void set_absolute_tolerances(const CollisionModel& model, double rtol, N_Vector atol) {
+/// smallest gap that matters (or, in contact coordinates, the Hertz scales), v0, and the
+/// initial kinetic energy.
+void set_absolute_tolerances(const CollisionModel& model, double rtol, const ContactFrame* frame,
+                             N_Vector atol) {
   const double h0 = model.film_thickness();
   const double h_min0 = model.min_separation(model.v0());
   const double length = 1e-3 * std::min(h0, h_min0 > 0.0 ? h_min0 : h0);
   double* a = N_VGetArrayPointer(atol);
-  a[state::x_striker] = a[state::x_target] = rtol * length;
+  if (frame) {
+    a[contact_state::q] = 1e-3 * rtol * std::pow(frame->length, 0.25);
+    a[contact_state::t] = 1e-3 * rtol * frame->time;
+  } else {
+    a[state::x_striker] = a[state::x_target] = rtol * length;
+  }
   a[state::v_striker] = a[state::v_target] = 1e-3 * rtol * model.v0();
   a[state::viscous_work] = a[state::contact_work] = 1e-3 * rtol * model.initial_kinetic_energy();
 }
@@ -73,7 +87,7 @@ Outcome solve_reference(const Case& c, double v0) {
   const CollisionModel model(c, v0);
   const double rtol = c.solver.rtol;
 
-  Integration in{&model, Phase::free_approach, {}, {}};
+  Integration in{&model, Phase::free_approach, false, {}, {}, {}};
   sundials::Context ctx;
   sundials::NVectorPtr y(sundials::check_ptr(N_VNew_Serial(state::size, ctx), "N_VNew_Serial"));
   sundials::NVectorPtr atol(sundials::check_ptr(N_VNew_Serial(state::size, ctx), "N_VNew_Serial"));
@@ -84,7 +98,7 @@ Outcome solve_reference(const Case& c, double v0) {
   const State y0 = model.initial_state();
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y.get()));
   double t = model.initial_time();
-  set_absolute_tolerances(model, rtol, atol.get());
+  set_absolute_tolerances(model, rtol, nullptr, atol.get());
 
   sundials::check(CVodeSetErrHandlerFn(mem.get(), error_callback, &in), "CVodeSetErrHandlerFn");
   sundials::check(CVodeInit(mem.get(), rhs_callback, t, y.get()), "CVodeInit");
@@ -92,9 +106,6 @@ Outcome solve_reference(const Case& c, double v0) {
   sundials::check(CVodeSVtolerances(mem.get(), rtol, atol.get()), "CVodeSVtolerances");
   sundials::check(CVodeSetNonlinearSolver(mem.get(), nls.get()), "CVodeSetNonlinearSolver");
   sundials::check(CVodeSetMaxNumSteps(mem.get(), 1000000), "CVodeSetMaxNumSteps");
-  if (c.model.time_limit) {
-    sundials::check(CVodeSetStopTime(mem.get(), *c.model.time_limit), "CVodeSetStopTime");
-  }
 
   Outcome out;
   out.v0 = v0;
@@ -104,8 +115,15 @@ Outcome solve_reference(const Case& c, double v0) {
   out.closest_gap = std::numeric_limits<double>::quiet_NaN();
   double* yv = N_VGetArrayPointer(y.get());
   const std::span<double> state_view{yv, state::size};
+  // t is physical time throughout; CVODE's own variable is sigma in contact coordinates.
+  double cvode_t = t;
   auto record = [&](EventKind kind) {
-    out.events.push_back({kind, t, model.gap(state_view), model.approach_speed(state_view)});
+    if (in.contact_coordinates) {
+      const double q = yv[contact_state::q];
+      out.events.push_back({kind, yv[contact_state::t], -q * q * q * q, model.approach_speed(state_view)});
+    } else {
+      out.events.push_back({kind, t, model.gap(state_view), model.approach_speed(state_view)});
+    }
   };
 
   // Enters a phase: applies zero-length phases, then (re)starts CVODE with its events.
@@ -114,13 +132,30 @@ Outcome solve_reference(const Case& c, double v0) {
       record(now->kind);
       p = now->next;
     }
+    if (p != Phase::finished && !model.uses_contact_coordinates(p) && c.model.time_limit &&
+        t >= *c.model.time_limit) {
+      record(EventKind::time_limit);  // the limit fell inside a contact, which was completed
+      p = Phase::finished;
+    }
     in.phase = p;
     if (p == Phase::finished) return;
+    in.contact_coordinates = model.uses_contact_coordinates(p);
+    if (in.contact_coordinates) {
+      in.frame = model.contact_frame(t, state_view);
+      model.to_contact_coordinates(in.frame, t, state_view);
+      cvode_t = 0.0;
+    } else {
+      cvode_t = t;
+    }
     const auto events = model.events(p);
     in.active.assign(events.begin(), events.end());
     std::vector<int> directions;
     for (const EventSpec& e : in.active) directions.push_back(e.direction);
-    sundials::check(CVodeReInit(mem.get(), t, y.get()), "CVodeReInit");
+    sundials::check(CVodeReInit(mem.get(), cvode_t, y.get()), "CVodeReInit");
+    set_absolute_tolerances(model, rtol, in.contact_coordinates ? &in.frame : nullptr, atol.get());
+    sundials::check(CVodeSVtolerances(mem.get(), rtol, atol.get()), "CVodeSVtolerances");
+    const bool stop = c.model.time_limit && !in.contact_coordinates;
+    sundials::check(CVodeSetStopTime(mem.get(), stop ? *c.model.time_limit : 1e300), "CVodeSetStopTime");
     ++out.stats.restarts;
     sundials::check(CVodeRootInit(mem.get(), static_cast<int>(in.active.size()), root_callback),
                     "CVodeRootInit");
@@ -133,8 +168,9 @@ Outcome solve_reference(const Case& c, double v0) {
   const double far_future = 1e9;
   while (in.phase != Phase::finished) {
     in.last_error.clear();
-    const int flag = CVode(mem.get(), far_future, y.get(), &t, CV_NORMAL);
+    const int flag = CVode(mem.get(), cvode_t + far_future, y.get(), &cvode_t, CV_NORMAL);
     sundials::check(flag, "CVode", in.last_error);
+    t = in.contact_coordinates ? yv[contact_state::t] : cvode_t;
     const Phase phase = in.phase;
     if (flag == CV_TSTOP_RETURN) {
       accumulate(mem.get(), out.stats);
@@ -154,11 +190,15 @@ Outcome solve_reference(const Case& c, double v0) {
     const EventKind kind = in.active.at(which).kind;
     record(kind);
     if (kind == EventKind::max_overlap) {
-      out.max_overlap = -model.gap(state_view);
+      out.max_overlap = -out.events.back().h;
       continue;  // changes no force: CVODE goes on without a restart
     }
     accumulate(mem.get(), out.stats);
     last_phase = phase;
+    if (in.contact_coordinates) {
+      t = model.from_contact_coordinates(in.frame, state_view);
+      in.contact_coordinates = false;
+    }
     enter(model.next_phase(phase, kind, state_view));
   }
 

@@ -10,6 +10,10 @@
 namespace pendular {
 namespace {
 
+/// Overlap (as (delta/L)^{1/4}) below which the contact clock dt/dsigma bends from T to the
+/// Sundman form T (delta/L)^{3/4} / blend^3; see ContactFrame.
+constexpr double contact_blend = 1.0;
+
 /// Free flight before film contact, as a fraction of h0: short, and exact for any integrator.
 constexpr double pre_film_fraction = 1e-2;
 
@@ -200,6 +204,63 @@ Phase CollisionModel::next_phase(Phase p, EventKind k, std::span<double> y) cons
     case EventKind::time_limit: return Phase::finished;
   }
   return Phase::finished;
+}
+
+ContactFrame CollisionModel::contact_frame(double t, std::span<const double> y) const noexcept {
+  const double v = std::abs(approach_speed(y));
+  const double K = 4.0 / 3.0 * hertz_.effective_modulus * std::sqrt(hertz_.reduced_radius);
+  const double T = std::pow(hertz_.reduced_mass / (K * std::sqrt(v)), 0.4);
+  const double m_total = m_striker_ + m_target_;
+  return ContactFrame{v * T, T, t,
+                      (m_striker_ * y[state::x_striker] + m_target_ * y[state::x_target]) / m_total,
+                      (m_striker_ * y[state::v_striker] + m_target_ * y[state::v_target]) / m_total};
+}
+
+void CollisionModel::to_contact_coordinates(const ContactFrame& /*f*/, double t,
+                                            std::span<double> y) const noexcept {
+  const double overlap = std::max(0.0, -gap(y));
+  y[contact_state::q] = std::pow(overlap, 0.25);
+  y[contact_state::t] = t;
+}
+
+double CollisionModel::from_contact_coordinates(const ContactFrame& f, std::span<double> y) const noexcept {
+  const double t = y[contact_state::t];
+  const double q = y[contact_state::q];
+  const double separation = -(q * q * q * q) * (q < 0.0 ? -1.0 : 1.0) - start_gap_;  // x_j - x_i
+  const double m_total = m_striker_ + m_target_;
+  const double x_cm = f.x_cm_start + f.v_cm * (t - f.t_start);
+  y[state::x_striker] = x_cm - separation * m_target_ / m_total;
+  y[state::x_target] = x_cm + separation * m_striker_ / m_total;
+  return t;
+}
+
+void CollisionModel::contact_rhs(const ContactFrame& f, std::span<const double> y,
+                                 std::span<double> dy) const noexcept {
+  const double q = y[contact_state::q];
+  const double v = approach_speed(y);
+  const double r = std::abs(q) / std::pow(f.length, 0.25);  // |q| in units of L^{1/4}
+  const double r3 = r * r * r;
+  const double blend = 1.0 / (r3 + contact_blend * contact_blend * contact_blend);
+  const double dt = f.time * r3 * blend;  // |q|: a trial step past q = 0 keeps time moving on
+  const double force = q > 0.0 ? contact_force(q * q * q * q, v) : 0.0;
+  dy[contact_state::q] = 0.25 * v * f.time / std::pow(f.length, 0.75) * blend;
+  dy[contact_state::t] = dt;
+  dy[state::v_striker] = -force / m_striker_ * dt;
+  dy[state::v_target] = force / m_target_ * dt;
+  dy[state::viscous_work] = 0.0;
+  dy[state::contact_work] = force * v * dt;
+}
+
+double CollisionModel::contact_event_value(EventKind k, std::span<const double> y) const noexcept {
+  const double q = y[contact_state::q];
+  const double v = approach_speed(y);
+  if (k == EventKind::max_overlap) return v;
+  // contact_end: the overlap back to zero (q = 0), or, clipped, the force back to zero; F/q is
+  // smooth and starts at gamma_0 v > 0.
+  if (case_.model.damping == Damping::limited) {
+    return q > 0.0 ? kernels::hertz_force(hertz_, q * q * q * q, v) / q : v;
+  }
+  return q;
 }
 
 std::optional<CollisionModel::Immediate> CollisionModel::immediate(

@@ -57,6 +57,28 @@ inline constexpr int size = 6;
 }  // namespace state
 using State = std::array<double, state::size>;
 
+/// Coordinates of the Hertz contact phase. In time t and overlap delta the Hertz force with its
+/// delta^{1/4} damping is not smooth where contact starts and ends (d/dt delta^{1/4} is
+/// infinite at delta = 0), which costs an integrator hundreds of steps and most of its error.
+/// With q = delta^{1/4}, r = q / L^{1/4}, and a Sundman-type clock
+///   dt/dsigma = T r^3 / (r^3 + b^3)   (b = 1: ~T in the bulk, ~T r^3/b^3 near the ends)
+/// the phase is smooth through both ends:
+///   dq/dsigma = v T / (4 L^{3/4} (r^3 + b^3)),  dv_k/dsigma = -+ F(q^4, v) (dt/dsigma) / m_k,
+/// with L, T the Hertz length and time scales of the impact speed.
+/// In this phase the state slots x_striker and x_target hold q and t; the centre of mass moves
+/// uniformly and gives both positions back at the end.
+struct ContactFrame {
+  double length;      ///< L = v T [m]
+  double time;        ///< T = (m* / (K sqrt v))^{2/5} [s], K = 4/3 Y* sqrt(R*)
+  double t_start;     ///< time of solid contact [s]
+  double x_cm_start;  ///< centre-of-mass displacement at solid contact [m]
+  double v_cm;        ///< centre-of-mass velocity [m/s]
+};
+namespace contact_state {
+inline constexpr int q = state::x_striker;   ///< delta^{1/4} [m^{1/4}]
+inline constexpr int t = state::x_target;    ///< time [s]
+}  // namespace contact_state
+
 struct EventSpec {
   EventKind kind;
   int direction;  ///< -1: only decreasing crossings, +1: only increasing (CVodeSetRootDirection)
@@ -99,6 +121,20 @@ class CollisionModel {
   /// The phase after event k in phase p; may change y (the instantaneous rebound).
   /// Returns Phase::finished for separation, arrest and the time limit.
   [[nodiscard]] Phase next_phase(Phase p, EventKind k, std::span<double> y) const noexcept;
+  /// The contact coordinates at solid contact (time t, state y), and the conversions.
+  [[nodiscard]] ContactFrame contact_frame(double t, std::span<const double> y) const noexcept;
+  void to_contact_coordinates(const ContactFrame& f, double t, std::span<double> y) const noexcept;
+  /// Back to time and displacements; returns t.
+  double from_contact_coordinates(const ContactFrame& f, std::span<double> y) const noexcept;
+  /// d/dsigma of the contact-phase state.
+  void contact_rhs(const ContactFrame& f, std::span<const double> y, std::span<double> dy) const noexcept;
+  /// Event functions of the contact phase in contact coordinates (contact_end, max_overlap).
+  [[nodiscard]] double contact_event_value(EventKind k, std::span<const double> y) const noexcept;
+  /// Whether phase p runs in contact coordinates (Hertz contact).
+  [[nodiscard]] bool uses_contact_coordinates(Phase p) const noexcept {
+    return p == Phase::contact && case_.model.contact == ContactLaw::hertz;
+  }
+
   /// Whether entering phase p at state y switches on at once (zero-length phase), e.g. a film
   /// whose h_min is already above h0. Gives the immediate event and phase, or nothing.
   struct Immediate { EventKind kind; Phase next; };

@@ -1,1 +1,55 @@
+// Tables round-trip through CSV (17 digits) and HDF5 (bit for bit), with their metadata; a
+// failed write leaves no file behind.
+#include <filesystem>
+
 #include <gtest/gtest.h>
+
+#include "src/errors.hpp"
+#include "src/io/table.hpp"
+
+using namespace pendular;
+
+namespace {
+io::Table sample() {
+  io::Table t;
+  t.columns = {{"St", "-", "Stokes number", std::vector<double>{0.5, 1.0 / 3.0, 2e-300}},
+               {"outcome", "-", "label", std::vector<std::string>{"rebound", "agglomerated", "rebound"}},
+               {"e", "-", "restitution", std::vector<double>{0.0, 0.123456789012345678, 1.0}}};
+  t.metadata = {{"case_name", "x"}, {"rtol", 1e-12}, {"case", {{"a", 1}}}};
+  return t;
+}
+
+void expect_same(const io::Table& a, const io::Table& b) {
+  ASSERT_EQ(a.columns.size(), b.columns.size());
+  for (std::size_t i = 0; i < a.columns.size(); ++i) {
+    EXPECT_EQ(a.columns[i].name, b.columns[i].name);
+    EXPECT_EQ(a.columns[i].values, b.columns[i].values);  // exact: 17 digits round-trip
+  }
+  EXPECT_EQ(a.metadata, b.metadata);
+}
+}  // namespace
+
+TEST(TableIO, CsvRoundTrip) {
+  const auto path = (std::filesystem::temp_directory_path() / "pendular_table.csv").string();
+  io::write_table(path, sample());
+  expect_same(sample(), io::read_table(path));
+}
+
+TEST(TableIO, Hdf5RoundTripWithUnits) {
+  const auto path = (std::filesystem::temp_directory_path() / "pendular_table.h5").string();
+  io::write_table(path, sample());
+  const io::Table back = io::read_table(path);
+  expect_same(sample(), back);
+  EXPECT_EQ(back.columns[0].description, "Stokes number");
+  EXPECT_EQ(back.columns[0].unit, "-");
+}
+
+TEST(TableIO, UnknownExtensionIsBadInput) {
+  EXPECT_THROW(io::write_table("/tmp/pendular_table.xlsx", sample()), InputError);
+  EXPECT_FALSE(std::filesystem::exists("/tmp/pendular_table.xlsx"));
+}
+
+TEST(TableIO, MissingFolderIsBadInputAndWritesNothing) {
+  EXPECT_THROW(io::write_table("/tmp/pendular-no-such-dir/t.csv", sample()), InputError);
+  EXPECT_FALSE(std::filesystem::exists("/tmp/pendular-no-such-dir"));
+}
