@@ -44,13 +44,14 @@ TEST(Davis, FactorLimitsAndReynoldsLimit) {
 }
 
 TEST(Davis, IntegralIsTheAntiderivativeOfFactorOverU) {
-  // dI/du = -f(u h0)/u; central differences at step 1e-4 u are accurate to ~1e-8 relative.
+  // dI/du = -f(u h0)/u. Central differences carry a truncation error d^2/6 |I'''| with
+  // |I'''| <= 12/u^3 on (0, 1), plus rounding.
   EXPECT_EQ(davis_integral(1.0), 0.0);
   for (double u : {0.01, 0.1, 0.3, 0.5, 0.8, 0.95}) {
     const double d = 1e-4 * u;
     const double numeric = (davis_integral(u + d) - davis_integral(u - d)) / (2 * d);
     const double exact = -davis_factor(u, 1.0) / u;
-    EXPECT_NEAR(numeric, exact, 1e-7 * std::abs(exact)) << "u = " << u;
+    EXPECT_NEAR(numeric, exact, 2 * d * d / (u * u * u) + 1e-9 * std::abs(exact)) << "u = " << u;
   }
   EXPECT_NEAR(reynolds_integral(0.5), std::log(2.0), 1e-16);
 }
