@@ -1,2 +1,6 @@
 add_executable(bench_reference bench_reference.cpp)
 target_link_libraries(bench_reference PRIVATE pendular_reference benchmark::benchmark)
+
+# Not a timing: the accuracy study quoted in the README (reference against closed form).
+add_executable(reference_accuracy reference_accuracy.cpp)
+target_link_libraries(reference_accuracy PRIVATE pendular_reference)

@@ -119,7 +119,7 @@ io::Table outcome_table(const Case& c, const std::vector<Outcome>& rows, SolverK
   t.metadata["case"] = to_json(c);
   t.metadata["solver"] = std::string(to_string(solver));
   t.metadata["rtol"] = c.solver.rtol;
-  t.metadata["arrest_fraction"] = arrest_fraction;
+  t.metadata["arrest_fraction"] = arrest_threshold(c.solver.rtol);
   t.metadata["contact"] = std::string(to_string(c.model.contact));
   t.metadata["damping"] = std::string(to_string(c.model.damping));
   t.metadata["lubrication"] = std::string(to_string(c.model.lubrication));

@@ -27,6 +27,8 @@ constexpr EventSpec film_recede_events[] = {{EventKind::separation, +1}, {EventK
 
 }  // namespace
 
+double arrest_threshold(double rtol) noexcept { return std::max(arrest_fraction, 1e-2 * rtol); }
+
 std::string_view to_string(EventKind k) {
   switch (k) {
     case EventKind::film_contact: return "film-contact";
@@ -153,7 +155,7 @@ std::span<const EventSpec> CollisionModel::events(Phase p) const noexcept {
   return {};
 }
 
-double CollisionModel::event_value(EventKind k, double t, std::span<const double> y) const noexcept {
+double CollisionModel::event_value(Phase p, EventKind k, double t, std::span<const double> y) const noexcept {
   const double h = gap(y);
   const double v = approach_speed(y);
   switch (k) {
@@ -171,7 +173,7 @@ double CollisionModel::event_value(EventKind k, double t, std::span<const double
       return -h;
     case EventKind::switch_on: return h - min_separation(v);
     case EventKind::separation: return h - film_thickness();
-    case EventKind::arrest: return std::abs(v) - arrest_fraction * v0_;
+    case EventKind::arrest: return (p == Phase::film_recede ? -v : v) - arrest_speed();
     case EventKind::time_limit:
       return case_.model.time_limit ? *case_.model.time_limit - t
                                     : std::numeric_limits<double>::infinity();
@@ -242,7 +244,9 @@ void CollisionModel::contact_rhs(const ContactFrame& f, std::span<const double> 
   const double r3 = r * r * r;
   const double blend = 1.0 / (r3 + contact_blend * contact_blend * contact_blend);
   const double dt = f.time * r3 * blend;  // |q|: a trial step past q = 0 keeps time moving on
-  const double force = q > 0.0 ? contact_force(q * q * q * q, v) : 0.0;
+  // Unclipped even in `limited` mode: the phase ends where the force reaches zero, and a trial
+  // step past that end must see a smooth force.
+  const double force = q > 0.0 ? kernels::hertz_force(hertz_, q * q * q * q, v) : 0.0;
   dy[contact_state::q] = 0.25 * v * f.time / std::pow(f.length, 0.75) * blend;
   dy[contact_state::t] = dt;
   dy[state::v_striker] = -force / m_striker_ * dt;

@@ -39,10 +39,13 @@ std::string_view to_string(EventKind k);
 std::string_view to_string(Phase p);
 
 /// The relative speed, as a fraction of v0, below which a collision counts as arrested in the
-/// film. It only decays exponentially (or algebraically near h0 with the Davis factor) and never
-/// reaches zero; any exit speed it could still reach is below this, i.e. e < 1e-12, under the
+/// film: max(arrest_fraction, rtol / 100), so that it stays above what the integrator resolves
+/// (its absolute velocity tolerance is rtol v0 / 1000). The speed only decays exponentially (or
+/// algebraically near h0 with the Davis factor) and never reaches zero; any exit speed it could
+/// still reach is below the threshold: e < 1e-12 at the default rtol = 1e-12, far under the
 /// 1e-9 accuracy the reference claims.
 inline constexpr double arrest_fraction = 1e-12;
+[[nodiscard]] double arrest_threshold(double rtol) noexcept;
 
 /// Layout of the state vector: displacements of both spheres from their starting positions,
 /// their velocities, and two work integrals for the energy account.
@@ -93,6 +96,8 @@ class CollisionModel {
   [[nodiscard]] double v0() const noexcept { return v0_; }
   [[nodiscard]] double film_thickness() const noexcept { return case_.liquid.film_thickness; }
   [[nodiscard]] double initial_kinetic_energy() const noexcept;
+  /// Relative speed below which the collision counts as arrested [m/s].
+  [[nodiscard]] double arrest_speed() const noexcept { return arrest_threshold(case_.solver.rtol) * v0_; }
 
   /// Start in free flight a little before film contact, placed so that film contact is at t = 0.
   [[nodiscard]] double initial_time() const noexcept;
@@ -116,7 +121,9 @@ class CollisionModel {
   /// The events watched in a phase, in priority order for simultaneous roots.
   [[nodiscard]] std::span<const EventSpec> events(Phase p) const noexcept;
   /// The signed event function g(t, y); the event happens where it crosses zero.
-  [[nodiscard]] double event_value(EventKind k, double t, std::span<const double> y) const noexcept;
+  /// Arrest is signed by the phase's direction of motion (v - v_arrest approaching,
+  /// -v - v_arrest separating), so a step that overshoots zero speed is still caught.
+  [[nodiscard]] double event_value(Phase p, EventKind k, double t, std::span<const double> y) const noexcept;
 
   /// The phase after event k in phase p; may change y (the instantaneous rebound).
   /// Returns Phase::finished for separation, arrest and the time limit.

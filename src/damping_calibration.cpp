@@ -18,17 +18,20 @@ namespace {
 
 struct DryParams {
   double damping;  ///< sqrt(5) |beta|
-  bool limited;
 };
 
-/// Dimensionless dry Hertz contact; y = (x, x'). Before the first step x may be 0.
-int dry_rhs(double /*tau*/, const double y[], double dydt[], void* params) {
+/// Dimensionless dry Hertz contact in the smooth coordinates of ContactFrame (L = T = 1):
+/// y = (q, x'), x = q^4, dtau/dsigma = q^3/(q^3 + 1), dq/dsigma = x'/(4 (q^3 + 1)), and the
+/// force x^{3/2} + c x^{1/4} x' = q^6 + c q x' is a polynomial, smooth at both ends.
+int dry_rhs(double /*sigma*/, const double y[], double dydt[], void* params) {
   const auto* p = static_cast<const DryParams*>(params);
-  const double x = std::max(y[0], 0.0);
-  double force = std::pow(x, 1.5) + p->damping * std::pow(x, 0.25) * y[1];
-  if (p->limited) force = std::max(force, 0.0);
-  dydt[0] = y[1];
-  dydt[1] = -force;
+  const double q = y[0];
+  const double r3 = std::abs(q) * q * q;
+  const double blend = 1.0 / (r3 + 1.0);
+  // Unclipped: the clipped contact ends where this reaches zero (located by `ended` below).
+  const double force = q > 0.0 ? q * q * q * q * q * q + p->damping * q * y[1] : 0.0;
+  dydt[0] = 0.25 * y[1] * blend;
+  dydt[1] = -force * r3 * blend;
   return GSL_SUCCESS;
 }
 
@@ -40,21 +43,20 @@ struct DriverDeleter {
 
 double realised_restitution(double beta, bool limited) {
   gsl_set_error_handler_off();
-  DryParams params{std::sqrt(5.0) * std::abs(beta), limited};
+  DryParams params{std::sqrt(5.0) * std::abs(beta)};
   gsl_odeiv2_system sys{dry_rhs, nullptr, 2, &params};
   std::unique_ptr<gsl_odeiv2_driver, DriverDeleter> driver(
       gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-4, 1e-14, 1e-14));
   if (!driver) throw NumericalError("gsl_odeiv2_driver_alloc_y_new failed");
-  // March in small output intervals until the contact ends (x back to 0, or the clipped force
-  // back to 0), then locate the end by bisection on a restarted driver; the speed after the end
-  // is constant in the clipped mode.
+  // March in small output intervals until the contact ends (q back to 0, or the clipped force
+  // back to 0: F/q = q^5 + c x' <= 0), then locate the end by bisection on a restarted driver;
+  // the speed after the end is constant in the clipped mode.
   double y[2] = {0.0, 1.0};
   double tau = 0.0;
   const double dtau = 1e-2;
   auto ended = [&](const double* s) {
     if (s[0] <= 0.0) return true;
-    if (!limited) return false;
-    return std::pow(s[0], 1.5) + params.damping * std::pow(s[0], 0.25) * s[1] <= 0.0;
+    return limited && s[0] * s[0] * s[0] * s[0] * s[0] + params.damping * s[1] <= 0.0;
   };
   for (int i = 0; i < 100000; ++i) {
     double trial[2] = {y[0], y[1]};

@@ -19,7 +19,8 @@ target_link_libraries(reference_tests PRIVATE pendular_reference GTest::gtest_ma
 gtest_discover_tests(reference_tests PROPERTIES LABELS "regression;convergence")
 
 # The command-line contract: exit codes, JSON keys, no partial output on bad input.
-add_test(NAME cli_contract
-         COMMAND ${CMAKE_COMMAND} -E env PENDULAR=$<TARGET_FILE:pendular>
-                 bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.sh)
-set_tests_properties(cli_contract PROPERTIES LABELS cli)
+add_executable(cli_tests test_cli.cpp)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main pendular_warnings)
+target_compile_definitions(cli_tests PRIVATE PENDULAR_BIN="$<TARGET_FILE:pendular>")
+add_dependencies(cli_tests pendular)
+gtest_discover_tests(cli_tests PROPERTIES LABELS cli)

@@ -21,7 +21,7 @@ bool plot_restitution(const std::string& folder, const std::string& name, const 
     gp << "set output '" << name << ".png'\n";
     gp << "set datafile separator ','\nset datafile commentschars '#'\n";
     gp << fmt::format("set multiplot layout 1,{} title '{}'\n", panels.size(), title);
-    gp << "set xlabel 'St'\nset ylabel 'e'\nset xrange [0:20]\nset yrange [0:1]\nset key top left\nset grid\n";
+    gp << "set xlabel 'St'\nset ylabel 'e'\nset xrange [0:20]\nset yrange [0:1]\nset key bottom right\nset grid\n";
     for (const Panel& p : panels) {
       gp << "set title '" << p.title << "'\nplot ";
       for (std::size_t i = 0; i < p.curves.size(); ++i) {

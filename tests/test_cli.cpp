@@ -1,0 +1,116 @@
+// The command-line contract of issue 2 and DESIGN.md §4, run against the built `pendular`:
+// JSON keys, exit status 0/2, messages that name the field, and no output file on bad input.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out;  ///< stdout and stderr together
+};
+
+Result run(const std::string& args, bool merge_stderr = true) {
+  const std::string command = std::string(PENDULAR_BIN) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer{};
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+nlohmann::json json_of(const std::string& args) {
+  const Result r = run(args + " --json", false);
+  EXPECT_EQ(r.status, 0) << args;
+  return nlohmann::json::parse(r.out);
+}
+
+std::string temp_path(const std::string& name) {
+  const auto p = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove(p);
+  return p.string();
+}
+
+}  // namespace
+
+TEST(Cli, CollideJsonHasTheContractKeys) {
+  const auto j = json_of("collide --preset stainless-steel-smooth --v0 0.205");
+  for (const char* key : {"St", "v0", "e", "outcome", "events", "stats"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["outcome"], "rebound");
+  EXPECT_NEAR(j["e"].get<double>(), 0.392, 0.001);
+  EXPECT_EQ(j["events"].back()["name"], "separation");
+  EXPECT_GT(j["stats"]["steps"].get<long>(), 0);
+  const auto closed = json_of("collide --v0 0.205 --solver closed-form");
+  EXPECT_NEAR(closed["e"].get<double>(), j["e"].get<double>(), 1e-9);  // issue 2's accuracy
+}
+
+TEST(Cli, CollideByStokesNumber) {
+  const auto j = json_of("collide --preset alumina-smooth --St 7.5 --set model.lubrication=reynolds");
+  EXPECT_NEAR(j["St"].get<double>(), 7.5, 1e-12);
+  EXPECT_EQ(j["case"]["model"]["lubrication"], "reynolds");
+}
+
+TEST(Cli, CriticalJson) {
+  const auto j = json_of("critical --preset stainless-steel-smooth");
+  EXPECT_NEAR(j["St_c"].get<double>(), 2.2807, 1e-3);
+  EXPECT_GT(j["solves"].get<int>(), 3);
+}
+
+TEST(Cli, PresetsJsonListsAllTen) {
+  const auto j = json_of("presets");
+  ASSERT_EQ(j.size(), 10u);
+  EXPECT_EQ(j[9]["name"], "alumina-57um");
+  EXPECT_EQ(j[9]["model"]["roughness"], 57e-6);
+}
+
+TEST(Cli, TableCsvAndHdf5) {
+  const std::string csv = temp_path("pendular_cli_table.csv");
+  ASSERT_EQ(run("table --St 0.5:20:5 --out " + csv).status, 0);
+  std::ifstream in(csv);
+  std::string line;
+  while (std::getline(in, line) && line.rfind('#', 0) == 0) {
+  }
+  EXPECT_EQ(line.rfind("St,v0,e,outcome,", 0), 0u) << line;
+  const std::string h5 = temp_path("pendular_cli_table.h5");
+  ASSERT_EQ(run("table --v0 0.1,0.2,0.3 --log --out " + h5).status, 0);
+  EXPECT_TRUE(std::filesystem::exists(h5));
+}
+
+TEST(Cli, BadInputExitsTwoNamesTheFieldAndWritesNothing) {
+  const std::string out = temp_path("pendular_cli_bad.csv");
+  struct Bad { std::string args; std::string needle; };
+  const Bad cases[] = {
+      {"table --St 0.5:20:5 --set sphere.restitution_dry=1.5", "sphere.restitution_dry = 1.5"},
+      {"table --St 0.5:20:5 --set sphere.restitution_dry=0", "sphere.restitution_dry = 0"},
+      {"table --St 0.5:20:5 --set liquid.film_thickness=0", "liquid.film_thickness = 0"},
+      {"table --St 0.5:20:5 --set liquid.film_thickness=-1e-4", "liquid.film_thickness"},
+      {"table --St 0.5:20:5 --set liquid.viscosity=nan", "liquid.viscosity = nan"},
+      {"table --St 0.5:20:5 --set model.typo=1", "model.typo"},
+      {"table --St 0.5:20:5 --preset unobtainium", "unobtainium"},
+      {"table --St 0.5:20", "start:stop:count"},
+      {"table --St 0.5:x:5", "\"x\" is not a number"},
+      {"table --St 20:0.5:5", "must exceed start"},
+      {"table --St 0.5:20:1", "count"},
+      {"table --St -1,2", "out of range"},
+      {"table --St 0.5:20:5 --solver magic", "--solver"},
+  };
+  for (const Bad& b : cases) {
+    const Result r = run(b.args + " --out " + out);
+    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
+    EXPECT_FALSE(std::filesystem::exists(out)) << b.args;
+  }
+  EXPECT_EQ(run("table --St 1,2 --out " + temp_path("pendular_cli_bad.txt")).status, 2);
+  EXPECT_EQ(run("collide --St 2 --v0 0.1").status, 2);
+  EXPECT_EQ(run("collide --St 0").status, 2);
+  EXPECT_EQ(run("collide --St inf").status, 2);
+  EXPECT_EQ(run("collide --case /no/such/file.toml --St 2").status, 2);
+  EXPECT_EQ(run("frobnicate").status, 2);
+}
