@@ -8,6 +8,7 @@ add_executable(unit_tests
   test_table_io.cpp
 )
 target_link_libraries(unit_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
+target_compile_definitions(unit_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
 add_executable(reference_tests

@@ -153,3 +153,12 @@ TEST(CaseInput, RoughnessMustBeInsideTheFilmForTheConstantCriterion) {
                                                                          "liquid.film_thickness=50e-6"}});
   EXPECT_NE(msg.find("model.roughness"), std::string::npos) << msg;
 }
+
+TEST(CaseInput, ShippedExampleIsTheDefaultCase) {
+  const Case c = load_case({std::string(PENDULAR_SOURCE_DIR) + "/cases/example.toml", std::nullopt, {}});
+  const Case& d = default_case();
+  EXPECT_EQ(c.striker.density, d.striker.density);
+  EXPECT_EQ(c.restitution_dry, d.restitution_dry);
+  EXPECT_EQ(c.liquid.film_thickness, d.liquid.film_thickness);
+  EXPECT_EQ(c.model.glass_transition_pressure, d.model.glass_transition_pressure);
+}
