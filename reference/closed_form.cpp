@@ -4,6 +4,7 @@
 #include <limits>
 #include <optional>
 
+#include "src/errors.hpp"
 #include "src/gsl_raii.hpp"
 #include "src/kernels/lubrication.hpp"
 #include "src/kernels/min_separation.hpp"
@@ -78,12 +79,17 @@ double film_integral(Lubrication law, double u) {
   switch (law) {
     case Lubrication::davis: return kernels::davis_integral(u);
     case Lubrication::reynolds: return kernels::reynolds_integral(u);
+    case Lubrication::washino:
     case Lubrication::none: return 0.0;
   }
   return 0.0;
 }
 
 Outcome solve_closed_form(const Case& c, double v0) {
+  if (c.model.lubrication == Lubrication::washino) {
+    throw InputError("--solver closed-form: model.lubrication = \"washino\" has no closed form (its viscous "
+                     "force acts in contact); allowed: davis, reynolds, none");
+  }
   const double h0 = c.liquid.film_thickness;
   const double r_star = reduced_radius(c);
   const Dimensionless d{c.model.lubrication, c.model.min_separation, stokes_number(c, v0),

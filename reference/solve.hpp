@@ -7,13 +7,13 @@
 
 namespace pendular {
 
-enum class SolverKind { reference, closed_form };
+enum class SolverKind { reference, closed_form, dem };
 
 std::string_view to_string(SolverKind s);
-/// Parses "reference" | "closed-form"; throws InputError naming --solver otherwise.
+/// Parses "reference" | "closed-form" | "dem"; throws InputError naming --solver otherwise.
 SolverKind parse_solver(std::string_view name);
 
-/// One collision at impact speed v0 [m/s].
+/// One collision at impact speed v0 [m/s]; `dem` uses case.solver.dem.
 Outcome solve(const Case& c, double v0, SolverKind solver);
 
 }  // namespace pendular

@@ -5,6 +5,7 @@ add_library(pendular_core
   damping_calibration.cpp
   collision_model.cpp
   outcome.cpp
+  dem.cpp
   io/table.cpp
   io/metadata.cpp
   io/atomic_file.cpp

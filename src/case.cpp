@@ -66,6 +66,11 @@ void validate(const Case& c) {
   }
   require(std::isfinite(c.solver.rtol) && c.solver.rtol >= 1e-14 && c.solver.rtol <= 1e-3,
           "solver.rtol", c.solver.rtol, "1e-14 <= rtol <= 1e-3");
+  const DemSettings& d = c.solver.dem;
+  require(std::isfinite(d.dt) && d.dt >= 1e-12 && d.dt <= 1e-3, "--dt", d.dt, "1e-12 <= dt <= 1e-3 s");
+  require(d.stride >= 1, "--stride", static_cast<double>(d.stride), "stride >= 1");
+  require(positive_finite(d.t_end) && d.t_end / d.dt <= 4e10, "dem t_end", d.t_end,
+          "t_end > 0 s and at most 4e10 steps");
 }
 
 double mass(const Sphere& s) { return s.density * 4.0 / 3.0 * pi * s.radius * s.radius * s.radius; }
@@ -120,10 +125,14 @@ std::string_view to_string(Lubrication v) {
   switch (v) {
     case Lubrication::davis: return "davis";
     case Lubrication::reynolds: return "reynolds";
+    case Lubrication::washino: return "washino";
     case Lubrication::none: return "none";
   }
   return "?";
 }
+std::string_view to_string(DemScheme v) { return v == DemScheme::plain ? "plain" : "event-aware"; }
+std::string_view to_string(DemReadout v) { return v == DemReadout::paper ? "paper" : "film-exit"; }
+
 std::string_view to_string(MinSeparation v) {
   switch (v) {
     case MinSeparation::constant: return "constant";

@@ -25,7 +25,7 @@ struct Liquid {
 
 enum class ContactLaw { hertz, instantaneous };
 enum class Damping { liggghts, limited };
-enum class Lubrication { davis, reynolds, none };
+enum class Lubrication { davis, reynolds, washino, none };
 enum class MinSeparation { constant, glass_transition, max };
 
 /// The model switches of DESIGN.md §4 `[model]`.
@@ -41,9 +41,22 @@ struct Model {
   std::optional<double> time_limit;
 };
 
-/// Numerical settings of the reference solver.
+enum class DemScheme { plain, event_aware };
+enum class DemReadout { paper, film_exit };
+
+/// Settings of the fixed-step DEM integrator (seed section III.D defaults).
+struct DemSettings {
+  double dt = 1e-8;                        ///< time step [s]
+  long stride = 1000;                      ///< output every `stride` steps
+  DemReadout readout = DemReadout::paper;  ///< how the outcome is read (see src/dem.hpp)
+  DemScheme scheme = DemScheme::plain;
+  double t_end = 0.2;                      ///< stop after this time from film contact [s]
+};
+
+/// Numerical settings of the solvers.
 struct SolverSettings {
   double rtol = 1e-12;  ///< CVODE relative tolerance; absolute tolerances are scaled from it
+  DemSettings dem;
 };
 
 struct Case {
@@ -72,5 +85,7 @@ std::string_view to_string(ContactLaw v);
 std::string_view to_string(Damping v);
 std::string_view to_string(Lubrication v);
 std::string_view to_string(MinSeparation v);
+std::string_view to_string(DemScheme v);
+std::string_view to_string(DemReadout v);
 
 }  // namespace pendular

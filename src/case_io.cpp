@@ -70,6 +70,7 @@ void apply_model_key(Model& m, const std::string& key, const toml::node& node) {
     m.lubrication = choice(node, field,
                            std::array{std::pair{std::string_view("davis"), Lubrication::davis},
                                       std::pair{std::string_view("reynolds"), Lubrication::reynolds},
+                                      std::pair{std::string_view("washino"), Lubrication::washino},
                                       std::pair{std::string_view("none"), Lubrication::none}});
   } else if (key == "min_separation") {
     m.min_separation = choice(
@@ -204,7 +205,12 @@ nlohmann::json to_json(const Case& c) {
                 {"glass_transition_pressure", c.model.glass_transition_pressure},
                 {"roughness", c.model.roughness}};
   j["model"]["time_limit"] = c.model.time_limit ? nlohmann::json(*c.model.time_limit) : nullptr;
-  j["solver"] = {{"rtol", c.solver.rtol}};
+  j["solver"] = {{"rtol", c.solver.rtol},
+                 {"dem", {{"dt", c.solver.dem.dt},
+                          {"stride", c.solver.dem.stride},
+                          {"readout", to_string(c.solver.dem.readout)},
+                          {"scheme", to_string(c.solver.dem.scheme)},
+                          {"t_end", c.solver.dem.t_end}}}};
   return j;
 }
 

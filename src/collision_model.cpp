@@ -24,8 +24,14 @@ constexpr EventSpec contact_events[] = {{EventKind::contact_end, -1}, {EventKind
 constexpr EventSpec cutoff_recede_events[] = {{EventKind::switch_on, +1}, {EventKind::separation, +1}};
 constexpr EventSpec cutoff_recede_dry_events[] = {{EventKind::separation, +1}};
 constexpr EventSpec film_recede_events[] = {{EventKind::separation, +1}, {EventKind::arrest, -1}};
+// washino: the viscous force also acts below h_min and in contact, so the speed can vanish there
+constexpr EventSpec washino_cutoff_approach_events[] = {{EventKind::solid_contact, -1}, {EventKind::arrest, -1}};
+constexpr EventSpec washino_cutoff_recede_events[] = {
+    {EventKind::switch_on, +1}, {EventKind::separation, +1}, {EventKind::arrest, -1}};
 
 }  // namespace
+
+bool is_receding(Phase p) noexcept { return p == Phase::cutoff_recede || p == Phase::film_recede; }
 
 double arrest_threshold(double rtol) noexcept { return std::max(arrest_fraction, 1e-2 * rtol); }
 
@@ -108,9 +114,21 @@ double CollisionModel::viscous_force(double h, double v) const noexcept {
   switch (case_.model.lubrication) {
     case Lubrication::davis: return kernels::davis_force(l.viscosity, r_star_, l.film_thickness, h, v);
     case Lubrication::reynolds: return kernels::reynolds_force(l.viscosity, r_star_, h, v);
+    case Lubrication::washino:
+      return kernels::washino_force(l.viscosity, r_star_, h, min_separation(v), v);
     case Lubrication::none: return 0.0;
   }
   return 0.0;
+}
+
+bool CollisionModel::viscous_acts(Phase p) const noexcept {
+  switch (case_.model.lubrication) {
+    case Lubrication::none: return false;
+    case Lubrication::washino: return p != Phase::free_approach && p != Phase::finished;
+    case Lubrication::davis:
+    case Lubrication::reynolds: return p == Phase::film_approach || p == Phase::film_recede;
+  }
+  return false;
 }
 
 double CollisionModel::contact_force(double overlap, double overlap_rate) const noexcept {
@@ -125,9 +143,8 @@ void CollisionModel::rhs(Phase p, std::span<const double> y, std::span<double> y
   const double v = approach_speed(y);
   double f_visc = 0.0;
   double f_contact = 0.0;
-  if (p == Phase::film_approach || p == Phase::film_recede) {
-    f_visc = viscous_force(h, v);
-  } else if (p == Phase::contact) {
+  if (viscous_acts(p)) f_visc = viscous_force(h, v);
+  if (p == Phase::contact) {
     // Trial steps can overshoot the end of contact slightly: no force at negative overlap.
     f_contact = contact_force(-h, v);
   }
@@ -144,10 +161,13 @@ std::span<const EventSpec> CollisionModel::events(Phase p) const noexcept {
   switch (p) {
     case Phase::free_approach: return free_approach_events;
     case Phase::film_approach: return film_approach_events;
-    case Phase::cutoff_approach: return cutoff_approach_events;
+    case Phase::cutoff_approach:
+      if (case_.model.lubrication == Lubrication::washino) return washino_cutoff_approach_events;
+      return cutoff_approach_events;
     case Phase::contact: return contact_events;
     case Phase::cutoff_recede:
       if (case_.model.lubrication == Lubrication::none) return cutoff_recede_dry_events;
+      if (case_.model.lubrication == Lubrication::washino) return washino_cutoff_recede_events;
       return cutoff_recede_events;
     case Phase::film_recede: return film_recede_events;
     case Phase::finished: return {};
@@ -173,7 +193,7 @@ double CollisionModel::event_value(Phase p, EventKind k, double t, std::span<con
       return -h;
     case EventKind::switch_on: return h - min_separation(v);
     case EventKind::separation: return h - film_thickness();
-    case EventKind::arrest: return (p == Phase::film_recede ? -v : v) - arrest_speed();
+    case EventKind::arrest: return (is_receding(p) ? -v : v) - arrest_speed();
     case EventKind::time_limit:
       return case_.model.time_limit ? *case_.model.time_limit - t
                                     : std::numeric_limits<double>::infinity();
@@ -246,13 +266,16 @@ void CollisionModel::contact_rhs(const ContactFrame& f, std::span<const double> 
   const double dt = f.time * r3 * blend;  // |q|: a trial step past q = 0 keeps time moving on
   // Unclipped even in `limited` mode: the phase ends where the force reaches zero, and a trial
   // step past that end must see a smooth force.
-  const double force = q > 0.0 ? kernels::hertz_force(hertz_, q * q * q * q, v) : 0.0;
+  const double overlap = q > 0.0 ? q * q * q * q : 0.0;
+  const double f_contact = q > 0.0 ? kernels::hertz_force(hertz_, overlap, v) : 0.0;
+  const double f_visc = viscous_acts(Phase::contact) ? viscous_force(-overlap, v) : 0.0;
+  const double force = f_contact + f_visc;
   dy[contact_state::q] = 0.25 * v * f.time / std::pow(f.length, 0.75) * blend;
   dy[contact_state::t] = dt;
   dy[state::v_striker] = -force / m_striker_ * dt;
   dy[state::v_target] = force / m_target_ * dt;
-  dy[state::viscous_work] = 0.0;
-  dy[state::contact_work] = force * v * dt;
+  dy[state::viscous_work] = f_visc * v * dt;
+  dy[state::contact_work] = f_contact * v * dt;
 }
 
 double CollisionModel::contact_event_value(EventKind k, std::span<const double> y) const noexcept {

@@ -46,6 +46,8 @@ std::string_view to_string(Phase p);
 /// 1e-9 accuracy the reference claims.
 inline constexpr double arrest_fraction = 1e-12;
 [[nodiscard]] double arrest_threshold(double rtol) noexcept;
+/// Whether the spheres separate in phase p (after solid contact).
+[[nodiscard]] bool is_receding(Phase p) noexcept;
 
 /// Layout of the state vector: displacements of both spheres from their starting positions,
 /// their velocities, and two work integrals for the energy account.
@@ -112,6 +114,9 @@ class CollisionModel {
   /// phases decide where the film acts (h_min < h < h0), so a trial step a rounding error past
   /// a switch sees a smooth force.
   [[nodiscard]] double viscous_force(double gap, double speed) const noexcept;
+  /// Whether the viscous force acts in phase p: in the film phases; for `washino` also below
+  /// h_min and in contact (with h_min in place of the gap), as LIGGGHTS applies it.
+  [[nodiscard]] bool viscous_acts(Phase p) const noexcept;
   /// Solid contact force for an overlap (Hertz, by the damping mode).
   [[nodiscard]] double contact_force(double overlap, double overlap_rate) const noexcept;
   [[nodiscard]] const kernels::HertzParams& hertz() const noexcept { return hertz_; }

@@ -23,15 +23,41 @@ struct CaseOptions {
   std::vector<std::string> sets;
   std::string solver = "reference";
   bool json = false;
+  std::optional<double> dt;
+  std::optional<long> stride;
+  std::optional<std::string> readout, scheme;
 
   void add_to(CLI::App& cmd) {
+    cmd.add_option("--dt", dt, "DEM time step [s] (default 1e-8)");
+    cmd.add_option("--stride", stride, "DEM output stride in steps (default 1000)");
+    cmd.add_option("--readout", readout, "DEM read-out: paper | film-exit (default paper)");
+    cmd.add_option("--scheme", scheme, "DEM scheme: plain | event-aware (default plain)");
     cmd.add_option("--case", file, "TOML case file (DESIGN.md §4)");
     cmd.add_option("--preset", preset, "built-in preset (see `pendular presets`)");
     cmd.add_option("--set", sets, "override a case key, table.key=value (repeatable)");
-    cmd.add_option("--solver", solver, "reference | closed-form");
+    cmd.add_option("--solver", solver, "reference | closed-form | dem");
     cmd.add_flag("--json", json, "print one JSON object on stdout");
   }
-  [[nodiscard]] Case load() const { return load_case({file, preset, sets}); }
+  /// The case with the DEM options applied, validated.
+  [[nodiscard]] Case load() const {
+    Case c = load_case({file, preset, sets});
+    DemSettings& d = c.solver.dem;
+    if (dt) d.dt = *dt;
+    if (stride) d.stride = *stride;
+    if (readout) {
+      if (*readout == "paper") d.readout = DemReadout::paper;
+      else if (*readout == "film-exit") d.readout = DemReadout::film_exit;
+      else throw InputError("--readout = \"" + *readout + "\" is not allowed; allowed: paper, film-exit");
+    }
+    if (scheme) {
+      if (*scheme == "plain") d.scheme = DemScheme::plain;
+      else if (*scheme == "event-aware") d.scheme = DemScheme::event_aware;
+      else throw InputError("--scheme = \"" + *scheme + "\" is not allowed; allowed: plain, event-aware");
+    }
+    if (c.model.time_limit) d.t_end = *c.model.time_limit;
+    validate(c);
+    return c;
+  }
 };
 
 /// Exactly one of --St / --v0 as a positive finite number.
@@ -75,6 +101,7 @@ void add_collide(CLI::App& app) {
     if (opts->json) {
       nlohmann::json j = to_json(o);
       j["solver"] = std::string(to_string(solver));
+      if (solver == SolverKind::dem) j["dem"] = to_json(c)["solver"]["dem"];
       j["case"] = to_json(c);
       j["build"] = io::build_metadata();
       std::cout << j.dump(2) << '\n';

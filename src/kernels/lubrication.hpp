@@ -1,6 +1,7 @@
 #pragma once
 /// Lubrication force kernels (DESIGN.md §2) and their closed-form integrals.
 /// A positive force pushes the spheres apart; v is the approach speed -dh/dt.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -35,6 +36,19 @@ namespace pendular::kernels {
 [[nodiscard]] inline double reynolds_force(double viscosity, double reduced_radius, double gap,
                                            double approach_speed) noexcept {
   return lubrication_coefficient(viscosity, reduced_radius) * approach_speed / gap;
+}
+
+/// LIGGGHTS' own wet model, `cohesion washino/capillary/viscous` of LIGGGHTS-PUBLIC 3.8.0
+/// (src/cohesion_model_washino_capillary_viscous.h; after Nase et al. as cited by Shi &
+/// McCarthy, Powder Technol. 184 (2008) 65, Eqs. 40-41), normal viscous part, zero surface
+/// tension: F = 6 pi mu r*^2 v / max(h, h_min). LIGGGHTS writes it as 6 pi mu r* v /
+/// max(ratio, h/r*) with `minSeparationDistanceRatio` = h_min / r* (a ratio to the reduced
+/// radius), and applies it whenever the liquid bridge exists (here: h < h0), in overlap too,
+/// with no finite-film factor.
+[[nodiscard]] inline double washino_force(double viscosity, double reduced_radius, double gap,
+                                          double min_separation, double approach_speed) noexcept {
+  return lubrication_coefficient(viscosity, reduced_radius) * approach_speed /
+         std::max(gap, min_separation);
 }
 
 /// I(u) = integral_u^1 f(w h0)/w dw for the Davis factor (u = h/h0, 0 < u <= 1):

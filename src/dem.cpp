@@ -1,0 +1,399 @@
+#include "src/dem.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "src/collision_model.hpp"
+#include "src/kernels/contact.hpp"
+
+namespace pendular {
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+/// Arrest threshold of the DEM, as a fraction of v0. At fixed steps the kick lambda dt v of a
+/// decaying film falls under the rounding of the sphere velocities (ulp ~ 1e-17 m/s) once v is
+/// about 1e-12 m/s at dt = 1e-8 s, so the reference's 1e-12 v0 may never be reached; any exit
+/// speed below this threshold is under the DEM's own accuracy.
+constexpr double dem_arrest_fraction = 1e-9;
+
+/// The two spheres as the integrator sees them.
+struct Pair {
+  double xi, xj, vi, vj;
+};
+
+/// What every DEM run reports, filled in as it goes.
+struct Recorder {
+  Outcome& out;
+  const CollisionModel& model;
+  double t_contact = nan;
+
+  void event(EventKind k, double t, const Pair& p) {
+    const double h = model.gap(std::array{p.xi, p.xj, p.vi, p.vj, 0.0, 0.0});
+    out.events.push_back({k, t, h, p.vi - p.vj});
+    if (k == EventKind::solid_contact) t_contact = t;
+    if (k == EventKind::contact_end) out.contact_duration = t - t_contact;
+    if (k == EventKind::switch_off && std::isnan(out.closest_gap)) out.closest_gap = h;
+  }
+};
+
+State as_state(const Pair& p) { return {p.xi, p.xj, p.vi, p.vj, 0.0, 0.0}; }
+
+void finish(Outcome& out, const CollisionModel& model, const Pair& p, double t, bool rebound, double e,
+            bool approaching) {
+  const Case& c = model.collision_case();
+  out.rebound = rebound;
+  out.e = e;
+  out.t_final = t;
+  out.gap_final = model.gap(as_state(p));
+  out.v_striker_final = p.vi;
+  out.v_target_final = p.vj;
+  out.signed_outcome = signed_outcome_of(rebound, e, approaching, out.gap_final, c.liquid.film_thickness);
+  const double m_i = mass(c.striker), m_j = mass(c.target);
+  out.energy.initial_kinetic = model.initial_kinetic_energy();
+  out.energy.final_kinetic = 0.5 * m_i * p.vi * p.vi + 0.5 * m_j * p.vj * p.vj;
+  out.energy.viscous_work = nan;  // the DEM keeps no work integrals
+  out.energy.contact_work = nan;
+  if (std::isnan(out.closest_gap)) out.closest_gap = out.gap_final;
+}
+
+/// The force as LIGGGHTS computes it: a function of the current gap and relative velocity only.
+struct StateForce {
+  const CollisionModel& model;
+  double h0;
+  Lubrication law;
+  bool hertz;
+
+  /// Repulsive force; sets `viscous_on` to whether the film force acts.
+  double operator()(double h, double v, bool& viscous_on) const noexcept {
+    double f = 0.0;
+    if (hertz && h < 0.0) f += model.contact_force(-h, v);
+    viscous_on = false;
+    if (law == Lubrication::none || h >= h0) return f;
+    if (law == Lubrication::washino || h > model.min_separation(v)) {
+      viscous_on = true;
+      f += model.viscous_force(h, v);
+    }
+    return f;
+  }
+};
+
+Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
+  const DemSettings& s = c.solver.dem;
+  const double m_i = mass(c.striker), m_j = mass(c.target);
+  const double h0 = c.liquid.film_thickness;
+  const double dt = s.dt, half = 0.5 * dt;
+  const double v0 = model.v0();
+  const double arrest = std::max(model.arrest_speed(), dem_arrest_fraction * v0);
+  const StateForce force{model, h0, c.model.lubrication, c.model.contact == ContactLaw::hertz};
+  const State y0 = model.initial_state();
+  Pair p{y0[0], y0[1], y0[2], y0[3]};
+  double t = model.initial_time();
+  const double start_gap = model.gap(y0);
+  Recorder rec{out, model};
+
+  bool viscous_on = false, was_viscous = false, in_film = false, touched = false, in_contact = false;
+  bool force_seen = false, released = c.model.contact == ContactLaw::instantaneous;
+  double f = force(start_gap + p.xj - p.xi, p.vi - p.vj, viscous_on);
+  long n = 0;
+  while (t < s.t_end) {
+    // half kick, drift, force at the half-step velocity, half kick
+    p.vi -= half * f / m_i;
+    p.vj += half * f / m_j;
+    p.xi += dt * p.vi;
+    p.xj += dt * p.vj;
+    const double h = start_gap + p.xj - p.xi;
+    f = force(h, p.vi - p.vj, viscous_on);
+    p.vi -= half * f / m_i;
+    p.vj += half * f / m_j;
+    t += dt;
+    ++n;
+    double v = p.vi - p.vj;
+    if (!touched && h < 0.0 && c.model.contact == ContactLaw::instantaneous && v > 0.0) {
+      // instantaneous contact: the relative velocity reverses at the end of this step
+      const double v_after = kernels::instantaneous_rebound(c.restitution_dry, v);
+      const double v_cm = (m_i * p.vi + m_j * p.vj) / (m_i + m_j);
+      p.vi = v_cm + v_after * m_j / (m_i + m_j);
+      p.vj = v_cm - v_after * m_i / (m_i + m_j);
+      rec.event(EventKind::solid_contact, t, p);
+      rec.event(EventKind::contact_end, t, p);
+      touched = true;
+      v = v_after;
+    }
+    // bookkeeping of events (recorded where the plain scheme sees them: at step ends)
+    force_seen = force_seen || f != 0.0;
+    if (!in_film && h < h0 && !touched) {
+      in_film = true;
+      rec.event(EventKind::film_contact, t, p);
+      if (!viscous_on) rec.event(EventKind::switch_off, t, p);
+      was_viscous = viscous_on;
+    }
+    if (in_film && was_viscous != viscous_on && h < h0) {
+      rec.event(viscous_on ? EventKind::switch_on : EventKind::switch_off, t, p);
+    }
+    was_viscous = viscous_on;
+    const bool contact_now = h < 0.0 && c.model.contact == ContactLaw::hertz &&
+                             (c.model.damping == Damping::liggghts || f - (viscous_on ? model.viscous_force(h, v) : 0.0) > 0.0);
+    if (contact_now && !in_contact && !touched) {
+      rec.event(EventKind::solid_contact, t, p);
+      touched = in_contact = true;
+    } else if (in_contact && !contact_now) {
+      rec.event(EventKind::contact_end, t, p);
+      in_contact = false;
+      released = true;
+    }
+    if (h < 0.0) out.max_overlap = std::max(out.max_overlap, -h);
+
+    if (s.readout == DemReadout::film_exit) {
+      if (touched && released && h >= h0) {
+        rec.event(EventKind::separation, t, p);
+        out.stats.steps = n;
+        finish(out, model, p, t, true, -v / v0, false);
+        return out;
+      }
+      const bool arrested = h < h0 && in_film && !in_contact && (!touched || released) &&
+                            (touched ? -v : v) < arrest;
+      if (arrested) {
+        rec.event(EventKind::arrest, t, p);
+        out.stats.steps = n;
+        finish(out, model, p, t, false, 0.0, !touched);
+        return out;
+      }
+    } else if (n % s.stride == 0 && force_seen && f == 0.0 && h >= h0) {
+      rec.event(EventKind::separation, t, p);
+      out.stats.steps = n;
+      finish(out, model, p, t, true, -v / v0, false);
+      return out;
+    }
+  }
+  rec.event(EventKind::time_limit, t, p);
+  out.stats.steps = n;
+  const double e_final = s.readout == DemReadout::paper ? (p.vj - p.vi) / v0 : 0.0;
+  finish(out, model, p, t, false, e_final, !touched);
+  return out;
+}
+
+// ------------------------------------------------------------------ event-aware scheme
+
+/// One velocity-Verlet step of length h in phase `phase` from (y, a), with the closing kick
+/// at the new velocity (two fixed-point corrections). Returns the new acceleration.
+std::array<double, 2> verlet_step(const CollisionModel& model, Phase phase, State& y,
+                                  const std::array<double, 2>& a, double h) {
+  State rate{};
+  const double vhi = y[state::v_striker] + 0.5 * h * a[0];
+  const double vhj = y[state::v_target] + 0.5 * h * a[1];
+  y[state::x_striker] += h * vhi;
+  y[state::x_target] += h * vhj;
+  std::array<double, 2> a_new = a;
+  for (int k = 0; k < 3; ++k) {
+    y[state::v_striker] = vhi + 0.5 * h * a_new[0];
+    y[state::v_target] = vhj + 0.5 * h * a_new[1];
+    model.rhs(phase, y, rate);
+    a_new = {rate[state::v_striker], rate[state::v_target]};
+  }
+  y[state::v_striker] = vhi + 0.5 * h * a_new[0];
+  y[state::v_target] = vhj + 0.5 * h * a_new[1];
+  return a_new;
+}
+
+std::array<double, 2> acceleration(const CollisionModel& model, Phase phase, const State& y) {
+  State rate{};
+  model.rhs(phase, y, rate);
+  return {rate[state::v_striker], rate[state::v_target]};
+}
+
+/// The state at fraction theta of a step, from the cubic Hermite interpolant of the positions
+/// (and its derivative for the velocities).
+State interpolate(const State& y0, const State& y1, double h, double theta) {
+  const double s = theta, s2 = s * s, s3 = s2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+  const double d00 = (6 * s2 - 6 * s) / h, d10 = 3 * s2 - 4 * s + 1, d01 = (-6 * s2 + 6 * s) / h, d11 = 3 * s2 - 2 * s;
+  State y = y0;
+  for (int k : {0, 1}) {
+    const double x0 = y0[k], x1 = y1[k], v0 = y0[k + 2], v1 = y1[k + 2];
+    y[k] = h00 * x0 + h10 * h * v0 + h01 * x1 + h11 * h * v1;
+    y[k + 2] = d00 * x0 + d10 * v0 + d01 * x1 + d11 * v1;
+  }
+  return y;
+}
+
+bool crosses(int direction, double g0, double g1) {
+  if (direction < 0) return g0 > 0.0 && g1 <= 0.0;
+  if (direction > 0) return g0 < 0.0 && g1 >= 0.0;
+  return (g0 > 0.0) != (g1 > 0.0);
+}
+
+/// Integrates a Hertz contact in the smooth contact coordinates of ContactFrame with fixed
+/// Heun (RK2) steps dsigma = dt/T (in the bulk of the contact one step is about dt), until the
+/// contact ends; the end is located by bisection on the linear interpolant of the last step.
+/// Returns the number of steps; y comes back in time and displacement coordinates, t updated.
+long contact_in_smooth_coordinates(const CollisionModel& model, double dt, State& y, double& t,
+                                   Recorder& rec, Outcome& out) {
+  const ContactFrame frame = model.contact_frame(t, y);
+  model.to_contact_coordinates(frame, t, y);
+  const double dsigma = dt / frame.time;
+  auto g_end = [&](const State& s) { return model.contact_event_value(EventKind::contact_end, s); };
+  State k1{}, k2{}, mid{}, next{};
+  long steps = 0;
+  bool compressing = true;
+  auto pair_of = [&](const State& s) {
+    State copy = s;
+    const double time = model.from_contact_coordinates(frame, copy);
+    return std::pair{Pair{copy[0], copy[1], copy[2], copy[3]}, time};
+  };
+  for (;;) {
+    model.contact_rhs(frame, y, k1);
+    for (int i = 0; i < state::size; ++i) mid[i] = y[i] + dsigma * k1[i];
+    model.contact_rhs(frame, mid, k2);
+    for (int i = 0; i < state::size; ++i) next[i] = y[i] + 0.5 * dsigma * (k1[i] + k2[i]);
+    ++steps;
+    const double q = next[contact_state::q];
+    out.max_overlap = std::max(out.max_overlap, q > 0.0 ? q * q * q * q : 0.0);
+    if (compressing && model.approach_speed(next) <= 0.0) {
+      compressing = false;
+      const auto [p, time] = pair_of(next);
+      rec.event(EventKind::max_overlap, time, p);
+    }
+    const double g0 = g_end(y), g1 = g_end(next);
+    if (steps > 1 && g0 > 0.0 && g1 <= 0.0) {
+      double lo = 0.0, hi = 1.0;
+      for (int it = 0; it < 60; ++it) {
+        const double m = 0.5 * (lo + hi);
+        State s{};
+        for (int i = 0; i < state::size; ++i) s[i] = y[i] + m * (next[i] - y[i]);
+        (g_end(s) > 0.0 ? lo : hi) = m;
+      }
+      for (int i = 0; i < state::size; ++i) y[i] += hi * (next[i] - y[i]);
+      t = model.from_contact_coordinates(frame, y);
+      return steps;
+    }
+    y = next;
+  }
+}
+
+bool is_switch(EventKind k) {
+  return k != EventKind::max_overlap && k != EventKind::arrest && k != EventKind::time_limit;
+}
+
+Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome out) {
+  const DemSettings& s = c.solver.dem;
+  const double h0 = c.liquid.film_thickness;
+  const double v0 = model.v0();
+  State y = model.initial_state();
+  double t = model.initial_time();
+  Phase phase = Phase::free_approach;
+  std::array<double, 2> a = acceleration(model, phase, y);
+  Recorder rec{out, model};
+  auto pair = [](const State& st) { return Pair{st[0], st[1], st[2], st[3]}; };
+  bool force_seen = false;
+  long n = 0;
+  auto finished_by_separation = [&](bool rebound, double e) {
+    out.stats.steps = n;
+    finish(out, model, pair(y), t, rebound, e, !is_receding(phase) && phase != Phase::finished);
+    return out;
+  };
+
+  while (t < s.t_end) {
+    double remaining = s.dt;
+    if (model.uses_contact_coordinates(phase)) {
+      // the Hertz force with its delta^{1/4} damping is not smooth in t at either end of
+      // contact: fixed steps in t would lose the second order there (observed: 1.25)
+      n += contact_in_smooth_coordinates(model, s.dt, y, t, rec, out) - 1;
+      rec.event(EventKind::contact_end, t, pair(y));
+      phase = model.next_phase(phase, EventKind::contact_end, y);
+      while (auto now = model.immediate(phase, y)) {
+        rec.event(now->kind, t, pair(y));
+        phase = now->next;
+      }
+      a = acceleration(model, phase, y);
+      remaining = 0.0;
+    }
+    while (remaining > 0.0) {
+      State trial = y;
+      const std::array<double, 2> a_trial = verlet_step(model, phase, trial, a, remaining);
+      // the earliest force switch inside this (part of a) step
+      double theta = 2.0;
+      EventKind kind = EventKind::time_limit;
+      for (const EventSpec& ev : model.events(phase)) {
+        if (!is_switch(ev.kind)) continue;
+        const double g0 = model.event_value(phase, ev.kind, t, y);
+        const double g1 = model.event_value(phase, ev.kind, t + remaining, trial);
+        if (!crosses(ev.direction, g0, g1)) continue;
+        double lo = 0.0, hi = 1.0;
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const State ym = interpolate(y, trial, remaining, mid);
+          if (crosses(ev.direction, g0, model.event_value(phase, ev.kind, t + mid * remaining, ym))) hi = mid;
+          else lo = mid;
+        }
+        if (hi < theta) {
+          theta = hi;
+          kind = ev.kind;
+        }
+      }
+      if (phase == Phase::contact) out.max_overlap = std::max(out.max_overlap, -model.gap(trial));
+      if (theta > 1.0) {
+        y = trial;
+        a = a_trial;
+        t += remaining;
+        remaining = 0.0;
+        break;
+      }
+      // land on the switch with a shortened step of the old phase, then change phase
+      const double part = theta * remaining;
+      a = verlet_step(model, phase, y, a, part);
+      t += part;
+      remaining -= part;
+      rec.event(kind, t, pair(y));
+      phase = model.next_phase(phase, kind, y);
+      if (kind == EventKind::solid_contact && c.model.contact == ContactLaw::instantaneous) {
+        rec.event(EventKind::contact_end, t, pair(y));
+      }
+      while (auto now = model.immediate(phase, y)) {
+        rec.event(now->kind, t, pair(y));
+        phase = now->next;
+      }
+      a = acceleration(model, phase, y);
+      if (model.uses_contact_coordinates(phase)) break;  // the contact runs in its own coordinates
+      if (phase == Phase::finished && s.readout == DemReadout::film_exit) {
+        return finished_by_separation(true, -model.approach_speed(y) / v0);
+      }
+    }
+    ++n;
+    const double v = model.approach_speed(y);
+    const double f = -a[0] * mass(c.striker);
+    force_seen = force_seen || f != 0.0;
+    if (s.readout == DemReadout::film_exit) {
+      const bool in_film = phase == Phase::film_approach || phase == Phase::film_recede ||
+                           (c.model.lubrication == Lubrication::washino && phase != Phase::free_approach);
+      const double arrest = std::max(model.arrest_speed(), dem_arrest_fraction * v0);
+      if (in_film && (is_receding(phase) ? -v : v) < arrest) {
+        rec.event(EventKind::arrest, t, pair(y));
+        return finished_by_separation(false, 0.0);
+      }
+    } else if (n % s.stride == 0 && force_seen && f == 0.0 && model.gap(y) >= h0) {
+      return finished_by_separation(true, -v / v0);  // its separation event is already recorded
+    }
+  }
+  rec.event(EventKind::time_limit, t, pair(y));
+  out.stats.steps = n;
+  const double e_final = s.readout == DemReadout::paper ? -model.approach_speed(y) / v0 : 0.0;
+  finish(out, model, pair(y), t, false, e_final, !is_receding(phase) && phase != Phase::finished);
+  return out;
+}
+
+}  // namespace
+
+Outcome solve_dem(const Case& c, double v0) {
+  const CollisionModel model(c, v0);
+  Outcome out;
+  out.v0 = v0;
+  out.St = stokes_number(c, v0);
+  out.Ca = capillary_number(c, v0);
+  out.rtol = nan;
+  out.closest_gap = nan;
+  if (c.solver.dem.scheme == DemScheme::plain) return solve_plain(c, model, out);
+  return solve_event_aware(c, model, out);
+}
+
+}  // namespace pendular
