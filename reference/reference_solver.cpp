@@ -126,6 +126,15 @@ Outcome solve_reference(const Case& c, double v0) {
     }
   };
 
+  // Hands the active events to CVODE's root finding.
+  auto watch_events = [&] {
+    std::vector<int> directions;
+    for (const EventSpec& e : in.active) directions.push_back(e.direction);
+    sundials::check(CVodeRootInit(mem.get(), static_cast<int>(in.active.size()), root_callback),
+                    "CVodeRootInit");
+    sundials::check(CVodeSetRootDirection(mem.get(), directions.data()), "CVodeSetRootDirection");
+  };
+
   // Enters a phase: applies zero-length phases, then (re)starts CVODE with its events.
   auto enter = [&](Phase p) {
     while (auto now = model.immediate(p, state_view)) {
@@ -149,17 +158,13 @@ Outcome solve_reference(const Case& c, double v0) {
     }
     const auto events = model.events(p);
     in.active.assign(events.begin(), events.end());
-    std::vector<int> directions;
-    for (const EventSpec& e : in.active) directions.push_back(e.direction);
     sundials::check(CVodeReInit(mem.get(), cvode_t, y.get()), "CVodeReInit");
     set_absolute_tolerances(model, rtol, in.contact_coordinates ? &in.frame : nullptr, atol.get());
     sundials::check(CVodeSVtolerances(mem.get(), rtol, atol.get()), "CVodeSVtolerances");
     const bool stop = c.model.time_limit && !in.contact_coordinates;
     sundials::check(CVodeSetStopTime(mem.get(), stop ? *c.model.time_limit : 1e300), "CVodeSetStopTime");
     ++out.stats.restarts;
-    sundials::check(CVodeRootInit(mem.get(), static_cast<int>(in.active.size()), root_callback),
-                    "CVodeRootInit");
-    sundials::check(CVodeSetRootDirection(mem.get(), directions.data()), "CVodeSetRootDirection");
+    watch_events();
   };
 
   Phase last_phase = Phase::free_approach;
@@ -191,7 +196,12 @@ Outcome solve_reference(const Case& c, double v0) {
     record(kind);
     if (kind == EventKind::max_overlap) {
       out.max_overlap = -out.events.back().h;
-      continue;  // changes no force: CVODE goes on without a restart
+      // changes no force: CVODE goes on without a restart, no longer watching it (an
+      // overdamped rebound can keep v within rounding of zero, which CVODE would report as
+      // roots too close together)
+      in.active.erase(in.active.begin() + static_cast<std::ptrdiff_t>(which));
+      watch_events();
+      continue;
     }
     accumulate(mem.get(), out.stats);
     last_phase = phase;

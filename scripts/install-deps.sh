@@ -7,7 +7,8 @@ packages=(
   libsundials-dev libgsl-dev libeigen3-dev libhdf5-dev
   libgtest-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-  gnuplot-nox
+  gnuplot-nox python3
+  liggghts
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -21,6 +21,10 @@ constexpr EventSpec free_approach_events[] = {{EventKind::film_contact, -1}};
 constexpr EventSpec film_approach_events[] = {{EventKind::switch_off, -1}, {EventKind::arrest, -1}};
 constexpr EventSpec cutoff_approach_events[] = {{EventKind::solid_contact, -1}};
 constexpr EventSpec contact_events[] = {{EventKind::contact_end, -1}, {EventKind::max_overlap, -1}};
+// washino in contact: a viscous force c v / h_min that can overdamp the rebound, so that the
+// overlap only creeps back to zero (d(delta)/dt ~ -delta^{3/2}) and the contact never ends
+constexpr EventSpec washino_contact_events[] = {
+    {EventKind::contact_end, -1}, {EventKind::max_overlap, -1}, {EventKind::arrest, -1}};
 constexpr EventSpec cutoff_recede_events[] = {{EventKind::switch_on, +1}, {EventKind::separation, +1}};
 constexpr EventSpec cutoff_recede_dry_events[] = {{EventKind::separation, +1}};
 constexpr EventSpec film_recede_events[] = {{EventKind::separation, +1}, {EventKind::arrest, -1}};
@@ -63,13 +67,13 @@ std::string_view to_string(Phase p) {
   return "?";
 }
 
-CollisionModel::CollisionModel(const Case& c, double v0)
+CollisionModel::CollisionModel(const Case& c, double v0, std::optional<double> start_gap)
     : case_(c),
       v0_(v0),
       r_star_(reduced_radius(c)),
       m_striker_(mass(c.striker)),
       m_target_(mass(c.target)),
-      start_gap_(c.liquid.film_thickness * (1.0 + pre_film_fraction)) {
+      start_gap_(start_gap.value_or(c.liquid.film_thickness * (1.0 + pre_film_fraction))) {
   double beta = 0.0;
   if (c.model.contact == ContactLaw::hertz) {
     beta = c.model.damping == Damping::limited ? limited_beta(c.restitution_dry)
@@ -164,7 +168,9 @@ std::span<const EventSpec> CollisionModel::events(Phase p) const noexcept {
     case Phase::cutoff_approach:
       if (case_.model.lubrication == Lubrication::washino) return washino_cutoff_approach_events;
       return cutoff_approach_events;
-    case Phase::contact: return contact_events;
+    case Phase::contact:
+      if (case_.model.lubrication == Lubrication::washino) return washino_contact_events;
+      return contact_events;
     case Phase::cutoff_recede:
       if (case_.model.lubrication == Lubrication::none) return cutoff_recede_dry_events;
       if (case_.model.lubrication == Lubrication::washino) return washino_cutoff_recede_events;
@@ -193,7 +199,8 @@ double CollisionModel::event_value(Phase p, EventKind k, double t, std::span<con
       return -h;
     case EventKind::switch_on: return h - min_separation(v);
     case EventKind::separation: return h - film_thickness();
-    case EventKind::arrest: return (is_receding(p) ? -v : v) - arrest_speed();
+    // in contact: -v - v_arrest falls through zero only when a receding overlap stalls
+    case EventKind::arrest: return (is_receding(p) || p == Phase::contact ? -v : v) - arrest_speed();
     case EventKind::time_limit:
       return case_.model.time_limit ? *case_.model.time_limit - t
                                     : std::numeric_limits<double>::infinity();
@@ -282,6 +289,7 @@ double CollisionModel::contact_event_value(EventKind k, std::span<const double> 
   const double q = y[contact_state::q];
   const double v = approach_speed(y);
   if (k == EventKind::max_overlap) return v;
+  if (k == EventKind::arrest) return -v - arrest_speed();
   // contact_end: the overlap back to zero (q = 0), or, clipped, the force back to zero; F/q is
   // smooth and starts at gamma_0 v > 0.
   if (case_.model.damping == Damping::limited) {
@@ -303,6 +311,11 @@ std::optional<CollisionModel::Immediate> CollisionModel::immediate(
   }
   if (p == Phase::film_recede && h >= film_thickness()) {
     return Immediate{EventKind::separation, Phase::finished};
+  }
+  for (const EventSpec& ev : events(p)) {  // entering a film phase already at rest
+    if (p != Phase::contact && ev.kind == EventKind::arrest && event_value(p, EventKind::arrest, 0.0, y) <= 0.0) {
+      return Immediate{EventKind::arrest, Phase::finished};
+    }
   }
   return std::nullopt;
 }

@@ -91,8 +91,9 @@ struct EventSpec {
 
 class CollisionModel {
  public:
-  /// Precondition: validate(c) passed and v0 > 0.
-  CollisionModel(const Case& c, double v0);
+  /// Precondition: validate(c) passed and v0 > 0. The spheres start in free flight at
+  /// `start_gap` (default 1.01 h0; must exceed h0).
+  CollisionModel(const Case& c, double v0, std::optional<double> start_gap = std::nullopt);
 
   [[nodiscard]] const Case& collision_case() const noexcept { return case_; }
   [[nodiscard]] double v0() const noexcept { return v0_; }
@@ -103,6 +104,7 @@ class CollisionModel {
 
   /// Start in free flight a little before film contact, placed so that film contact is at t = 0.
   [[nodiscard]] double initial_time() const noexcept;
+  [[nodiscard]] double start_gap() const noexcept { return start_gap_; }
   [[nodiscard]] State initial_state() const noexcept;
 
   [[nodiscard]] double gap(std::span<const double> y) const noexcept;             ///< h [m]

@@ -17,6 +17,10 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 /// speed below this threshold is under the DEM's own accuracy.
 constexpr double dem_arrest_fraction = 1e-9;
 
+/// Whole steps of free flight before film contact; the extra half step puts film contact in
+/// the middle of a step, where no rounding of the gap can move it to a neighbouring step.
+constexpr double dem_free_steps = 100.0;
+
 /// The two spheres as the integrator sees them.
 struct Pair {
   double xi, xj, vi, vj;
@@ -384,8 +388,12 @@ Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome ou
 
 }  // namespace
 
+double dem_start_gap(const Case& c, double v0) {
+  return c.liquid.film_thickness + (dem_free_steps + 0.5) * v0 * c.solver.dem.dt;
+}
+
 Outcome solve_dem(const Case& c, double v0) {
-  const CollisionModel model(c, v0);
+  const CollisionModel model(c, v0, dem_start_gap(c, v0));
   Outcome out;
   out.v0 = v0;
   out.St = stokes_number(c, v0);

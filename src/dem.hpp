@@ -35,4 +35,8 @@ namespace pendular {
 /// the time steps taken (split steps count once). Precondition: validate(c) passed, v0 > 0.
 Outcome solve_dem(const Case& c, double v0);
 
+/// Where the DEM places the spheres: h0 + 100.5 v0 dt, so that film contact falls in the
+/// middle of step 101 (peers such as LIGGGHTS must start from the same gap to compare).
+double dem_start_gap(const Case& c, double v0);
+
 }  // namespace pendular

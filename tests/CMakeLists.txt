@@ -25,3 +25,10 @@ target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtes
 target_compile_definitions(cli_tests PRIVATE PENDULAR_BIN="$<TARGET_FILE:pendular>")
 add_dependencies(cli_tests pendular)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
+
+# LIGGGHTS as a peer of the DEM (issue 3): ten collisions, dry and wet (washino), at dt = 1e-8 s.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME liggghts_peer
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/validation/peers/liggghts/run_peer.py
+                 --pendular $<TARGET_FILE:pendular> --workdir ${CMAKE_CURRENT_BINARY_DIR}/liggghts_peer)
+set_tests_properties(liggghts_peer PROPERTIES LABELS peer TIMEOUT 600)

@@ -129,7 +129,7 @@ TEST(CaseInput, BadInputNamesFieldValueAndRange) {
   EXPECT_NE(msg.find("model.colour"), std::string::npos) << msg;
 
   msg = input_error_of({std::nullopt, std::nullopt, {"model.lubrication=stokes"}});
-  EXPECT_NE(msg.find("davis, reynolds, none"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("davis, reynolds, washino, none"), std::string::npos) << msg;
 
   msg = input_error_of({std::nullopt, "glass-beads", {}});
   EXPECT_NE(msg.find("glass-beads"), std::string::npos) << msg;

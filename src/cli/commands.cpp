@@ -10,6 +10,7 @@
 #include "reference/sweep.hpp"
 #include "src/cli/main_job.hpp"
 #include "src/cli/progress.hpp"
+#include "src/dem.hpp"
 #include "src/errors.hpp"
 #include "src/io/metadata.hpp"
 #include "src/presets.hpp"
@@ -101,7 +102,11 @@ void add_collide(CLI::App& app) {
     if (opts->json) {
       nlohmann::json j = to_json(o);
       j["solver"] = std::string(to_string(solver));
-      if (solver == SolverKind::dem) j["dem"] = to_json(c)["solver"]["dem"];
+      if (solver == SolverKind::dem) {
+        j["dem"] = to_json(c)["solver"]["dem"];
+        j["dem"]["start_gap"] = dem_start_gap(c, o.v0);
+        j["dem"]["steps"] = o.stats.steps;
+      }
       j["case"] = to_json(c);
       j["build"] = io::build_metadata();
       std::cout << j.dump(2) << '\n';
