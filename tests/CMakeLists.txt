@@ -19,6 +19,10 @@ add_executable(reference_tests
 target_link_libraries(reference_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
 gtest_discover_tests(reference_tests PROPERTIES LABELS "regression;convergence")
 
+add_executable(dem_tests test_dem.cpp)
+target_link_libraries(dem_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
+gtest_discover_tests(dem_tests PROPERTIES LABELS "dem;convergence")
+
 # The command-line contract: exit codes, JSON keys, no partial output on bad input.
 add_executable(cli_tests test_cli.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main pendular_warnings)

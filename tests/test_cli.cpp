@@ -57,6 +57,15 @@ TEST(Cli, CollideByStokesNumber) {
   EXPECT_EQ(j["case"]["model"]["lubrication"], "reynolds");
 }
 
+TEST(Cli, DemJsonHasTheReferenceKeysAndSteps) {
+  const auto j = json_of("collide --St 5 --solver dem --readout film-exit --scheme event-aware");
+  for (const char* key : {"St", "v0", "e", "outcome", "events", "stats"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_GT(j["dem"]["steps"].get<long>(), 1000);
+  EXPECT_EQ(j["dem"]["readout"], "film-exit");
+  const auto ref = json_of("collide --St 5");
+  EXPECT_NEAR(j["e"].get<double>(), ref["e"].get<double>(), 1e-7);  // second order at dt = 1e-8 s
+}
+
 TEST(Cli, CriticalJson) {
   const auto j = json_of("critical --preset stainless-steel-smooth");
   EXPECT_NEAR(j["St_c"].get<double>(), 2.2807, 1e-3);
@@ -113,4 +122,10 @@ TEST(Cli, BadInputExitsTwoNamesTheFieldAndWritesNothing) {
   EXPECT_EQ(run("collide --St inf").status, 2);
   EXPECT_EQ(run("collide --case /no/such/file.toml --St 2").status, 2);
   EXPECT_EQ(run("frobnicate").status, 2);
+  // DEM settings
+  for (const char* bad : {"--dt 0", "--dt -1e-8", "--stride 0", "--readout sometimes", "--scheme rk4"}) {
+    const Result r = run(std::string("collide --St 5 --solver dem ") + bad);
+    EXPECT_EQ(r.status, 2) << bad << "\n" << r.out;
+  }
+  EXPECT_NE(run("collide --St 5 --solver dem --dt 0").out.find("--dt = 0"), std::string::npos);
 }
