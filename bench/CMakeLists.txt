@@ -4,3 +4,6 @@ target_link_libraries(bench_reference PRIVATE pendular_reference benchmark::benc
 # Not a timing: the accuracy study quoted in the README (reference against closed form).
 add_executable(reference_accuracy reference_accuracy.cpp)
 target_link_libraries(reference_accuracy PRIVATE pendular_reference)
+
+add_executable(bench_dem bench_dem.cpp)
+target_link_libraries(bench_dem PRIVATE pendular_core benchmark::benchmark)

@@ -104,27 +104,6 @@ double CollisionModel::approach_speed(std::span<const double> y) const noexcept 
   return y[state::v_striker] - y[state::v_target];
 }
 
-double CollisionModel::min_separation(double speed) const noexcept {
-  const Model& m = case_.model;
-  if (m.min_separation == MinSeparation::constant) return m.roughness;
-  const double h_gt = kernels::glass_transition_gap(case_.liquid.viscosity, r_star_, speed,
-                                                    m.glass_transition_pressure);
-  if (m.min_separation == MinSeparation::glass_transition) return h_gt;
-  return kernels::max_criterion_gap(m.roughness, h_gt);
-}
-
-double CollisionModel::viscous_force(double h, double v) const noexcept {
-  const Liquid& l = case_.liquid;
-  switch (case_.model.lubrication) {
-    case Lubrication::davis: return kernels::davis_force(l.viscosity, r_star_, l.film_thickness, h, v);
-    case Lubrication::reynolds: return kernels::reynolds_force(l.viscosity, r_star_, h, v);
-    case Lubrication::washino:
-      return kernels::washino_force(l.viscosity, r_star_, h, min_separation(v), v);
-    case Lubrication::none: return 0.0;
-  }
-  return 0.0;
-}
-
 bool CollisionModel::viscous_acts(Phase p) const noexcept {
   switch (case_.model.lubrication) {
     case Lubrication::none: return false;
@@ -133,13 +112,6 @@ bool CollisionModel::viscous_acts(Phase p) const noexcept {
     case Lubrication::reynolds: return p == Phase::film_approach || p == Phase::film_recede;
   }
   return false;
-}
-
-double CollisionModel::contact_force(double overlap, double overlap_rate) const noexcept {
-  if (overlap <= 0.0) return 0.0;
-  return case_.model.damping == Damping::limited
-             ? kernels::hertz_force_limited(hertz_, overlap, overlap_rate)
-             : kernels::hertz_force(hertz_, overlap, overlap_rate);
 }
 
 void CollisionModel::rhs(Phase p, std::span<const double> y, std::span<double> ydot) const noexcept {

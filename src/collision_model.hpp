@@ -10,6 +10,8 @@
 
 #include "src/case.hpp"
 #include "src/kernels/contact.hpp"
+#include "src/kernels/lubrication.hpp"
+#include "src/kernels/min_separation.hpp"
 
 namespace pendular {
 
@@ -162,5 +164,35 @@ class CollisionModel {
   double start_gap_;
   kernels::HertzParams hertz_;
 };
+
+
+// Inline so that the fixed-step DEM loop can inline the force evaluation.
+inline double CollisionModel::min_separation(double speed) const noexcept {
+  const Model& m = case_.model;
+  if (m.min_separation == MinSeparation::constant) return m.roughness;
+  const double h_gt = kernels::glass_transition_gap(case_.liquid.viscosity, r_star_, speed,
+                                                    m.glass_transition_pressure);
+  if (m.min_separation == MinSeparation::glass_transition) return h_gt;
+  return kernels::max_criterion_gap(m.roughness, h_gt);
+}
+
+inline double CollisionModel::viscous_force(double h, double v) const noexcept {
+  const Liquid& l = case_.liquid;
+  switch (case_.model.lubrication) {
+    case Lubrication::davis: return kernels::davis_force(l.viscosity, r_star_, l.film_thickness, h, v);
+    case Lubrication::reynolds: return kernels::reynolds_force(l.viscosity, r_star_, h, v);
+    case Lubrication::washino:
+      return kernels::washino_force(l.viscosity, r_star_, h, min_separation(v), v);
+    case Lubrication::none: return 0.0;
+  }
+  return 0.0;
+}
+
+inline double CollisionModel::contact_force(double overlap, double overlap_rate) const noexcept {
+  if (overlap <= 0.0) return 0.0;
+  return case_.model.damping == Damping::limited
+             ? kernels::hertz_force_limited(hertz_, overlap, overlap_rate)
+             : kernels::hertz_force(hertz_, overlap, overlap_rate);
+}
 
 }  // namespace pendular

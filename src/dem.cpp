@@ -68,15 +68,20 @@ struct StateForce {
   Lubrication law;
   bool hertz;
 
-  /// Repulsive force; sets `viscous_on` to whether the film force acts.
-  double operator()(double h, double v, bool& viscous_on) const noexcept {
-    double f = 0.0;
-    if (hertz && h < 0.0) f += model.contact_force(-h, v);
-    viscous_on = false;
+  struct Parts {
+    double contact = 0.0;  ///< solid contact force
+    double viscous = 0.0;  ///< film force
+    bool viscous_on = false;
+    [[nodiscard]] double total() const noexcept { return contact + viscous; }
+  };
+
+  [[nodiscard]] Parts operator()(double h, double v) const noexcept {
+    Parts f;
+    if (hertz && h < 0.0) f.contact = model.contact_force(-h, v);
     if (law == Lubrication::none || h >= h0) return f;
     if (law == Lubrication::washino || h > model.min_separation(v)) {
-      viscous_on = true;
-      f += model.viscous_force(h, v);
+      f.viscous_on = true;
+      f.viscous = model.viscous_force(h, v);
     }
     return f;
   }
@@ -85,33 +90,43 @@ struct StateForce {
 Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
   const DemSettings& s = c.solver.dem;
   const double m_i = mass(c.striker), m_j = mass(c.target);
+  const double kick_i = 0.5 * s.dt / m_i, kick_j = 0.5 * s.dt / m_j;  // half kick per unit force
   const double h0 = c.liquid.film_thickness;
-  const double dt = s.dt, half = 0.5 * dt;
+  const double dt = s.dt;
   const double v0 = model.v0();
   const double arrest = std::max(model.arrest_speed(), dem_arrest_fraction * v0);
   const StateForce force{model, h0, c.model.lubrication, c.model.contact == ContactLaw::hertz};
   const State y0 = model.initial_state();
   Pair p{y0[0], y0[1], y0[2], y0[3]};
-  double t = model.initial_time();
+  const double t0 = model.initial_time();
   const double start_gap = model.gap(y0);
   Recorder rec{out, model};
 
-  bool viscous_on = false, was_viscous = false, in_film = false, touched = false, in_contact = false;
+  bool was_viscous = false, in_film = false, touched = false, in_contact = false;
   bool force_seen = false, released = c.model.contact == ContactLaw::instantaneous;
-  double f = force(start_gap + p.xj - p.xi, p.vi - p.vj, viscous_on);
+  StateForce::Parts parts = force(start_gap + p.xj - p.xi, p.vi - p.vj);
+  double f = parts.total();
+  const long steps = static_cast<long>(std::ceil((s.t_end - t0) / dt));
+  long until_output = s.stride;
   long n = 0;
-  while (t < s.t_end) {
+  while (n < steps) {
     // half kick, drift, force at the half-step velocity, half kick
-    p.vi -= half * f / m_i;
-    p.vj += half * f / m_j;
+    p.vi -= kick_i * f;
+    p.vj += kick_j * f;
     p.xi += dt * p.vi;
     p.xj += dt * p.vj;
     const double h = start_gap + p.xj - p.xi;
-    f = force(h, p.vi - p.vj, viscous_on);
-    p.vi -= half * f / m_i;
-    p.vj += half * f / m_j;
-    t += dt;
+    parts = force(h, p.vi - p.vj);
+    f = parts.total();
+    p.vi -= kick_i * f;
+    p.vj += kick_j * f;
     ++n;
+    const bool output = --until_output == 0;
+    if (output) until_output = s.stride;
+    // Bookkeeping only where something can change: inside the film or with a force acting.
+    if (h >= h0 && f == 0.0 && !output && !in_film) continue;
+    const bool viscous_on = parts.viscous_on;
+    const double t = t0 + static_cast<double>(n) * dt;  // computed here, off the hot path
     double v = p.vi - p.vj;
     if (!touched && h < 0.0 && c.model.contact == ContactLaw::instantaneous && v > 0.0) {
       // instantaneous contact: the relative velocity reverses at the end of this step
@@ -137,7 +152,7 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
     }
     was_viscous = viscous_on;
     const bool contact_now = h < 0.0 && c.model.contact == ContactLaw::hertz &&
-                             (c.model.damping == Damping::liggghts || f - (viscous_on ? model.viscous_force(h, v) : 0.0) > 0.0);
+                             (c.model.damping == Damping::liggghts || parts.contact > 0.0);
     if (contact_now && !in_contact && !touched) {
       rec.event(EventKind::solid_contact, t, p);
       touched = in_contact = true;
@@ -163,13 +178,14 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
         finish(out, model, p, t, false, 0.0, !touched);
         return out;
       }
-    } else if (n % s.stride == 0 && force_seen && f == 0.0 && h >= h0) {
+    } else if (output && force_seen && f == 0.0 && h >= h0) {
       rec.event(EventKind::separation, t, p);
       out.stats.steps = n;
       finish(out, model, p, t, true, -v / v0, false);
       return out;
     }
   }
+  const double t = t0 + static_cast<double>(n) * dt;
   rec.event(EventKind::time_limit, t, p);
   out.stats.steps = n;
   const double e_final = s.readout == DemReadout::paper ? (p.vj - p.vi) / v0 : 0.0;

@@ -2,6 +2,7 @@ add_executable(pendular
   main.cpp
   commands.cpp
   main_job.cpp
+  verify.cpp
   plot.cpp
   progress.cpp
 )

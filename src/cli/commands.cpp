@@ -10,6 +10,7 @@
 #include "reference/sweep.hpp"
 #include "src/cli/main_job.hpp"
 #include "src/cli/progress.hpp"
+#include "src/cli/verify.hpp"
 #include "src/dem.hpp"
 #include "src/errors.hpp"
 #include "src/io/metadata.hpp"
@@ -202,6 +203,15 @@ void add_presets(CLI::App& app) {
   });
 }
 
+void add_verify(CLI::App& app) {
+  auto options = std::make_shared<VerifyOptions>();
+  CLI::App* cmd = app.add_subcommand("verify", "DEM against the reference: errors, orders, largest dt");
+  cmd->add_option("--preset", options->presets, "presets to study (repeatable; default: five of them)");
+  cmd->add_option("--out", options->folder, "results folder (default: verify)");
+  cmd->add_flag("--quick", options->quick, "dt down to 1e-8 s only");
+  cmd->callback([options] { run_verify(*options); });
+}
+
 void add_run(CLI::App& app) {
   auto out = std::make_shared<std::string>("results");
   auto points = std::make_shared<int>(200);
@@ -224,6 +234,7 @@ void register_commands(CLI::App& app) {
   add_critical(app);
   add_presets(app);
   add_run(app);
+  add_verify(app);
 }
 
 }  // namespace pendular::cli

@@ -23,11 +23,15 @@ namespace pendular::kernels {
 /// The film acts only for h_min < h < h0; the formula is evaluated as it stands for any
 /// 0 < h < 2 h0, and callers switch it off outside the film (so that an integrator's trial
 /// step just past h0 sees a smooth force).
+/// Evaluated as 4 c v (h0 - h)^2 / (h (2 h0 - h)^2), the same expression with one division
+/// (the fixed-step DEM evaluates it every step).
 [[nodiscard]] inline double davis_force(double viscosity, double reduced_radius,
                                         double film_thickness, double gap,
                                         double approach_speed) noexcept {
-  return lubrication_coefficient(viscosity, reduced_radius) * approach_speed / gap *
-         davis_factor(gap, film_thickness);
+  const double thinning = film_thickness - gap;      // h0 - h
+  const double outer = 2.0 * film_thickness - gap;   // 2 h0 - h
+  return 4.0 * lubrication_coefficient(viscosity, reduced_radius) * approach_speed * thinning *
+         thinning / (gap * outer * outer);
 }
 
 /// Reynolds lubrication force between two spheres, F = 6 pi mu r*^2 v / h (Reynolds 1886;
