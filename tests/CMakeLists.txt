@@ -19,6 +19,11 @@ add_executable(reference_tests
 target_link_libraries(reference_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
 gtest_discover_tests(reference_tests PROPERTIES LABELS "regression;convergence")
 
+add_executable(validation_tests test_validation.cpp)
+target_link_libraries(validation_tests PRIVATE pendular_validation GTest::gtest_main pendular_warnings)
+target_compile_definitions(validation_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(validation_tests PROPERTIES LABELS validation)
+
 add_executable(dem_tests test_dem.cpp)
 target_link_libraries(dem_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
 gtest_discover_tests(dem_tests PROPERTIES LABELS "dem;convergence")
@@ -26,7 +31,8 @@ gtest_discover_tests(dem_tests PROPERTIES LABELS "dem;convergence")
 # The command-line contract: exit codes, JSON keys, no partial output on bad input.
 add_executable(cli_tests test_cli.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main pendular_warnings)
-target_compile_definitions(cli_tests PRIVATE PENDULAR_BIN="$<TARGET_FILE:pendular>")
+target_compile_definitions(cli_tests PRIVATE PENDULAR_BIN="$<TARGET_FILE:pendular>"
+                                             PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests pendular)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 

@@ -66,6 +66,33 @@ TEST(Cli, DemJsonHasTheReferenceKeysAndSteps) {
   EXPECT_NEAR(j["e"].get<double>(), ref["e"].get<double>(), 1e-7);  // second order at dt = 1e-8 s
 }
 
+TEST(Cli, TrackAndFit) {
+  const std::string tracks = temp_path("pendular_cli_tracks.csv");
+  ASSERT_EQ(run("synthesize-track --preset stainless-steel-smooth --v0 0.25 --seed 3 --out " + tracks).status, 0);
+  const auto t = json_of("track " + tracks + " --preset stainless-steel-smooth");
+  for (const char* key : {"v0", "v0_sigma", "St", "e", "e_sigma"}) EXPECT_TRUE(t.contains(key)) << key;
+  EXPECT_NEAR(t["v0"].get<double>(), 0.25, 5 * t["v0_sigma"].get<double>());
+  const auto f = json_of(std::string("fit --data ") + PENDULAR_SOURCE_DIR +
+                         "/validation/data/seed_measurements.csv --param glass_transition_pressure");
+  for (const char* key : {"param", "value", "stderr", "chi2_dof"}) EXPECT_TRUE(f.contains(key)) << key;
+  EXPECT_GT(f["value"].get<double>(), 1e6);
+}
+
+TEST(Cli, ValidationBadInput) {
+  const std::string bad = temp_path("pendular_cli_bad_data.csv");
+  std::ofstream(bad) << "series,radius\nx,1\n";
+  const Result r = run("fit --data " + bad + " --param roughness --plot " + temp_path("pendular_cli_fitplot"));
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("column 'density' is missing"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(temp_path("pendular_cli_fitplot")));
+  EXPECT_EQ(run(std::string("fit --data ") + PENDULAR_SOURCE_DIR + "/validation/data/seed_measurements.csv --param colour").status, 2);
+  const std::string short_track = temp_path("pendular_cli_short.csv");
+  ASSERT_EQ(run("synthesize-track --frames-before 30 --out " + short_track).status, 0);
+  const Result s = run("track " + short_track);
+  EXPECT_EQ(s.status, 2);
+  EXPECT_NE(s.out.find("too few frames before the collision"), std::string::npos) << s.out;
+}
+
 TEST(Cli, CriticalJson) {
   const auto j = json_of("critical --preset stainless-steel-smooth");
   EXPECT_NEAR(j["St_c"].get<double>(), 2.2807, 1e-3);

@@ -3,7 +3,10 @@ add_executable(pendular
   commands.cpp
   main_job.cpp
   verify.cpp
+  validation_commands.cpp
+  validation_report.cpp
   plot.cpp
   progress.cpp
 )
-target_link_libraries(pendular PRIVATE pendular_reference pendular_core CLI11::CLI11 HDF5::HDF5 pendular_warnings)
+target_link_libraries(pendular PRIVATE pendular_validation pendular_reference pendular_core CLI11::CLI11 HDF5::HDF5 pendular_warnings)
+target_compile_definitions(pendular PRIVATE PENDULAR_DATA_DIR="${PROJECT_SOURCE_DIR}/validation/data")

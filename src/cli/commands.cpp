@@ -10,6 +10,7 @@
 #include "reference/sweep.hpp"
 #include "src/cli/main_job.hpp"
 #include "src/cli/progress.hpp"
+#include "src/cli/validation_commands.hpp"
 #include "src/cli/verify.hpp"
 #include "src/dem.hpp"
 #include "src/errors.hpp"
@@ -235,6 +236,7 @@ void register_commands(CLI::App& app) {
   add_presets(app);
   add_run(app);
   add_verify(app);
+  register_validation_commands(app);
 }
 
 }  // namespace pendular::cli

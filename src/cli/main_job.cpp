@@ -10,6 +10,7 @@
 #include "reference/sweep.hpp"
 #include "src/cli/plot.hpp"
 #include "src/cli/progress.hpp"
+#include "src/cli/validation_report.hpp"
 #include "src/io/metadata.hpp"
 #include "src/presets.hpp"
 
@@ -83,6 +84,8 @@ void run_main_job(const std::string& folder, int points) {
                               panels[material][MinSeparation::constant]};
     plot_restitution(folder, "e_St_" + material, material + ": e(St), reference solver", row);
   }
+
+  write_validation_report((std::filesystem::path(folder) / "validation").string());
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("\n{:<28} {:>18} {:>14} {:>12}\n", "preset", "criterion", "St_c", "e(St=20)");

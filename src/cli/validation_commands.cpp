@@ -1,0 +1,234 @@
+#include "src/cli/validation_commands.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "reference/closed_form.hpp"
+#include "src/case_io.hpp"
+#include "src/cli/validation_report.hpp"
+#include "src/errors.hpp"
+#include "src/io/atomic_file.hpp"
+#include "src/io/metadata.hpp"
+#include "validation/fitting.hpp"
+#include "validation/tracking.hpp"
+
+namespace pendular::cli {
+namespace {
+
+void add_track(CLI::App& app) {
+  struct Options {
+    std::string file;
+    std::optional<double> fps;
+    std::optional<std::string> case_file, preset;
+    std::vector<std::string> sets;
+    validation::TrackSettings settings;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("track", "v0, St and e from tracked positions (seed III.A, Eq. 18)");
+  cmd->add_option("TRACKS", o->file, "CSV with columns t (or frame), x_striker, x_target [s, m]")->required();
+  cmd->add_option("--fps", o->fps, "frame rate, for a frame column [1/s]");
+  cmd->add_option("--case", o->case_file, "case file (for St)");
+  cmd->add_option("--preset", o->preset, "preset (for St)");
+  cmd->add_option("--set", o->sets, "override a case key");
+  cmd->add_option("--sigma-x", o->settings.sigma_x, "position resolution [m] (default 50e-6)");
+  cmd->add_option("--window", o->settings.window, "frames averaged on each side (>= 50, default 50)");
+  cmd->add_option("--guard", o->settings.guard, "frames left out around the collision (default 25)");
+  cmd->add_flag("--json", o->json, "print JSON");
+  cmd->callback([o] {
+    const Case c = load_case({o->case_file, o->preset, o->sets});
+    const auto track = validation::read_track(o->file, o->fps);
+    const auto r = validation::analyze_track(track, c, o->settings);
+    if (o->json) {
+      std::cout << nlohmann::json{{"v0", r.v0}, {"v0_sigma", r.v0_sigma}, {"St", r.St}, {"St_sigma", r.St_sigma},
+                                  {"e", r.e}, {"e_sigma", r.e_sigma}, {"v_separation", r.vf},
+                                  {"v_separation_sigma", r.vf_sigma}, {"t_collision", r.t_collision},
+                                  {"pre_frames", r.pre_frames}, {"post_frames", r.post_frames},
+                                  {"sigma_x", o->settings.sigma_x}, {"case", to_json(c)}}
+                       .dump(2)
+                << '\n';
+    } else {
+      fmt::print("v0 = {:.6g} +- {:.2g} m/s ({} frames), St = {:.5g} +- {:.2g}\n", r.v0, r.v0_sigma, r.pre_frames, r.St,
+                 r.St_sigma);
+      fmt::print("e = {:.5g} +- {:.2g} ({} frames after the collision at t = {:.6g} s)\n", r.e, r.e_sigma,
+                 r.post_frames, r.t_collision);
+    }
+  });
+}
+
+void add_synthesize_track(CLI::App& app) {
+  struct Options {
+    std::optional<std::string> case_file, preset;
+    std::vector<std::string> sets;
+    double v0 = 0.3, fps = 5000, sigma_x = 50e-6;
+    int before = 120, after = 120;
+    std::uint64_t seed = 1;
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("synthesize-track", "a tracked collision made by the reference solver, with noise");
+  cmd->add_option("--case", o->case_file, "case file");
+  cmd->add_option("--preset", o->preset, "preset");
+  cmd->add_option("--set", o->sets, "override a case key");
+  cmd->add_option("--v0", o->v0, "impact speed [m/s] (default 0.3)");
+  cmd->add_option("--fps", o->fps, "frame rate (default 5000)");
+  cmd->add_option("--sigma-x", o->sigma_x, "Gaussian position noise [m] (default 50e-6)");
+  cmd->add_option("--frames-before", o->before, "frames before film contact (default 120)");
+  cmd->add_option("--frames-after", o->after, "frames after film contact (default 120)");
+  cmd->add_option("--seed", o->seed, "random seed (default 1)");
+  cmd->add_option("--out", o->out, "output CSV")->required();
+  cmd->callback([o] {
+    const Case c = load_case({o->case_file, o->preset, o->sets});
+    if (!(o->v0 > 0 && std::isfinite(o->v0))) throw InputError(fmt::format("--v0 = {} is out of range; allowed: > 0", o->v0));
+    if (!(o->fps > 0 && std::isfinite(o->fps))) throw InputError(fmt::format("--fps = {} is out of range; allowed: > 0", o->fps));
+    if (!(o->sigma_x >= 0)) throw InputError(fmt::format("--sigma-x = {} is out of range; allowed: >= 0", o->sigma_x));
+    const auto t = validation::synthetic_track(c, o->v0, o->fps, o->sigma_x, o->before, o->after, o->seed);
+    io::AtomicFile file(o->out);
+    {
+      std::ofstream out(file.temp());
+      out << fmt::format("# synthetic track: pendular reference, case {}, v0 = {} m/s, {} fps, sigma_x = {} m, seed {}\n",
+                         c.name, o->v0, o->fps, o->sigma_x, o->seed);
+      out << "t,x_striker,x_target\n";
+      for (std::size_t i = 0; i < t.t.size(); ++i) {
+        out << fmt::format("{:.17g},{:.17g},{:.17g}\n", t.t[i], t.x_striker[i], t.x_target[i]);
+      }
+    }
+    file.commit();
+  });
+}
+
+void write_fit_plot(const std::string& folder, const std::vector<validation::Measurement>& points,
+                    const std::vector<validation::FitResult>& fits) {
+  std::filesystem::create_directories(folder);
+  const auto path = [&](const std::string& f) { return (std::filesystem::path(folder) / f).string(); };
+  {
+    std::ofstream pts(path("fit_points.csv"));
+    pts << "# measured points: St, e, e error bar (one sigma, e_sigma and v0_sigma through the slope)\n";
+    for (const auto& f : fits) {
+      for (std::size_t i = 0; i < f.St.size(); ++i) {
+        pts << fmt::format("{:.10g},{:.10g},{:.10g}\n", f.St[i], f.e_measured[i], f.sigma[i]);
+      }
+    }
+    std::ofstream curves(path("fit_curves.csv"));
+    curves << "# model e(St) per series at the fitted value; blank lines separate the series\n";
+    std::map<std::string, const validation::Measurement*> first_row;
+    for (const auto& m : points) first_row.emplace(m.series, &m);
+    for (const auto& [series, m] : first_row) {
+      double value = fits.front().value;
+      for (const auto& f : fits) {
+        if (f.series == series) value = f.value;
+      }
+      curves << "# " << series << "\n";
+      for (int k = 0; k <= 200; ++k) {
+        const double St = 0.5 + 19.5 * k / 200.0;
+        validation::Measurement probe = *m;
+        probe.v0 = impact_speed(m->collision, St);
+        curves << fmt::format("{:.8g},{:.10g}\n", St, validation::model_restitution(probe, fits.front().param, value));
+      }
+      curves << "\n\n";
+    }
+  }
+  std::map<std::string, int> names;
+  for (const auto& m : points) names.emplace(m.series, 0);
+  std::string series_names;
+  for (const auto& [name, unused] : names) series_names += (series_names.empty() ? "" : " ") + name;
+  std::map<std::string, int> first = names;
+  std::ofstream gp(path("fit.gp"));
+  gp << "set terminal pngcairo size 800,560 font ',10'\nset output 'fit.png'\nset datafile separator ','\n"
+     << "set xlabel 'St'\nset ylabel 'e'\nset xrange [0:20]\nset yrange [0:1]\nset key bottom right\nset grid\n"
+     << "set title 'measured e(St) and the fitted model (" << validation::to_string(fits.front().param) << ")'\n"
+     << "titles = \"" << series_names << "\"\n"
+     << "plot for [i=0:" << first.size() - 1 << "] 'fit_curves.csv' index i using 1:2 with lines lw 2 title word(titles, i + 1), "
+     << "'fit_points.csv' using 1:2:3 with yerrorbars pt 7 lc rgb 'black' title 'measured'\n";
+  gp.close();
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    const std::string cmd = fmt::format("cd '{}' && gnuplot fit.gp >/dev/null 2>&1", folder);
+    if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: gnuplot failed on {}/fit.gp\n", folder);
+  }
+}
+
+nlohmann::json fit_json(const validation::FitResult& f) {
+  nlohmann::json points = nlohmann::json::array();
+  for (std::size_t i = 0; i < f.St.size(); ++i) {
+    points.push_back({{"series", f.point_series[i]}, {"St", f.St[i]}, {"e", f.e_measured[i]},
+                      {"e_model", f.e_model[i]}, {"sigma", f.sigma[i]}, {"residual", f.residual[i]}});
+  }
+  return {{"param", validation::to_string(f.param)}, {"series", f.series}, {"value", f.value},
+          {"stderr", f.stderr_value}, {"chi2", f.chi2}, {"dof", f.dof}, {"chi2_dof", f.chi2_dof},
+          {"weighted", f.weighted}, {"iterations", f.iterations}, {"points", points}};
+}
+
+void add_fit(CLI::App& app) {
+  struct Options {
+    std::string data, param, plot_dir;
+    bool per_series = false, json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("fit", "fit P_gt or the constant h_min to measured (St, e) (GSL multifit_nlinear)");
+  cmd->add_option("--data", o->data, "measured-data CSV")->required();
+  cmd->add_option("--param", o->param, "glass_transition_pressure | roughness")->required();
+  cmd->add_flag("--per-series", o->per_series, "fit each series on its own");
+  cmd->add_option("--plot", o->plot_dir, "folder for the e(St) plot with the measured points");
+  cmd->add_flag("--json", o->json, "print JSON");
+  cmd->callback([o] {
+    const auto param = validation::parse_fit_parameter(o->param);
+    const auto points = validation::read_measurements(o->data);
+    std::vector<validation::FitResult> fits;
+    if (o->per_series) {
+      std::map<std::string, std::vector<validation::Measurement>> by_series;
+      for (const auto& m : points) by_series[m.series].push_back(m);
+      for (auto& [series, rows] : by_series) {
+        auto f = validation::fit_parameter(rows, param);
+        f.series = series;
+        fits.push_back(f);
+      }
+    } else {
+      fits.push_back(validation::fit_parameter(points, param));
+    }
+    if (!o->plot_dir.empty()) write_fit_plot(o->plot_dir, points, fits);
+    if (o->json) {
+      nlohmann::json j = fit_json(fits.front());
+      if (o->per_series) {
+        j = nlohmann::json{{"param", validation::to_string(param)}, {"series", nlohmann::json::array()}};
+        for (const auto& f : fits) j["series"].push_back(fit_json(f));
+        j["value"] = fits.front().value;
+        j["stderr"] = fits.front().stderr_value;
+        j["chi2_dof"] = fits.front().chi2_dof;
+      }
+      j["data"] = o->data;
+      j["build"] = io::build_metadata();
+      std::cout << j.dump(2) << '\n';
+    } else {
+      for (const auto& f : fits) {
+        fmt::print("{} ({}): {:.6g} +- {:.3g}, chi2/dof = {:.4g} ({} points, {})\n", validation::to_string(f.param),
+                   f.series, f.value, f.stderr_value, f.chi2_dof, f.St.size(), f.weighted ? "weighted" : "unweighted");
+      }
+    }
+  });
+}
+
+void add_validate(CLI::App& app) {
+  auto folder = std::make_shared<std::string>("validation-report");
+  CLI::App* cmd = app.add_subcommand("validate", "the validation report: the seed's measurements against the model");
+  cmd->add_option("--out", *folder, "report folder (default: validation-report)");
+  cmd->callback([folder] { write_validation_report(*folder); });
+}
+
+}  // namespace
+
+void register_validation_commands(CLI::App& app) {
+  add_track(app);
+  add_synthesize_track(app);
+  add_fit(app);
+  add_validate(app);
+}
+
+}  // namespace pendular::cli

@@ -1,0 +1,128 @@
+#include "validation/measured_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "src/errors.hpp"
+#include "src/presets.hpp"
+
+namespace pendular::validation {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) {
+    const auto a = cell.find_first_not_of(" \t\r");
+    const auto b = cell.find_last_not_of(" \t\r");
+    cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+  }
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+}  // namespace
+
+const std::vector<std::string>& measurement_columns() {
+  static const std::vector<std::string> names = {
+      "series",    "radius",         "density",   "youngs_modulus", "poisson_ratio", "restitution_dry", "viscosity",
+      "film_thickness", "roughness", "v0",        "v0_sigma",       "e",             "e_sigma"};
+  return names;
+}
+
+std::vector<Measurement> read_measurements(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("--data {}: cannot read the file", path));
+  std::map<std::string, std::size_t> index;
+  std::vector<Measurement> rows;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    const auto cells = split(line);
+    if (index.empty()) {
+      for (std::size_t i = 0; i < cells.size(); ++i) index[cells[i]] = i;
+      for (const std::string& name : measurement_columns()) {
+        if (!index.count(name)) {
+          throw InputError(fmt::format("--data {}: column '{}' is missing from the header (line {}); required: {}",
+                                       path, name, number, fmt::join(measurement_columns(), ", ")));
+        }
+      }
+      for (const auto& [name, i] : index) {
+        if (std::find(measurement_columns().begin(), measurement_columns().end(), name) == measurement_columns().end()) {
+          throw InputError(fmt::format("--data {}: column '{}' (line {}) is not a known column", path, name, number));
+        }
+      }
+      continue;
+    }
+    auto cell = [&](const std::string& name) -> std::string {
+      const std::size_t i = index.at(name);
+      return i < cells.size() ? cells[i] : "";
+    };
+    auto number_of = [&](const std::string& name, bool optional) {
+      const std::string text = cell(name);
+      if (text.empty()) {
+        if (optional) return std::nan("");
+        throw InputError(fmt::format("--data {} line {}: {} is empty", path, number, name));
+      }
+      std::size_t used = 0;
+      double x = 0.0;
+      try {
+        x = std::stod(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != text.size()) {
+        throw InputError(fmt::format("--data {} line {}: {} = \"{}\" is not a number", path, number, name, text));
+      }
+      return x;
+    };
+    Measurement m;
+    m.line = number;
+    m.series = cell("series");
+    if (m.series.empty()) throw InputError(fmt::format("--data {} line {}: series is empty", path, number));
+    Case c = default_case();
+    c.name = m.series;
+    c.striker.radius = number_of("radius", false);
+    c.striker.density = number_of("density", false);
+    c.striker.youngs_modulus = number_of("youngs_modulus", false);
+    c.striker.poisson_ratio = number_of("poisson_ratio", false);
+    c.target = c.striker;
+    c.restitution_dry = number_of("restitution_dry", false);
+    c.liquid.viscosity = number_of("viscosity", false);
+    c.liquid.film_thickness = number_of("film_thickness", false);
+    c.model.roughness = number_of("roughness", false);
+    try {
+      validate(c);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("--data {} line {}: {}", path, number, e.what()));
+    }
+    m.collision = c;
+    m.v0 = number_of("v0", false);
+    m.v0_sigma = number_of("v0_sigma", true);
+    m.e = number_of("e", false);
+    m.e_sigma = number_of("e_sigma", true);
+    auto check = [&](bool ok, const char* name, double value, const char* range) {
+      if (!ok) throw InputError(fmt::format("--data {} line {}: {} = {} is out of range; allowed: {}", path, number,
+                                            name, value, range));
+    };
+    check(std::isfinite(m.v0) && m.v0 > 0.0, "v0", m.v0, "v0 > 0 m/s");
+    check(std::isnan(m.v0_sigma) || (std::isfinite(m.v0_sigma) && m.v0_sigma > 0.0), "v0_sigma", m.v0_sigma,
+          "empty or > 0 m/s");
+    check(std::isfinite(m.e) && m.e >= 0.0 && m.e <= 1.0, "e", m.e, "0 <= e <= 1");
+    check(std::isnan(m.e_sigma) || (std::isfinite(m.e_sigma) && m.e_sigma > 0.0), "e_sigma", m.e_sigma, "empty or > 0");
+    rows.push_back(std::move(m));
+  }
+  if (index.empty()) throw InputError(fmt::format("--data {}: no header line", path));
+  if (rows.empty()) throw InputError(fmt::format("--data {}: no data rows", path));
+  return rows;
+}
+
+}  // namespace pendular::validation
