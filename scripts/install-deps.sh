@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   gnuplot-nox python3
+  libopencv-imgproc-dev libopencv-imgcodecs-dev
   liggghts
 )
 missing=()

@@ -1,6 +1,7 @@
 // The command-line contract of issue 2 and DESIGN.md §4, run against the built `pendular`:
 // JSON keys, exit status 0/2, messages that name the field, and no output file on bad input.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +77,29 @@ TEST(Cli, TrackAndFit) {
                          "/validation/data/seed_measurements.csv --param glass_transition_pressure");
   for (const char* key : {"param", "value", "stderr", "chi2_dof"}) EXPECT_TRUE(f.contains(key)) << key;
   EXPECT_GT(f["value"].get<double>(), 1e6);
+}
+
+TEST(Cli, FilmJsonAndBadImage) {
+  const std::string png = temp_path("pendular_cli_film.pgm");
+  {  // a dark disk of radius 100 pixels on a bright background, as a binary PGM
+    std::ofstream img(png, std::ios::binary);
+    img << "P5\n300 300\n255\n";
+    for (int y = 0; y < 300; ++y) {
+      for (int x = 0; x < 300; ++x) {
+        const double r = std::hypot(x - 150.0, y - 150.0);
+        img.put(static_cast<char>(r <= 100.0 ? 30 : 220));
+      }
+    }
+  }
+  const auto j = json_of("film " + png + " --pixel-size 1e-5 --radius 0.9e-3");
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_NEAR(j[0]["thickness"].get<double>(), 1.005e-3 - 0.9e-3, 1e-5);  // edge at 100.5 px, within a pixel
+  EXPECT_TRUE(j[0].contains("thickness_sigma"));
+  const std::string text = temp_path("pendular_cli_notimage.png");
+  std::ofstream(text) << "hello";
+  const Result r = run("film " + text + " --pixel-size 1e-5 --radius 1e-3 --out " + temp_path("pendular_cli_drain"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(temp_path("pendular_cli_drain")));
 }
 
 TEST(Cli, ValidationBadInput) {

@@ -23,8 +23,13 @@ std::string write_temp(const std::string& name, const std::string& text) {
   std::ofstream(p) << text;
   return p.string();
 }
-const char* header =
-    "series,radius,density,youngs_modulus,poisson_ratio,restitution_dry,viscosity,film_thickness,roughness,v0,v0_sigma,e,e_sigma\n";
+/// The header line followed by one data row (built with append: GCC 12 warns falsely on +).
+std::string with_header(const char* row) {
+  std::string text = "series,radius,density,youngs_modulus,poisson_ratio,restitution_dry,viscosity,film_thickness,"
+                     "roughness,v0,v0_sigma,e,e_sigma\n";
+  text.append(row);
+  return text;
+}
 }  // namespace
 
 TEST(MeasuredData, ShippedSeedDataReads) {
@@ -48,11 +53,11 @@ TEST(MeasuredData, BadFilesNameTheProblem) {
     return std::string();
   };
   EXPECT_NE(message("series,radius\nx,1\n").find("column 'density' is missing"), std::string::npos);
-  const std::string negative = std::string(header) + "s,0.0127,7960,2e11,0.265,0.9,-3,168e-6,1e-6,0.2,,0.4,\n";
+  const std::string negative = with_header("s,0.0127,7960,2e11,0.265,0.9,-3,168e-6,1e-6,0.2,,0.4,\n");
   EXPECT_NE(message(negative).find("liquid.viscosity = -3"), std::string::npos) << message(negative);
-  const std::string bad_e = std::string(header) + "s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,1.4,\n";
+  const std::string bad_e = with_header("s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,1.4,\n");
   EXPECT_NE(message(bad_e).find("e = 1.4"), std::string::npos);
-  EXPECT_NE(message(std::string(header)).find("no data rows"), std::string::npos);
+  EXPECT_NE(message(with_header("")).find("no data rows"), std::string::npos);
 }
 
 TEST(Holoborodko, ExactForQuadratics) {

@@ -1,7 +1,18 @@
+# OpenCV's image processing and codecs, from Debian's libopencv-imgproc-dev and
+# libopencv-imgcodecs-dev (which ship no CMake package file of their own).
+find_path(OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
+find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
+find_library(OPENCV_IMGCODECS_LIBRARY opencv_imgcodecs REQUIRED)
+
 add_library(pendular_validation
   measured_data.cpp
   tracking.cpp
   fitting.cpp
+  film.cpp
 )
 add_library(pendular::validation ALIAS pendular_validation)
-target_link_libraries(pendular_validation PUBLIC pendular_reference PRIVATE pendular_warnings)
+target_include_directories(pendular_validation SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})
+target_link_libraries(pendular_validation
+  PUBLIC pendular_reference ${OPENCV_IMGCODECS_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY}
+  PRIVATE pendular_warnings)

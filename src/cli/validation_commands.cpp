@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -17,6 +18,8 @@
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"
+#include "src/io/table.hpp"
+#include "validation/film.hpp"
 #include "validation/fitting.hpp"
 #include "validation/tracking.hpp"
 
@@ -215,6 +218,92 @@ void add_fit(CLI::App& app) {
   });
 }
 
+void add_film(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> images;
+    validation::FilmSettings settings;
+    std::optional<std::string> times;
+    double interval = 3.0;
+    std::string out;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("film", "film thickness from backlit silhouettes (seed III.C, Eq. 19)");
+  cmd->add_option("IMAGE", o->images, "images in time order")->required();
+  cmd->add_option("--pixel-size", o->settings.pixel_size, "pixel scale [m/pixel]")->required();
+  cmd->add_option("--radius", o->settings.radius, "sphere radius R [m]")->required();
+  cmd->add_option("--microsphere-radius", o->settings.microsphere_radius,
+                  "median radius R_m of the microspheres [m]; adds R_m + 2R_m/3 (Eq. 19)");
+  cmd->add_option("--times", o->times, "image times [s], comma list (default: 0, interval, 2 interval, ...)");
+  cmd->add_option("--interval", o->interval, "time between images [s] (default 3, as in the seed)");
+  cmd->add_option("--out", o->out, "folder for the drainage curve h0(t) (CSV and plot)");
+  cmd->add_flag("--json", o->json, "print JSON");
+  cmd->callback([o] {
+    std::vector<double> times;
+    if (o->times) {
+      std::stringstream ss(*o->times);
+      for (std::string item; std::getline(ss, item, ',');) {
+        try {
+          times.push_back(std::stod(item));
+        } catch (const std::exception&) {
+          throw InputError(fmt::format("--times = \"{}\": \"{}\" is not a number", *o->times, item));
+        }
+      }
+      if (times.size() != o->images.size()) {
+        throw InputError(fmt::format("--times has {} values for {} images", times.size(), o->images.size()));
+      }
+    } else {
+      for (std::size_t i = 0; i < o->images.size(); ++i) times.push_back(o->interval * static_cast<double>(i));
+    }
+    std::vector<validation::FilmResult> results;
+    for (const auto& image : o->images) results.push_back(validation::measure_film(image, o->settings));
+    nlohmann::json j = nlohmann::json::array();
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const auto& r = results[i];
+      j.push_back({{"image", o->images[i]}, {"time", times[i]}, {"thickness", r.thickness},
+                   {"thickness_sigma", r.thickness_sigma}, {"outer_radius", r.outer_radius},
+                   {"centre_px", {r.centre_x, r.centre_y}}, {"otsu_threshold", r.otsu_threshold}});
+    }
+    if (!o->out.empty()) {
+      std::filesystem::create_directories(o->out);
+      io::Table t;
+      std::vector<double> th, sg;
+      for (const auto& r : results) {
+        th.push_back(r.thickness);
+        sg.push_back(r.thickness_sigma);
+      }
+      t.columns = {{"time", "s", "time of the image", times},
+                   {"thickness", "m", "film thickness h0 (Eq. 19 offset applied)", th},
+                   {"thickness_sigma", "m", "half a pixel", sg},
+                   {"image", "-", "image file", o->images}};
+      t.metadata = io::build_metadata();
+      t.metadata["pixel_size"] = o->settings.pixel_size;
+      t.metadata["radius"] = o->settings.radius;
+      t.metadata["microsphere_radius"] = o->settings.microsphere_radius;
+      t.metadata["method"] = "Otsu threshold, maximum of the Euclidean distance transform (OpenCV), minus R and R_m + 2R_m/3";
+      io::write_table((std::filesystem::path(o->out) / "drainage.csv").string(), t);
+      std::ofstream gp((std::filesystem::path(o->out) / "drainage.gp").string());
+      gp << "set terminal pngcairo size 700,480 font ',10'\nset output 'drainage.png'\nset datafile separator ','\n"
+         << "set xlabel 't [s]'\nset ylabel 'h_0 [µm]'\nset grid\nset title 'film drainage (seed Fig. 7)'\n"
+         << "plot 'drainage.csv' every ::1 using 1:($2*1e6):($3*1e6) with yerrorlines pt 7 title 'h_0'\n";
+      gp.close();
+      if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+        const std::string run = fmt::format("cd '{}' && gnuplot drainage.gp >/dev/null 2>&1", o->out);
+        if (std::system(run.c_str()) != 0) fmt::print(stderr, "warning: gnuplot failed on drainage.gp\n");
+      }
+    }
+    if (o->json) {
+      std::cout << j.dump(2) << '\n';
+    } else {
+      for (const auto& item : j) {
+        fmt::print("{}: t = {:g} s, h0 = {:.2f} +- {:.2f} um\n", item["image"].get<std::string>(),
+                   item["time"].get<double>(), item["thickness"].get<double>() * 1e6,
+                   item["thickness_sigma"].get<double>() * 1e6);
+      }
+    }
+  });
+}
+
 void add_validate(CLI::App& app) {
   auto folder = std::make_shared<std::string>("validation-report");
   CLI::App* cmd = app.add_subcommand("validate", "the validation report: the seed's measurements against the model");
@@ -229,6 +318,7 @@ void register_validation_commands(CLI::App& app) {
   add_synthesize_track(app);
   add_fit(app);
   add_validate(app);
+  add_film(app);
 }
 
 }  // namespace pendular::cli
