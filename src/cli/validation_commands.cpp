@@ -108,56 +108,6 @@ void add_synthesize_track(CLI::App& app) {
   });
 }
 
-void write_fit_plot(const std::string& folder, const std::vector<validation::Measurement>& points,
-                    const std::vector<validation::FitResult>& fits) {
-  std::filesystem::create_directories(folder);
-  const auto path = [&](const std::string& f) { return (std::filesystem::path(folder) / f).string(); };
-  {
-    std::ofstream pts(path("fit_points.csv"));
-    pts << "# measured points: St, e, e error bar (one sigma, e_sigma and v0_sigma through the slope)\n";
-    for (const auto& f : fits) {
-      for (std::size_t i = 0; i < f.St.size(); ++i) {
-        pts << fmt::format("{:.10g},{:.10g},{:.10g}\n", f.St[i], f.e_measured[i], f.sigma[i]);
-      }
-    }
-    std::ofstream curves(path("fit_curves.csv"));
-    curves << "# model e(St) per series at the fitted value; blank lines separate the series\n";
-    std::map<std::string, const validation::Measurement*> first_row;
-    for (const auto& m : points) first_row.emplace(m.series, &m);
-    for (const auto& [series, m] : first_row) {
-      double value = fits.front().value;
-      for (const auto& f : fits) {
-        if (f.series == series) value = f.value;
-      }
-      curves << "# " << series << "\n";
-      for (int k = 0; k <= 200; ++k) {
-        const double St = 0.5 + 19.5 * k / 200.0;
-        validation::Measurement probe = *m;
-        probe.v0 = impact_speed(m->collision, St);
-        curves << fmt::format("{:.8g},{:.10g}\n", St, validation::model_restitution(probe, fits.front().param, value));
-      }
-      curves << "\n\n";
-    }
-  }
-  std::map<std::string, int> names;
-  for (const auto& m : points) names.emplace(m.series, 0);
-  std::string series_names;
-  for (const auto& [name, unused] : names) series_names += (series_names.empty() ? "" : " ") + name;
-  std::map<std::string, int> first = names;
-  std::ofstream gp(path("fit.gp"));
-  gp << "set terminal pngcairo size 800,560 font ',10'\nset output 'fit.png'\nset datafile separator ','\n"
-     << "set xlabel 'St'\nset ylabel 'e'\nset xrange [0:20]\nset yrange [0:1]\nset key bottom right\nset grid\n"
-     << "set title 'measured e(St) and the fitted model (" << validation::to_string(fits.front().param) << ")'\n"
-     << "titles = \"" << series_names << "\"\n"
-     << "plot for [i=0:" << first.size() - 1 << "] 'fit_curves.csv' index i using 1:2 with lines lw 2 title word(titles, i + 1), "
-     << "'fit_points.csv' using 1:2:3 with yerrorbars pt 7 lc rgb 'black' title 'measured'\n";
-  gp.close();
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-    const std::string cmd = fmt::format("cd '{}' && gnuplot fit.gp >/dev/null 2>&1", folder);
-    if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: gnuplot failed on {}/fit.gp\n", folder);
-  }
-}
-
 nlohmann::json fit_json(const validation::FitResult& f) {
   nlohmann::json points = nlohmann::json::array();
   for (std::size_t i = 0; i < f.St.size(); ++i) {
@@ -312,6 +262,56 @@ void add_validate(CLI::App& app) {
 }
 
 }  // namespace
+
+void write_fit_plot(const std::string& folder, const std::vector<validation::Measurement>& points,
+                    const std::vector<validation::FitResult>& fits) {
+  std::filesystem::create_directories(folder);
+  const auto path = [&](const std::string& f) { return (std::filesystem::path(folder) / f).string(); };
+  {
+    std::ofstream pts(path("fit_points.csv"));
+    pts << "# measured points: St, e, e error bar (one sigma, e_sigma and v0_sigma through the slope)\n";
+    for (const auto& f : fits) {
+      for (std::size_t i = 0; i < f.St.size(); ++i) {
+        pts << fmt::format("{:.10g},{:.10g},{:.10g}\n", f.St[i], f.e_measured[i], f.sigma[i]);
+      }
+    }
+    std::ofstream curves(path("fit_curves.csv"));
+    curves << "# model e(St) per series at the fitted value; blank lines separate the series\n";
+    std::map<std::string, const validation::Measurement*> first_row;
+    for (const auto& m : points) first_row.emplace(m.series, &m);
+    for (const auto& [series, m] : first_row) {
+      double value = fits.front().value;
+      for (const auto& f : fits) {
+        if (f.series == series) value = f.value;
+      }
+      curves << "# " << series << "\n";
+      for (int k = 0; k <= 200; ++k) {
+        const double St = 0.5 + 19.5 * k / 200.0;
+        validation::Measurement probe = *m;
+        probe.v0 = impact_speed(m->collision, St);
+        curves << fmt::format("{:.8g},{:.10g}\n", St, validation::model_restitution(probe, fits.front().param, value));
+      }
+      curves << "\n\n";
+    }
+  }
+  std::map<std::string, int> names;
+  for (const auto& m : points) names.emplace(m.series, 0);
+  std::string series_names;
+  for (const auto& [name, unused] : names) series_names += (series_names.empty() ? "" : " ") + name;
+  std::map<std::string, int> first = names;
+  std::ofstream gp(path("fit.gp"));
+  gp << "set terminal pngcairo size 800,560 font ',10'\nset output 'fit.png'\nset datafile separator ','\n"
+     << "set xlabel 'St'\nset ylabel 'e'\nset xrange [0:20]\nset yrange [0:1]\nset key bottom right\nset grid\n"
+     << "set title 'measured e(St) and the fitted model (" << validation::to_string(fits.front().param) << ")' noenhanced\n"
+     << "titles = \"" << series_names << "\"\n"
+     << "plot for [i=0:" << first.size() - 1 << "] 'fit_curves.csv' index i using 1:2 with lines lw 2 title word(titles, i + 1), "
+     << "'fit_points.csv' using 1:2:3 with yerrorbars pt 7 lc rgb 'black' title 'measured'\n";
+  gp.close();
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    const std::string cmd = fmt::format("cd '{}' && gnuplot fit.gp >/dev/null 2>&1", folder);
+    if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: gnuplot failed on {}/fit.gp\n", folder);
+  }
+}
 
 void register_validation_commands(CLI::App& app) {
   add_track(app);

@@ -1,4 +1,5 @@
 #include "src/cli/validation_report.hpp"
+#include "src/cli/validation_commands.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -141,6 +142,17 @@ void write_validation_report(const std::string& folder) {
         md += fmt::format("| {} | {} | no fit: {} | |\n", m.series, validation::to_string(p), e.what());
       }
     }
+  }
+
+  {  // the measured points over the model fitted per series (P_gt)
+    std::vector<validation::FitResult> fits;
+    for (const auto& m : points) {
+      auto f = validation::fit_parameter({m}, validation::FitParameter::glass_transition_pressure);
+      f.series = m.series;
+      fits.push_back(f);
+    }
+    write_fit_plot(folder, points, fits);
+    md += "\n![measured points over the fitted glass-transition model](fit.png)\n";
   }
 
   // 4. Fig. 3 of the seed
