@@ -39,7 +39,10 @@ struct Dimensionless {
 /// Where the approach stops, I(u) = St, solved in s = ln u (u can be astronomically small).
 double stopping_gap(const Dimensionless& d) {
   if (d.law == Lubrication::none) return 0.0;
-  const double s_lo = -d.St - 10.0;  // I(e^s) > -s - 1.08 there, so I - St > 0
+  // I(e^s) > -s - 1.08, so I - St > 0 at s = -St - 10; below s = -700 e^s underflows, and a
+  // stopping gap under e^-700 h0 is zero for every purpose here
+  const double s_lo = -d.St - 10.0;
+  if (s_lo < -700.0) return d.I(std::exp(-700.0)) < d.St ? 0.0 : std::exp(-700.0);
   const double s = gsl::brent_root([&](double x) { return d.I(std::exp(x)) - d.St; }, s_lo, 0.0,
                                    0.0, 1e-14, "closed form: stopping gap");
   return std::exp(s);
@@ -86,6 +89,10 @@ double film_integral(Lubrication law, double u) {
 }
 
 Outcome solve_closed_form(const Case& c, double v0) {
+  if (c.model.time_limit) {
+    throw InputError("--solver closed-form: model.time_limit is not supported (the closed form has no time); "
+                     "use --solver reference");
+  }
   if (c.model.lubrication == Lubrication::washino) {
     throw InputError("--solver closed-form: model.lubrication = \"washino\" has no closed form (its viscous "
                      "force acts in contact); allowed: davis, reynolds, none");

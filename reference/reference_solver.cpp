@@ -12,6 +12,9 @@
 namespace pendular {
 namespace {
 
+/// Sundman time after which a washino contact counts as creeping (see enter()).
+constexpr double contact_sigma_limit = 1e4;
+
 /// Everything the CVODE callbacks need; exceptions never cross CVODE's C frames.
 /// The independent variable is t, except in Hertz contact, where it is the Sundman time sigma
 /// of ContactFrame and the state is in contact coordinates.
@@ -161,8 +164,13 @@ Outcome solve_reference(const Case& c, double v0) {
     sundials::check(CVodeReInit(mem.get(), cvode_t, y.get()), "CVodeReInit");
     set_absolute_tolerances(model, rtol, in.contact_coordinates ? &in.frame : nullptr, atol.get());
     sundials::check(CVodeSVtolerances(mem.get(), rtol, atol.get()), "CVodeSVtolerances");
-    const bool stop = c.model.time_limit && !in.contact_coordinates;
-    sundials::check(CVodeSetStopTime(mem.get(), stop ? *c.model.time_limit : 1e300), "CVodeSetStopTime");
+    // In contact the clock is sigma; a normal contact lasts about 10 units of it. A washino
+    // rebound that its c v / h_min overdamps creeps back (d(delta)/dt ~ -delta^{3/2}, q ~
+    // sigma^{-1/5}) and never ends: past contact_sigma_limit it counts as arrested in contact.
+    double stop_at = 1e300;
+    if (in.contact_coordinates && c.model.lubrication == Lubrication::washino) stop_at = contact_sigma_limit;
+    if (!in.contact_coordinates && c.model.time_limit) stop_at = *c.model.time_limit;
+    sundials::check(CVodeSetStopTime(mem.get(), stop_at), "CVodeSetStopTime");
     ++out.stats.restarts;
     watch_events();
   };
@@ -179,7 +187,12 @@ Outcome solve_reference(const Case& c, double v0) {
     const Phase phase = in.phase;
     if (flag == CV_TSTOP_RETURN) {
       accumulate(mem.get(), out.stats);
-      record(EventKind::time_limit);
+      const bool creeping = in.contact_coordinates;
+      record(creeping ? EventKind::arrest : EventKind::time_limit);
+      if (creeping) {
+        t = model.from_contact_coordinates(in.frame, state_view);
+        in.contact_coordinates = false;
+      }
       last_phase = phase;
       in.phase = Phase::finished;
       break;

@@ -69,8 +69,7 @@ void validate(const Case& c) {
   const DemSettings& d = c.solver.dem;
   require(std::isfinite(d.dt) && d.dt >= 1e-12 && d.dt <= 1e-3, "--dt", d.dt, "1e-12 <= dt <= 1e-3 s");
   require(d.stride >= 1, "--stride", static_cast<double>(d.stride), "stride >= 1");
-  require(positive_finite(d.t_end) && d.t_end / d.dt <= 4e10, "dem t_end", d.t_end,
-          "t_end > 0 s and at most 4e10 steps");
+  require(positive_finite(d.t_end), "model.time_limit", d.t_end, "time_limit > 0 s");
 }
 
 double mass(const Sphere& s) { return s.density * 4.0 / 3.0 * pi * s.radius * s.radius * s.radius; }

@@ -1,6 +1,7 @@
 #include "src/case_io.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -10,14 +11,20 @@
 namespace pendular {
 namespace {
 
+std::string shown(const toml::node& node) {
+  std::ostringstream out;
+  node.visit([&](const auto& v) { out << v; });
+  return out.str();
+}
+
 double number(const toml::node& node, const std::string& field) {
   if (auto v = node.value<double>()) return *v;  // accepts integers too
-  throw InputError(fmt::format("{} must be a number", field));
+  throw InputError(fmt::format("{} = {} is not a number; allowed: a number in SI units", field, shown(node)));
 }
 
 std::string text(const toml::node& node, const std::string& field) {
   if (auto v = node.value<std::string>()) return *v;
-  throw InputError(fmt::format("{} must be a string", field));
+  throw InputError(fmt::format("{} = {} is not a string; allowed: a quoted name", field, shown(node)));
 }
 
 template <class Enum, std::size_t N>

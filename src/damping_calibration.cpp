@@ -100,6 +100,8 @@ double limited_beta(double e_dry) {
   // Clipping raises the restitution, so |beta| must exceed the unclipped value: bracket
   // between it and a value that damps enough (expanded until the sign changes).
   const double hi = kernels::liggghts_beta(e_dry);  // realised restitution > e_dry here
+  // near e_dry = 1 clipping gains only ~0.2 (1 - e)^2, below the dimensionless solve's accuracy
+  if (realised_restitution(hi, true) - e_dry <= 1e-13) return hi;
   double lo = 2.0 * hi - 0.5;
   while (realised_restitution(lo, true) > e_dry) {
     lo *= 2.0;

@@ -4,6 +4,9 @@
 #include <limits>
 
 #include "src/collision_model.hpp"
+#include "src/errors.hpp"
+
+#include <fmt/format.h>
 #include "src/kernels/contact.hpp"
 
 namespace pendular {
@@ -72,6 +75,7 @@ struct StateForce {
     double contact = 0.0;  ///< solid contact force
     double viscous = 0.0;  ///< film force
     bool viscous_on = false;
+    bool above_min = false;  ///< h > h_min(v): washino's force uses h itself there, h_min below
     [[nodiscard]] double total() const noexcept { return contact + viscous; }
   };
 
@@ -79,7 +83,8 @@ struct StateForce {
     Parts f;
     if (hertz && h < 0.0) f.contact = model.contact_force(-h, v);
     if (law == Lubrication::none || h >= h0) return f;
-    if (law == Lubrication::washino || h > model.min_separation(v)) {
+    f.above_min = h > model.min_separation(v);
+    if (law == Lubrication::washino || f.above_min) {
       f.viscous_on = true;
       f.viscous = model.viscous_force(h, v);
     }
@@ -104,6 +109,7 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
 
   bool was_viscous = false, in_film = false, touched = false, in_contact = false;
   bool force_seen = false, released = c.model.contact == ContactLaw::instantaneous;
+  double peak_recede = 0.0;  // largest separating speed in contact
   StateForce::Parts parts = force(start_gap + p.xj - p.xi, p.vi - p.vj);
   double f = parts.total();
   const long steps = static_cast<long>(std::ceil((s.t_end - t0) / dt));
@@ -125,7 +131,8 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
     if (output) until_output = s.stride;
     // Bookkeeping only where something can change: inside the film or with a force acting.
     if (h >= h0 && f == 0.0 && !output && !in_film) continue;
-    const bool viscous_on = parts.viscous_on;
+    // the film's switch: the h_min crossing (for washino the force stays on, with h_min)
+    const bool viscous_on = parts.above_min;
     const double t = t0 + static_cast<double>(n) * dt;  // computed here, off the hot path
     double v = p.vi - p.vj;
     if (!touched && h < 0.0 && c.model.contact == ContactLaw::instantaneous && v > 0.0) {
@@ -137,6 +144,7 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
       rec.event(EventKind::solid_contact, t, p);
       rec.event(EventKind::contact_end, t, p);
       touched = true;
+      force_seen = true;  // an impulse, though no force is ever non-zero at a step end
       v = v_after;
     }
     // bookkeeping of events (recorded where the plain scheme sees them: at step ends)
@@ -170,8 +178,12 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
         finish(out, model, p, t, true, -v / v0, false);
         return out;
       }
-      const bool arrested = h < h0 && in_film && !in_contact && (!touched || released) &&
-                            (touched ? -v : v) < arrest;
+      // washino can overdamp the rebound: in contact the overlap only creeps back to zero
+      if (in_contact) peak_recede = std::max(peak_recede, -v);
+      const bool stalled_in_contact = in_contact && c.model.lubrication == Lubrication::washino &&
+                                      peak_recede > 10.0 * arrest && -v < arrest;
+      const bool arrested = stalled_in_contact || (h < h0 && in_film && !in_contact && (!touched || released) &&
+                                                   (touched ? -v : v) < arrest);
       if (arrested) {
         rec.event(EventKind::arrest, t, p);
         out.stats.steps = n;
@@ -247,15 +259,19 @@ bool crosses(int direction, double g0, double g1) {
 /// Heun (RK2) steps dsigma = dt/T (in the bulk of the contact one step is about dt), until the
 /// contact ends; the end is located by bisection on the linear interpolant of the last step.
 /// Returns the number of steps; y comes back in time and displacement coordinates, t updated.
-long contact_in_smooth_coordinates(const CollisionModel& model, double dt, State& y, double& t,
-                                   Recorder& rec, Outcome& out) {
+enum class ContactExit { ended, arrested, time_up };
+
+ContactExit contact_in_smooth_coordinates(const CollisionModel& model, double dt, double t_end, double arrest, State& y,
+                                          double& t, long& steps, Recorder& rec, Outcome& out) {
   const ContactFrame frame = model.contact_frame(t, y);
   model.to_contact_coordinates(frame, t, y);
   const double dsigma = dt / frame.time;
   auto g_end = [&](const State& s) { return model.contact_event_value(EventKind::contact_end, s); };
   State k1{}, k2{}, mid{}, next{};
-  long steps = 0;
+  steps = 0;
   bool compressing = true;
+  const bool washino = model.collision_case().model.lubrication == Lubrication::washino;
+  double peak_recede = 0.0;  // largest separating speed so far
   auto pair_of = [&](const State& s) {
     State copy = s;
     const double time = model.from_contact_coordinates(frame, copy);
@@ -274,8 +290,11 @@ long contact_in_smooth_coordinates(const CollisionModel& model, double dt, State
       const auto [p, time] = pair_of(next);
       rec.event(EventKind::max_overlap, time, p);
     }
+    for (double value : next) {
+      if (!std::isfinite(value)) throw NumericalError("DEM contact: the state became non-finite; reduce --dt");
+    }
     const double g0 = g_end(y), g1 = g_end(next);
-    if (steps > 1 && g0 > 0.0 && g1 <= 0.0) {
+    if ((g0 > 0.0 || steps == 1) && g1 <= 0.0) {
       double lo = 0.0, hi = 1.0;
       for (int it = 0; it < 60; ++it) {
         const double m = 0.5 * (lo + hi);
@@ -285,9 +304,22 @@ long contact_in_smooth_coordinates(const CollisionModel& model, double dt, State
       }
       for (int i = 0; i < state::size; ++i) y[i] += hi * (next[i] - y[i]);
       t = model.from_contact_coordinates(frame, y);
-      return steps;
+      return ContactExit::ended;
     }
     y = next;
+    // washino can overdamp the rebound: the overlap only creeps back to zero
+    peak_recede = std::max(peak_recede, -model.approach_speed(y));
+    // A normal contact takes about 4 T/dt steps. Far more means a washino rebound creeping back
+    // (overdamped; the contact clock slows as the overlap vanishes): count it as arrested.
+    const bool creeping = washino && !compressing && static_cast<double>(steps) > 100.0 * frame.time / dt + 1000.0;
+    const bool stalled = creeping || (washino && peak_recede > 10.0 * arrest && -model.approach_speed(y) < arrest);
+    if (!washino && static_cast<double>(steps) > 1000.0 * frame.time / dt + 1e5) {
+      throw NumericalError("DEM contact did not end within 1000 Hertz time scales");
+    }
+    if (stalled || y[contact_state::t] >= t_end) {
+      t = model.from_contact_coordinates(frame, y);
+      return stalled ? ContactExit::arrested : ContactExit::time_up;
+    }
   }
 }
 
@@ -306,6 +338,8 @@ Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome ou
   Recorder rec{out, model};
   auto pair = [](const State& st) { return Pair{st[0], st[1], st[2], st[3]}; };
   bool force_seen = false;
+  EventKind last_kind = EventKind::film_contact;
+  const double arrest = std::max(model.arrest_speed(), dem_arrest_fraction * v0);
   long n = 0;
   auto finished_by_separation = [&](bool rebound, double e) {
     out.stats.steps = n;
@@ -318,7 +352,16 @@ Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome ou
     if (model.uses_contact_coordinates(phase)) {
       // the Hertz force with its delta^{1/4} damping is not smooth in t at either end of
       // contact: fixed steps in t would lose the second order there (observed: 1.25)
-      n += contact_in_smooth_coordinates(model, s.dt, y, t, rec, out) - 1;
+      long contact_steps = 0;
+      const ContactExit exit = contact_in_smooth_coordinates(model, s.dt, s.t_end, arrest, y, t, contact_steps, rec, out);
+      n += contact_steps - 1;
+      if (exit != ContactExit::ended) {
+        rec.event(exit == ContactExit::arrested ? EventKind::arrest : EventKind::time_limit, t, pair(y));
+        out.stats.steps = n;
+        const double e_final = s.readout == DemReadout::paper ? -model.approach_speed(y) / v0 : 0.0;
+        finish(out, model, pair(y), t, false, e_final, false);
+        return out;
+      }
       rec.event(EventKind::contact_end, t, pair(y));
       phase = model.next_phase(phase, EventKind::contact_end, y);
       while (auto now = model.immediate(phase, y)) {
@@ -365,18 +408,22 @@ Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome ou
       t += part;
       remaining -= part;
       rec.event(kind, t, pair(y));
+      last_kind = kind;
       phase = model.next_phase(phase, kind, y);
       if (kind == EventKind::solid_contact && c.model.contact == ContactLaw::instantaneous) {
         rec.event(EventKind::contact_end, t, pair(y));
+        force_seen = true;  // an impulse, though no force is ever non-zero at a step end
       }
       while (auto now = model.immediate(phase, y)) {
         rec.event(now->kind, t, pair(y));
+        last_kind = now->kind;
         phase = now->next;
       }
       a = acceleration(model, phase, y);
       if (model.uses_contact_coordinates(phase)) break;  // the contact runs in its own coordinates
-      if (phase == Phase::finished && s.readout == DemReadout::film_exit) {
-        return finished_by_separation(true, -model.approach_speed(y) / v0);
+      if (phase == Phase::finished && (s.readout == DemReadout::film_exit || last_kind != EventKind::separation)) {
+        const bool rebound = last_kind == EventKind::separation;
+        return finished_by_separation(rebound, rebound ? -model.approach_speed(y) / v0 : 0.0);
       }
     }
     ++n;
@@ -386,7 +433,6 @@ Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome ou
     if (s.readout == DemReadout::film_exit) {
       const bool in_film = phase == Phase::film_approach || phase == Phase::film_recede ||
                            (c.model.lubrication == Lubrication::washino && phase != Phase::free_approach);
-      const double arrest = std::max(model.arrest_speed(), dem_arrest_fraction * v0);
       if (in_film && (is_receding(phase) ? -v : v) < arrest) {
         rec.event(EventKind::arrest, t, pair(y));
         return finished_by_separation(false, 0.0);
@@ -409,6 +455,11 @@ double dem_start_gap(const Case& c, double v0) {
 }
 
 Outcome solve_dem(const Case& c, double v0) {
+  const DemSettings& s = c.solver.dem;
+  if (s.t_end / s.dt > 4e10) {
+    throw InputError(fmt::format("--dt = {} with a run of {} s (model.time_limit, default 0.2 s) is {:.3g} steps; "
+                                 "allowed: at most 4e10", s.dt, s.t_end, s.t_end / s.dt));
+  }
   const CollisionModel model(c, v0, dem_start_gap(c, v0));
   Outcome out;
   out.v0 = v0;

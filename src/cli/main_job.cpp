@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "src/io/atomic_file.hpp"
+
 #include "reference/critical.hpp"
 #include "reference/sweep.hpp"
 #include "src/cli/plot.hpp"
@@ -17,7 +19,7 @@
 namespace pendular::cli {
 
 void run_main_job(const std::string& folder, int points) {
-  std::filesystem::create_directories(folder);
+  io::make_output_folder(folder);
   const auto start = std::chrono::steady_clock::now();
   const MinSeparation criteria[] = {MinSeparation::glass_transition, MinSeparation::constant};
   const auto St_values = parse_values(fmt::format("0.5:20:{}", points), false, "--St");

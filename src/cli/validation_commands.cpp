@@ -215,7 +215,7 @@ void add_film(CLI::App& app) {
                    {"centre_px", {r.centre_x, r.centre_y}}, {"otsu_threshold", r.otsu_threshold}});
     }
     if (!o->out.empty()) {
-      std::filesystem::create_directories(o->out);
+      io::make_output_folder(o->out);
       io::Table t;
       std::vector<double> th, sg;
       for (const auto& r : results) {
@@ -265,7 +265,7 @@ void add_validate(CLI::App& app) {
 
 void write_fit_plot(const std::string& folder, const std::vector<validation::Measurement>& points,
                     const std::vector<validation::FitResult>& fits) {
-  std::filesystem::create_directories(folder);
+  io::make_output_folder(folder);
   const auto path = [&](const std::string& f) { return (std::filesystem::path(folder) / f).string(); };
   {
     std::ofstream pts(path("fit_points.csv"));

@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include <fmt/format.h>
+
+#include "src/io/atomic_file.hpp"
 #include <nlohmann/json.hpp>
 
 #include "reference/closed_form.hpp"
@@ -73,7 +75,7 @@ void run_gnuplot(const std::string& folder, const std::string& script) {
 void write_validation_report(const std::string& folder) {
   const std::string data = std::string(PENDULAR_DATA_DIR) + "/seed_measurements.csv";
   const auto points = validation::read_measurements(data);
-  std::filesystem::create_directories(folder);
+  io::make_output_folder(folder);
   const auto path = [&](const std::string& f) { return (std::filesystem::path(folder) / f).string(); };
   nlohmann::json json;
   json["build"] = io::build_metadata();

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "src/io/atomic_file.hpp"
+
 #include "reference/critical.hpp"
 #include "reference/reference_solver.hpp"
 #include "src/cli/progress.hpp"
@@ -76,7 +78,7 @@ void run_verify(const VerifyOptions& options) {
   std::vector<std::string> names = options.presets;
   if (names.empty()) names.assign(std::begin(default_presets), std::end(default_presets));
   for (const std::string& n : names) preset(n);  // bad names fail before any work
-  std::filesystem::create_directories(options.folder);
+  io::make_output_folder(options.folder);
   std::vector<double> dts = {1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9};
   if (options.quick) dts.resize(5);
   const MinSeparation criteria[] = {MinSeparation::glass_transition, MinSeparation::constant};

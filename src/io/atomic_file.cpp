@@ -9,6 +9,15 @@
 
 namespace pendular::io {
 
+void make_output_folder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec || !std::filesystem::is_directory(folder)) {
+    throw InputError(fmt::format("output folder {} cannot be made: {}", folder.string(),
+                                 ec ? ec.message() : "a file of that name exists"));
+  }
+}
+
 AtomicFile::AtomicFile(std::filesystem::path final_path) : final_(std::move(final_path)) {
   const auto dir = final_.has_parent_path() ? final_.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(dir)) {

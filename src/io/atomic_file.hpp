@@ -5,6 +5,9 @@
 
 namespace pendular::io {
 
+/// Creates an output folder (and its parents); throws InputError naming it if that fails.
+void make_output_folder(const std::filesystem::path& folder);
+
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path final_path);
