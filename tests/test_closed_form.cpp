@@ -9,6 +9,7 @@
 
 #include "reference/closed_form.hpp"
 #include "reference/reference_solver.hpp"
+#include "src/errors.hpp"
 #include "src/presets.hpp"
 
 using namespace pendular;
@@ -87,6 +88,16 @@ TEST(ClosedForm, EnnisTardosPfefferLimit) {
   // and e = e_dry (1 - ln(h0/h_a)/St) - ln(h0/h_a)/St above it
   const double L = std::log(c.liquid.film_thickness / c.model.roughness);
   EXPECT_NEAR(solve_closed_form(c, impact_speed(c, 30)).e, c.restitution_dry * (1 - L / 30) - L / 30, 1e-14);
+}
+
+TEST(ClosedForm, VeryLargeStokesNumbersAndTimeLimit) {
+  Case c = preset("stainless-steel-smooth");
+  c.liquid.viscosity = 1e-3;  // water: St ~ 1e4 per m/s
+  c.model.min_separation = MinSeparation::constant;
+  const double v0 = impact_speed(c, 5e4);
+  EXPECT_NEAR(solve_closed_form(c, v0).e, solve_reference(c, v0).e, 1e-9);  // issue 2's bound
+  c.model.time_limit = 0.2;
+  EXPECT_THROW(solve_closed_form(c, v0), InputError);  // the closed form has no time
 }
 
 TEST(ClosedForm, EnergyAccountCloses) {

@@ -146,6 +146,34 @@ TEST(Dem, PlainWashinoMatchesTheReferenceAtTheSeedsStep) {
   EXPECT_NEAR(solve_dem(c, v0).e, solve_reference(c, v0).e, 5e-5);
 }
 
+TEST(Dem, OverdampedWashinoContactEndsAsArrestInBothSchemes) {
+  // washino with h_min = 1 um: c v / h_min overdamps the rebound, the overlap only creeps back
+  Case c = preset("stainless-steel-smooth");
+  c.model.lubrication = Lubrication::washino;
+  c.model.min_separation = MinSeparation::constant;
+  const double v0 = impact_speed(c, 10.0);
+  EXPECT_FALSE(solve_reference(c, v0).rebound);
+  for (DemScheme scheme : {DemScheme::plain, DemScheme::event_aware}) {
+    c.solver.dem.scheme = scheme;
+    c.solver.dem.readout = DemReadout::film_exit;
+    const Outcome o = solve_dem(c, v0);
+    EXPECT_FALSE(o.rebound);
+    EXPECT_EQ(o.events.back().kind, EventKind::arrest);
+  }
+}
+
+TEST(Dem, InstantaneousDryReboundIsReadByThePaperReadout) {
+  Case c = preset("stainless-steel-smooth");
+  c.model.contact = ContactLaw::instantaneous;
+  c.model.lubrication = Lubrication::none;
+  for (DemScheme scheme : {DemScheme::plain, DemScheme::event_aware}) {
+    c.solver.dem.scheme = scheme;
+    const Outcome o = solve_dem(c, 0.2);
+    EXPECT_TRUE(o.rebound);
+    EXPECT_NEAR(o.e, 0.9, 1e-12);  // the impulse is exact; free flight otherwise
+  }
+}
+
 TEST(Dem, BadSettingsAreBadInput) {
   Case c = preset("stainless-steel-smooth");
   c.solver.dem.dt = 0.0;

@@ -114,7 +114,22 @@ nlohmann::json fit_json(const validation::FitResult& f) {
     points.push_back({{"series", f.point_series[i]}, {"St", f.St[i]}, {"e", f.e_measured[i]},
                       {"e_model", f.e_model[i]}, {"sigma", f.sigma[i]}, {"residual", f.residual[i]}});
   }
+  // residuals per series: chi2 and mean residual (in sigmas) of each series' points
+  std::map<std::string, std::pair<double, int>> per_series;
+  std::map<std::string, double> mean_residual;
+  for (std::size_t i = 0; i < f.St.size(); ++i) {
+    auto& [chi2, count] = per_series[f.point_series[i]];
+    chi2 += f.residual[i] * f.residual[i];
+    ++count;
+    mean_residual[f.point_series[i]] += f.residual[i];
+  }
+  nlohmann::json series = nlohmann::json::object();
+  for (const auto& [name, value] : per_series) {
+    series[name] = {{"points", value.second}, {"chi2", value.first},
+                    {"mean_residual", mean_residual[name] / value.second}};
+  }
   return {{"param", validation::to_string(f.param)}, {"series", f.series}, {"value", f.value},
+          {"residuals_per_series", series},
           {"stderr", f.stderr_value}, {"chi2", f.chi2}, {"dof", f.dof}, {"chi2_dof", f.chi2_dof},
           {"weighted", f.weighted}, {"iterations", f.iterations}, {"points", points}};
 }
