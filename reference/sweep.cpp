@@ -8,22 +8,18 @@
 #include "src/case_io.hpp"
 #include "src/errors.hpp"
 #include "src/io/metadata.hpp"
+#include "src/io/parse.hpp"
 
 namespace pendular {
 namespace {
 
 double parse_number(const std::string& text, const std::string& option, const std::string& spec) {
-  std::size_t used = 0;
-  double x = 0.0;
-  try {
-    x = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
+  const auto parsed = io::parse_double(text);
+  if (!parsed) {
     throw InputError(fmt::format("{} = \"{}\" is malformed: \"{}\" is not a number; allowed: "
                                  "start:stop:count or a comma list of numbers > 0", option, spec, text));
   }
+  const double x = *parsed;
   if (!std::isfinite(x) || x <= 0.0) {
     throw InputError(fmt::format("{} = \"{}\": value {} is out of range; allowed: finite values > 0",
                                  option, spec, x));

@@ -10,6 +10,7 @@
 #include <fmt/ranges.h>
 
 #include "src/errors.hpp"
+#include "src/io/parse.hpp"
 #include "src/presets.hpp"
 
 namespace pendular::validation {
@@ -72,17 +73,9 @@ std::vector<Measurement> read_measurements(const std::string& path) {
         if (optional) return std::nan("");
         throw InputError(fmt::format("--data {} line {}: {} is empty", path, number, name));
       }
-      std::size_t used = 0;
-      double x = 0.0;
-      try {
-        x = std::stod(text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != text.size()) {
-        throw InputError(fmt::format("--data {} line {}: {} = \"{}\" is not a number", path, number, name, text));
-      }
-      return x;
+      const auto x = io::parse_double(text);
+      if (!x) throw InputError(fmt::format("--data {} line {}: {} = \"{}\" is not a number", path, number, name, text));
+      return *x;
     };
     Measurement m;
     m.line = number;

@@ -10,6 +10,7 @@
 
 #include "reference/reference_solver.hpp"
 #include "src/errors.hpp"
+#include "src/io/parse.hpp"
 
 namespace pendular::validation {
 
@@ -47,15 +48,11 @@ Track read_track(const std::string& path, std::optional<double> fps) {
     if (cells.size() != 3) throw InputError(fmt::format("track {} line {}: expected 3 values", path, number));
     double v[3];
     for (int i = 0; i < 3; ++i) {
-      std::size_t used = 0;
-      try {
-        v[i] = std::stod(cells[i], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != cells[i].size() || !std::isfinite(v[i])) {
+      const auto x = io::parse_double(cells[i]);
+      if (!x || !std::isfinite(*x)) {
         throw InputError(fmt::format("track {} line {}: {} = \"{}\" is not a number", path, number, header[i], cells[i]));
       }
+      v[i] = *x;
     }
     track.t.push_back(header[0] == "frame" ? v[0] / *fps : v[0]);
     track.x_striker.push_back(v[1]);
