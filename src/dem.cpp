@@ -327,7 +327,7 @@ bool is_switch(EventKind k) {
   return k != EventKind::max_overlap && k != EventKind::arrest && k != EventKind::time_limit;
 }
 
-Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome out) {
+Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome out, const StepObserver& observe) {
   const DemSettings& s = c.solver.dem;
   const double h0 = c.liquid.film_thickness;
   const double v0 = model.v0();
@@ -427,6 +427,7 @@ Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome ou
       }
     }
     ++n;
+    if (observe) observe(t, y);
     const double v = model.approach_speed(y);
     const double f = -a[0] * mass(c.striker);
     force_seen = force_seen || f != 0.0;
@@ -468,7 +469,19 @@ Outcome solve_dem(const Case& c, double v0) {
   out.rtol = nan;
   out.closest_gap = nan;
   if (c.solver.dem.scheme == DemScheme::plain) return solve_plain(c, model, out);
-  return solve_event_aware(c, model, out);
+  return solve_event_aware(c, model, out, {});
+}
+
+Outcome solve_dem_observed(const Case& c, double v0, const StepObserver& observe) {
+  const CollisionModel model(c, v0, dem_start_gap(c, v0));
+  Outcome out;
+  out.v0 = v0;
+  out.St = stokes_number(c, v0);
+  out.Ca = capillary_number(c, v0);
+  out.rtol = nan;
+  out.closest_gap = nan;
+  observe(model.initial_time(), model.initial_state());
+  return solve_event_aware(c, model, out, observe);
 }
 
 }  // namespace pendular

@@ -26,6 +26,8 @@
 ///    t_end, agglomerated, with e from the final velocities (their separation speed over v0).
 ///  - `film-exit` (the reference's): the relative speed where the gap returns to h0 (plain: at
 ///    the end of the step that crosses h0); arrest and t_end give e = 0.
+#include <functional>
+
 #include "src/case.hpp"
 #include "src/outcome.hpp"
 
@@ -34,6 +36,13 @@ namespace pendular {
 /// Solves one collision with the case's DEM settings (case.solver.dem). stats.steps counts
 /// the time steps taken (split steps count once). Precondition: validate(c) passed, v0 > 0.
 Outcome solve_dem(const Case& c, double v0);
+
+/// Called after every step of the event-aware scheme with the time and the state (sphere
+/// displacements from their starting positions and velocities): a trajectory for tools.
+using StepObserver = std::function<void(double t, const State& y)>;
+
+/// The event-aware scheme with an observer of every step (case.solver.dem.scheme is ignored).
+Outcome solve_dem_observed(const Case& c, double v0, const StepObserver& observe);
 
 /// Where the DEM places the spheres: h0 + 100.5 v0 dt, so that film contact falls in the
 /// middle of step 101 (peers such as LIGGGHTS must start from the same gap to compare).

@@ -70,6 +70,7 @@ TEST(Cli, DemJsonHasTheReferenceKeysAndSteps) {
 TEST(Cli, TrackAndFit) {
   const std::string tracks = temp_path("pendular_cli_tracks.csv");
   ASSERT_EQ(run("synthesize-track --preset stainless-steel-smooth --v0 0.25 --seed 3 --out " + tracks).status, 0);
+  EXPECT_EQ(run("track " + tracks).status, 2);  // St needs the case
   const auto t = json_of("track " + tracks + " --preset stainless-steel-smooth");
   for (const char* key : {"v0", "v0_sigma", "St", "e", "e_sigma"}) EXPECT_TRUE(t.contains(key)) << key;
   EXPECT_NEAR(t["v0"].get<double>(), 0.25, 5 * t["v0_sigma"].get<double>());
@@ -112,7 +113,7 @@ TEST(Cli, ValidationBadInput) {
   EXPECT_EQ(run(std::string("fit --data ") + PENDULAR_SOURCE_DIR + "/validation/data/seed_measurements.csv --param colour").status, 2);
   const std::string short_track = temp_path("pendular_cli_short.csv");
   ASSERT_EQ(run("synthesize-track --frames-before 30 --out " + short_track).status, 0);
-  const Result s = run("track " + short_track);
+  const Result s = run("track " + short_track + " --preset stainless-steel-smooth");
   EXPECT_EQ(s.status, 2);
   EXPECT_NE(s.out.find("too few frames before the collision"), std::string::npos) << s.out;
 }

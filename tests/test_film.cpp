@@ -77,6 +77,17 @@ TEST(Film, MicrosphereOffsetOfEquation19) {
   EXPECT_NEAR(measure_film(path, s).thickness, 30.0 * pixel, pixel);
 }
 
+TEST(Film, HoleAndSuspensionWireAreIgnored) {
+  cv::Mat image(400, 400, CV_8UC1, cv::Scalar(225));
+  cv::circle(image, cv::Point(200, 210), 120, cv::Scalar(35), cv::FILLED);
+  cv::circle(image, cv::Point(190, 200), 6, cv::Scalar(240), cv::FILLED);       // a glint
+  cv::line(image, cv::Point(200, 0), cv::Point(200, 100), cv::Scalar(35), 3);  // the wire
+  const auto path = (std::filesystem::temp_directory_path() / "pendular_film_wire.png").string();
+  cv::imwrite(path, image);
+  FilmSettings s{10e-6, 110 * 10e-6, 0.0};
+  EXPECT_NEAR(measure_film(path, s).thickness, 10 * 10e-6, 10e-6);  // 10 pixels of film
+}
+
 TEST(Film, NotASilhouetteIsBadInput) {
   const auto dir = std::filesystem::temp_directory_path();
   cv::Mat flat(300, 300, CV_8UC1, cv::Scalar(128));
@@ -87,8 +98,15 @@ TEST(Film, NotASilhouetteIsBadInput) {
   cv::Mat edge(300, 300, CV_8UC1, cv::Scalar(220));
   cv::circle(edge, cv::Point(10, 150), 100, cv::Scalar(30), cv::FILLED);
   cv::imwrite((dir / "pendular_edge.png").string(), edge);
-  FilmSettings s{10e-6, 1e-3, 0.0};
-  for (const char* name : {"pendular_flat.png", "pendular_noise.png", "pendular_edge.png"}) {
+  cv::Mat ellipse(300, 300, CV_8UC1, cv::Scalar(220));
+  cv::ellipse(ellipse, cv::Point(150, 150), cv::Size(110, 60), 0, 0, 360, cv::Scalar(30), cv::FILLED);
+  cv::imwrite((dir / "pendular_ellipse.png").string(), ellipse);
+  cv::Mat box(300, 300, CV_8UC1, cv::Scalar(220));
+  cv::rectangle(box, cv::Point(60, 100), cv::Point(240, 200), cv::Scalar(30), cv::FILLED);
+  cv::imwrite((dir / "pendular_box.png").string(), box);
+  FilmSettings s{10e-6, 0.5e-3, 0.0};
+  for (const char* name : {"pendular_flat.png", "pendular_noise.png", "pendular_edge.png", "pendular_ellipse.png",
+                           "pendular_box.png"}) {
     EXPECT_THROW(measure_film((dir / name).string(), s), InputError) << name;
   }
   EXPECT_THROW(measure_film("/no/such/image.png", s), InputError);

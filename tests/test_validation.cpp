@@ -76,7 +76,7 @@ TEST(Tracking, NoiseFreeTrackGivesTheReferenceOutcome) {
   const auto track = synthetic_track(c, v0, 5000, 0.0, 120, 120, 1);
   const auto r = analyze_track(track, c, TrackSettings{});
   EXPECT_NEAR(r.v0, v0, 1e-9);   // uniform motion: Eq. 18 is exact on it
-  EXPECT_NEAR(r.e, ref.e, 1e-9);
+  EXPECT_NEAR(r.e, ref.e, 3e-7);  // the synthetic trajectory is the event-aware DEM at 1e-7 s
   EXPECT_NEAR(r.St, stokes_number(c, v0), 1e-8);
   EXPECT_GE(r.pre_frames, 50);
 }
@@ -109,6 +109,24 @@ TEST(Tracking, UncertaintyMatchesTheScatterAt5000FpsAnd50Microns) {
   EXPECT_NEAR(std::sqrt(St_sum2 / trials) / St_sigma, 1.0, 0.15);
   // the reported uncertainty is the closed form sigma_x sqrt(80) / (8 dt N v0), N = 50 frames
   EXPECT_NEAR(St_sigma / St_true, 50e-6 * std::sqrt(80.0) / (8.0 / 5000 * 50 * v0), 0.01 * St_sigma / St_true);
+}
+
+TEST(Tracking, NearTheCriticalStokesNumber) {
+  // e ~ 0.04-0.09 at 1.02-1.05 St_c: the film exit is slow; 40 noisy tracks each, the mean
+  // recovered e must agree with the reference within three standard errors of the mean
+  const Case& c = preset("stainless-steel-smooth");
+  for (double factor : {1.02, 1.05}) {
+    const double v0 = factor * 0.1522837888;  // St_c = 2.2807 for this preset
+    const double e_true = solve_reference(c, v0).e;
+    double sum = 0.0, sigma = 0.0;
+    const int trials = 40;
+    for (int k = 0; k < trials; ++k) {
+      const auto r = analyze_track(synthetic_track(c, v0, 5000, 50e-6, 120, 120, 77 + k), c, TrackSettings{});
+      sum += r.e;
+      sigma += r.e_sigma;
+    }
+    EXPECT_NEAR(sum / trials, e_true, 3.0 * (sigma / trials) / std::sqrt(double(trials))) << factor;
+  }
 }
 
 TEST(Tracking, TooFewFramesBeforeTheCollisionIsBadInput) {

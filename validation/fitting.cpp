@@ -1,10 +1,12 @@
 #include "validation/fitting.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
@@ -25,11 +27,13 @@ struct MatrixDeleter {
 struct Problem {
   const std::vector<Measurement>* points;
   FitParameter param;
-  bool weighted;
+  std::vector<double> sigma;  ///< held fixed during one least-squares solve
   std::exception_ptr error;
 };
 
-double sigma_of(const Measurement& m, FitParameter p, double value, bool weighted) {
+/// The point's sigma at a parameter value, before any floor (0 where e(St) is flat and no
+/// e_sigma is given).
+double raw_sigma(const Measurement& m, FitParameter p, double value, bool weighted) {
   if (!weighted) return 1.0;
   double var = std::isnan(m.e_sigma) ? 0.0 : m.e_sigma * m.e_sigma;
   if (!std::isnan(m.v0_sigma)) {
@@ -50,14 +54,35 @@ int residuals(const gsl_vector* x, void* params, gsl_vector* f) {
     const double value = std::exp(gsl_vector_get(x, 0));
     for (std::size_t i = 0; i < pr->points->size(); ++i) {
       const Measurement& m = (*pr->points)[i];
-      const double s = sigma_of(m, pr->param, value, pr->weighted);
-      gsl_vector_set(f, i, (model_restitution(m, pr->param, value) - m.e) / (s > 0 ? s : 1.0));
+      gsl_vector_set(f, i, (model_restitution(m, pr->param, value) - m.e) / pr->sigma[i]);
     }
   } catch (...) {
     pr->error = std::current_exception();
     return GSL_EBADFUNC;
   }
   return GSL_SUCCESS;
+}
+
+/// Sigmas at a parameter value with a floor: a point whose only uncertainty comes through a
+/// flat e(St) (the spheres stick there) gets the median of the other points' sigmas, so that
+/// it neither dominates nor drops out of the fit.
+std::vector<double> sigmas_at(const std::vector<Measurement>& points, FitParameter p, double value, bool weighted) {
+  std::vector<double> sigma, positive;
+  for (const Measurement& m : points) {
+    sigma.push_back(raw_sigma(m, p, value, weighted));
+    if (sigma.back() > 0.0) positive.push_back(sigma.back());
+  }
+  double floor = 0.0;
+  if (!positive.empty()) {
+    std::nth_element(positive.begin(), positive.begin() + positive.size() / 2, positive.end());
+    floor = positive[positive.size() / 2];
+  } else {
+    floor = 1e-3;  // every point flat here: any floor gives the same minimiser
+  }
+  for (double& s : sigma) {
+    if (s <= 0.0) s = floor;
+  }
+  return sigma;
 }
 
 }  // namespace
@@ -86,16 +111,22 @@ double model_restitution(const Measurement& m, FitParameter p, double value) {
 
 FitResult fit_parameter(const std::vector<Measurement>& points, FitParameter p) {
   if (points.empty()) throw InputError("fit: no data points");
-  bool weighted = true;
+  std::vector<int> unweighted_lines;
   for (const Measurement& m : points) {
-    if (std::isnan(m.e_sigma) && std::isnan(m.v0_sigma)) weighted = false;
+    if (std::isnan(m.e_sigma) && std::isnan(m.v0_sigma)) unweighted_lines.push_back(m.line);
   }
+  if (!unweighted_lines.empty() && unweighted_lines.size() != points.size()) {
+    throw InputError(fmt::format("fit: the points on lines {} have neither e_sigma nor v0_sigma while others do; "
+                                 "give them an uncertainty (or none to all, for an unweighted fit)",
+                                 fmt::join(unweighted_lines, ", ")));
+  }
+  const bool weighted = unweighted_lines.empty();
   bool any_rebound = false;
   for (const Measurement& m : points) any_rebound = any_rebound || m.e > 0.0;
   if (!any_rebound) {
     throw InputError("fit: every point has e = 0; e(St) carries no information on the parameter there");
   }
-  Problem problem{&points, p, weighted, nullptr};
+  Problem problem{&points, p, {}, nullptr};
   gsl_set_error_handler_off();
   const std::size_t n = points.size();
   gsl_multifit_nlinear_fdf fdf{};
@@ -119,8 +150,9 @@ FitResult fit_parameter(const std::vector<Measurement>& points, FitParameter p) 
   for (int k = 0; k <= 60; ++k) {
     const double theta = scan_lo + (scan_hi - scan_lo) * k / 60.0;
     double chi2 = 0.0;
-    for (const Measurement& m : points) {
-      const double r = (model_restitution(m, p, std::exp(theta)) - m.e) / sigma_of(m, p, std::exp(theta), weighted);
+    const auto sigma = sigmas_at(points, p, std::exp(theta), weighted);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double r = (model_restitution(points[i], p, std::exp(theta)) - points[i].e) / sigma[i];
       chi2 += r * r;
     }
     if (chi2 < best) {
@@ -128,12 +160,21 @@ FitResult fit_parameter(const std::vector<Measurement>& points, FitParameter p) 
       x0_data = theta;
     }
   }
-  gsl_vector_view x0 = gsl_vector_view_array(&x0_data, 1);
-  gsl::check(gsl_multifit_nlinear_init(&x0.vector, &fdf, w.get()), "gsl_multifit_nlinear_init");
+  // Iteratively reweighted: the sigmas depend on the slope of e(St) at the parameter, so they
+  // are held fixed for each solve and re-evaluated at its result (three rounds).
   int info = 0;
-  const int status = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 1e-12, nullptr, nullptr, &info, w.get());
-  if (problem.error) std::rethrow_exception(problem.error);
-  gsl::check(status, "fit (gsl_multifit_nlinear_driver)");
+  for (int round = 0; round < 3; ++round) {
+    problem.sigma = sigmas_at(points, p, std::exp(x0_data), weighted);
+    gsl_vector_view x0 = gsl_vector_view_array(&x0_data, 1);
+    gsl::check(gsl_multifit_nlinear_init(&x0.vector, &fdf, w.get()), "gsl_multifit_nlinear_init");
+    const int status = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 1e-12, nullptr, nullptr, &info, w.get());
+    if (problem.error) std::rethrow_exception(problem.error);
+    // restarted at the optimum of the previous round, a trust-region solver can reject every
+    // step (no progress is possible): its position is then the answer
+    const bool settled = round > 0 && (status == GSL_EMAXITER || status == GSL_ENOPROG);
+    if (!settled) gsl::check(status, "fit (gsl_multifit_nlinear_driver)");
+    x0_data = gsl_vector_get(gsl_multifit_nlinear_position(w.get()), 0);
+  }
   FitResult r;
   r.param = p;
   r.series = "all";
@@ -154,7 +195,7 @@ FitResult fit_parameter(const std::vector<Measurement>& points, FitParameter p) 
     r.St.push_back(stokes_number(m.collision, m.v0));
     r.e_measured.push_back(m.e);
     r.e_model.push_back(model_restitution(m, p, r.value));
-    r.sigma.push_back(sigma_of(m, p, r.value, weighted));
+    r.sigma.push_back(problem.sigma[r.sigma.size()]);
     r.residual.push_back((r.e_model.back() - m.e) / r.sigma.back());
     r.point_series.push_back(m.series);
   }

@@ -31,9 +31,11 @@ struct FitResult {
 double model_restitution(const Measurement& m, FitParameter p, double value);
 
 /// Fits one parameter to all the points given. sigma_i^2 = e_sigma^2 + (de/dv0 v0_sigma)^2 with
-/// the slope of the model at the current parameter; if a point has neither, every point gets
-/// sigma 1 and the standard error is scaled by sqrt(chi2/dof). Throws InputError with too few
-/// points or no variation to fit, NumericalError if GSL fails.
+/// the slope of the model, held fixed per solve and re-evaluated (three rounds); a point whose
+/// only uncertainty comes through a flat e(St) gets the median sigma of the others. If no point
+/// has any uncertainty the fit is unweighted and the standard error is scaled by
+/// sqrt(chi2/dof) (NaN when dof = 0). Throws InputError when only some points lack
+/// uncertainties or every e is 0, NumericalError if GSL fails.
 FitResult fit_parameter(const std::vector<Measurement>& points, FitParameter p);
 
 }  // namespace pendular::validation

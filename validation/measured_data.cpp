@@ -49,7 +49,11 @@ std::vector<Measurement> read_measurements(const std::string& path) {
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
     const auto cells = split(line);
     if (index.empty()) {
-      for (std::size_t i = 0; i < cells.size(); ++i) index[cells[i]] = i;
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (!index.emplace(cells[i], i).second) {
+          throw InputError(fmt::format("--data {}: column '{}' appears twice in the header (line {})", path, cells[i], number));
+        }
+      }
       for (const std::string& name : measurement_columns()) {
         if (!index.count(name)) {
           throw InputError(fmt::format("--data {}: column '{}' is missing from the header (line {}); required: {}",
@@ -62,6 +66,9 @@ std::vector<Measurement> read_measurements(const std::string& path) {
         }
       }
       continue;
+    }
+    if (cells.size() > index.size()) {
+      throw InputError(fmt::format("--data {} line {}: {} values for {} columns", path, number, cells.size(), index.size()));
     }
     auto cell = [&](const std::string& name) -> std::string {
       const std::size_t i = index.at(name);
@@ -107,10 +114,10 @@ std::vector<Measurement> read_measurements(const std::string& path) {
                                             name, value, range));
     };
     check(std::isfinite(m.v0) && m.v0 > 0.0, "v0", m.v0, "v0 > 0 m/s");
-    check(std::isnan(m.v0_sigma) || (std::isfinite(m.v0_sigma) && m.v0_sigma > 0.0), "v0_sigma", m.v0_sigma,
+    check(cell("v0_sigma").empty() || (std::isfinite(m.v0_sigma) && m.v0_sigma > 0.0), "v0_sigma", m.v0_sigma,
           "empty or > 0 m/s");
     check(std::isfinite(m.e) && m.e >= 0.0 && m.e <= 1.0, "e", m.e, "0 <= e <= 1");
-    check(std::isnan(m.e_sigma) || (std::isfinite(m.e_sigma) && m.e_sigma > 0.0), "e_sigma", m.e_sigma, "empty or > 0");
+    check(cell("e_sigma").empty() || (std::isfinite(m.e_sigma) && m.e_sigma > 0.0), "e_sigma", m.e_sigma, "empty or > 0");
     rows.push_back(std::move(m));
   }
   if (index.empty()) throw InputError(fmt::format("--data {}: no header line", path));

@@ -1,5 +1,6 @@
 #include "validation/tracking.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -8,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "reference/reference_solver.hpp"
+#include "src/dem.hpp"
 #include "src/errors.hpp"
 #include "src/io/parse.hpp"
 
@@ -26,7 +27,8 @@ Track read_track(const std::string& path, std::optional<double> fps) {
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++number;
-    if (line.empty() || line[0] == '#') continue;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
     std::vector<std::string> cells;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) {
@@ -61,7 +63,8 @@ Track read_track(const std::string& path, std::optional<double> fps) {
   if (track.t.size() < 10) throw InputError(fmt::format("track {}: {} frames; at least 10 are needed", path, track.t.size()));
   const double dt = (track.t.back() - track.t.front()) / static_cast<double>(track.t.size() - 1);
   for (std::size_t i = 1; i < track.t.size(); ++i) {
-    if (!(std::abs(track.t[i] - track.t[i - 1] - dt) <= 1e-6 * dt)) {
+    // 1e-3 dt: times written with six significant digits still pass
+    if (!(std::abs(track.t[i] - track.t[i - 1] - dt) <= 1e-3 * dt)) {
       throw InputError(fmt::format("track {}: frames are not equally spaced in time (at frame {})", path, i));
     }
   }
@@ -119,6 +122,20 @@ TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings
     throw InputError(fmt::format("track: too few frames after the collision: {} usable; need at least 10 beyond "
                                  "the guard of {}", std::max(0, post_end - post_begin), s.guard));
   }
+  // Both windows must be free flight: the relative position a straight line to within the
+  // noise (its variance is 2 sigma_x^2). A curved window means the guard band is too short
+  // (slow exits near St_c, a liquid bridge stretching past h0): the estimate would be biased.
+  auto check_free_flight = [&](int a, int b, const char* which) {
+    const double sse = line_sse(static_cast<std::size_t>(a), static_cast<std::size_t>(b)).first;
+    const double ratio = sse / (b - a - 2) / (2.0 * s.sigma_x * s.sigma_x);
+    if (ratio > 2.0) {  // chi2/dof of ~50 frames: 1 +- 0.2, so 2 is five standard deviations
+      throw InputError(fmt::format("track: the {} window (frames {} to {}) is not free flight: its relative position "
+                                   "departs from a line by {:.1f} times the noise; increase --guard (now {}) or check "
+                                   "--sigma-x", which, a, b - 1, std::sqrt(ratio), s.guard));
+    }
+  };
+  check_free_flight(pre_begin - 2, pre_end + 2, "pre-collision");
+  check_free_flight(post_begin - 2, post_end + 2, "post-collision");
   const auto vs = holoborodko_velocity(track.x_striker, dt);
   const auto vt = holoborodko_velocity(track.x_target, dt);
   auto mean_relative = [&](int a, int b) {
@@ -134,8 +151,11 @@ TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings
   r.v0_sigma = sigma_mean(r.pre_frames);
   r.vf = -mean_relative(post_begin, post_end);
   r.vf_sigma = sigma_mean(r.post_frames);
-  if (!(r.v0 > 0.0)) throw InputError(fmt::format("track: the spheres do not approach before the collision (v0 = {} m/s)", r.v0));
-  r.e = std::max(0.0, r.vf / r.v0);
+  if (!(r.v0 > 0.0)) {
+    throw InputError(fmt::format("track: the striker does not approach the target before the collision "
+                                 "(relative speed {} m/s); if the striker moves towards -x, negate the positions", r.v0));
+  }
+  r.e = r.vf / r.v0;  // not clipped at 0: near e = 0 noise makes it negative, and clipping would bias means
   r.e_sigma = std::sqrt(std::pow(r.vf_sigma / r.v0, 2) + std::pow(r.e * r.v0_sigma / r.v0, 2));
   r.St = stokes_number(c, r.v0);
   r.St_sigma = r.St * r.v0_sigma / r.v0;
@@ -145,44 +165,39 @@ TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings
 
 Track synthetic_track(const Case& c, double v0, double fps, double sigma_x, int frames_before, int frames_after,
                       std::uint64_t seed) {
-  const Outcome o = solve_reference(c, v0);
+  // the true trajectory: the event-aware DEM at 1e-7 s (|de| ~ 1e-7), every step recorded
+  Case k = c;
+  k.solver.dem = DemSettings{1e-7, 1000, DemReadout::film_exit, DemScheme::event_aware, 0.2};
+  std::vector<double> ts, xs, xt;
+  const Outcome o = solve_dem_observed(k, v0, [&](double t, const State& y) {
+    ts.push_back(t);
+    xs.push_back(y[state::x_striker]);
+    xt.push_back(y[state::x_target]);
+  });
   if (!o.rebound) throw InputError("synthetic track: the case does not rebound at this v0");
-  const double h0 = c.liquid.film_thickness;
-  const double m_i = mass(c.striker), m_j = mass(c.target);
-  const double contact_distance = c.striker.radius + c.target.radius;
-  const double t_s = o.t_final;  // separation
-  // at t = 0 (film contact): striker at 0 moving at v0, target at rest at r_i + r_j + h0
-  const double x_t0 = contact_distance + h0;
-  const double v_cm = m_i * v0 / (m_i + m_j);
-  const double x_cm0 = m_j * x_t0 / (m_i + m_j);
-  const double x_cm_s = x_cm0 + v_cm * t_s;
-  const double xs_s = x_cm_s - m_j / (m_i + m_j) * (contact_distance + h0);
-  const double xt_s = xs_s + contact_distance + h0;
-  auto hermite = [](double p0, double m0, double p1, double m1, double T, double tau) {
-    const double s = tau / T, s2 = s * s, s3 = s2 * s;
-    return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * T * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * T * m1;
+  const double separation0 = c.striker.radius + c.target.radius + dem_start_gap(k, v0);  // centre distance at t0
+  auto position = [&](double t, bool target) {
+    const auto& x = target ? xt : xs;
+    if (t <= ts.front()) return (target ? separation0 : v0 * (t - ts.front())) + (target ? 0.0 : x.front());
+    if (t >= ts.back()) {
+      const double v = target ? o.v_target_final : o.v_striker_final;
+      return (target ? separation0 : 0.0) + x.back() + v * (t - ts.back());
+    }
+    const auto it = std::upper_bound(ts.begin(), ts.end(), t);
+    const std::size_t i = static_cast<std::size_t>(it - ts.begin()) - 1;
+    const double f = (t - ts[i]) / (ts[i + 1] - ts[i]);
+    return (target ? separation0 : 0.0) + x[i] + f * (x[i + 1] - x[i]);
   };
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma_x);
   Track track;
   const double dt = 1.0 / fps;
   const double offset = 0.37 * dt;  // film contact off the frame grid
-  for (int k = -frames_before; k < frames_after; ++k) {
-    const double t = k * dt + offset;
-    double xs, xt;
-    if (t <= 0.0) {
-      xs = v0 * t;
-      xt = x_t0;
-    } else if (t >= t_s) {
-      xs = xs_s + o.v_striker_final * (t - t_s);
-      xt = xt_s + o.v_target_final * (t - t_s);
-    } else {
-      xs = hermite(0.0, v0, xs_s, o.v_striker_final, t_s, t);
-      xt = hermite(x_t0, 0.0, xt_s, o.v_target_final, t_s, t);
-    }
+  for (int f = -frames_before; f < frames_after; ++f) {
+    const double t = f * dt + offset;
     track.t.push_back(t);
-    track.x_striker.push_back(xs + noise(rng));
-    track.x_target.push_back(xt + noise(rng));
+    track.x_striker.push_back(position(t, false) + noise(rng));
+    track.x_target.push_back(position(t, true) + noise(rng));
   }
   return track;
 }

@@ -49,9 +49,9 @@ struct TrackResult {
 /// frames before or after the collision.
 TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings& settings);
 
-/// A synthetic track from the reference solver: uniform motion before film contact and after
-/// separation (exact), a cubic Hermite bridge through the collision (inside the guard band),
-/// sampled at `fps` with Gaussian position noise sigma_x from `seed`.
+/// A synthetic track: the trajectory of the event-aware DEM at dt = 1e-7 s (second order, |de|
+/// about 1e-7 against the reference, far below tracking noise), uniform motion before and
+/// after, sampled at `fps` with Gaussian position noise sigma_x from `seed`.
 Track synthetic_track(const Case& c, double v0, double fps, double sigma_x, int frames_before, int frames_after,
                       std::uint64_t seed);
 

@@ -47,6 +47,7 @@ void add_track(CLI::App& app) {
   cmd->add_option("--guard", o->settings.guard, "frames left out around the collision (default 25)");
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] {
+    if (!o->case_file && !o->preset) throw InputError("track: give --case or --preset (St needs the spheres and the liquid)");
     const Case c = load_case({o->case_file, o->preset, o->sets});
     const auto track = validation::read_track(o->file, o->fps);
     const auto r = validation::analyze_track(track, c, o->settings);
@@ -164,12 +165,10 @@ void add_fit(CLI::App& app) {
     if (!o->plot_dir.empty()) write_fit_plot(o->plot_dir, points, fits);
     if (o->json) {
       nlohmann::json j = fit_json(fits.front());
-      if (o->per_series) {
-        j = nlohmann::json{{"param", validation::to_string(param)}, {"series", nlohmann::json::array()}};
-        for (const auto& f : fits) j["series"].push_back(fit_json(f));
-        j["value"] = fits.front().value;
-        j["stderr"] = fits.front().stderr_value;
-        j["chi2_dof"] = fits.front().chi2_dof;
+      if (o->per_series) {  // the joint fit at the top, each series' own fit under per_series
+        j = fit_json(validation::fit_parameter(points, param));
+        j["per_series"] = nlohmann::json::array();
+        for (const auto& f : fits) j["per_series"].push_back(fit_json(f));
       }
       j["data"] = o->data;
       j["build"] = io::build_metadata();

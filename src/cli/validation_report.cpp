@@ -140,13 +140,13 @@ void write_validation_report(const std::string& folder) {
                           pressure ? f.stderr_value / 1e6 : f.stderr_value * 1e6, pressure ? "MPa" : "µm");
         json["fits"].push_back({{"series", m.series}, {"param", validation::to_string(p)}, {"value", f.value},
                                 {"stderr", f.stderr_value}});
-      } catch (const NumericalError& e) {
+      } catch (const std::runtime_error& e) {  // NumericalError or InputError: say so in the report
         md += fmt::format("| {} | {} | no fit: {} | |\n", m.series, validation::to_string(p), e.what());
       }
     }
   }
 
-  {  // the measured points over the model fitted per series (P_gt)
+  try {  // the measured points over the model fitted per series (P_gt)
     std::vector<validation::FitResult> fits;
     for (const auto& m : points) {
       auto f = validation::fit_parameter({m}, validation::FitParameter::glass_transition_pressure);
@@ -155,6 +155,8 @@ void write_validation_report(const std::string& folder) {
     }
     write_fit_plot(folder, points, fits);
     md += "\n![measured points over the fitted glass-transition model](fit.png)\n";
+  } catch (const std::runtime_error& e) {
+    md += fmt::format("\n(no fit plot: {})\n", e.what());
   }
 
   // 4. Fig. 3 of the seed
