@@ -22,7 +22,10 @@ struct Dimensionless {
   double roughness;  ///< Ra / h0
   double gt_scale;   ///< h_gt(v0) / h0, so that h_gt(V v0)/h0 = gt_scale sqrt(V)
 
-  [[nodiscard]] double I(double u) const { return film_integral(law, u); }
+  double truncation;  ///< A = R_d^2/(2 r* h0) for the truncated law
+  [[nodiscard]] double I(double u) const {
+    return law == Lubrication::truncated ? kernels::truncated_integral(u, truncation) : film_integral(law, u);
+  }
   /// Approach speed after a viscous phase from u = 1 down to u.
   [[nodiscard]] double approach_speed(double u) const { return 1.0 - I(u) / St; }
   [[nodiscard]] double min_separation(double speed) const {
@@ -82,6 +85,7 @@ double film_integral(Lubrication law, double u) {
   switch (law) {
     case Lubrication::davis: return kernels::davis_integral(u);
     case Lubrication::reynolds: return kernels::reynolds_integral(u);
+    case Lubrication::truncated:  // needs the domain: see Dimensionless::I
     case Lubrication::washino:
     case Lubrication::none: return 0.0;
   }
@@ -99,10 +103,12 @@ Outcome solve_closed_form(const Case& c, double v0) {
   }
   const double h0 = c.liquid.film_thickness;
   const double r_star = reduced_radius(c);
+  const double R_d = c.model.domain_radius.value_or(0.0);
   const Dimensionless d{c.model.lubrication, c.model.min_separation, stokes_number(c, v0),
                         c.model.roughness / h0,
                         kernels::glass_transition_gap(c.liquid.viscosity, r_star, v0,
-                                                      c.model.glass_transition_pressure) / h0};
+                                                      c.model.glass_transition_pressure) / h0,
+                        R_d * R_d / (2.0 * r_star * h0)};
   Outcome out;
   out.v0 = v0;
   out.St = d.St;

@@ -60,6 +60,11 @@ void validate(const Case& c) {
     require(std::isfinite(m.roughness) && m.roughness >= 0.0, "model.roughness", m.roughness,
             "roughness >= 0 m");
   }
+  if (m.lubrication == Lubrication::truncated) {
+    if (!m.domain_radius) throw InputError("model.domain_radius is missing; required for lubrication = \"truncated\"");
+    require(positive_finite(*m.domain_radius) && *m.domain_radius < r_star, "model.domain_radius", *m.domain_radius,
+            fmt::format("0 < domain_radius < reduced radius ({} m)", r_star));
+  }
   if (m.time_limit) {
     require(positive_finite(*m.time_limit), "model.time_limit", *m.time_limit,
             "time_limit > 0 s");
@@ -125,6 +130,7 @@ std::string_view to_string(Lubrication v) {
     case Lubrication::davis: return "davis";
     case Lubrication::reynolds: return "reynolds";
     case Lubrication::washino: return "washino";
+    case Lubrication::truncated: return "truncated";
     case Lubrication::none: return "none";
   }
   return "?";

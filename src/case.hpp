@@ -25,7 +25,7 @@ struct Liquid {
 
 enum class ContactLaw { hertz, instantaneous };
 enum class Damping { liggghts, limited };
-enum class Lubrication { davis, reynolds, washino, none };
+enum class Lubrication { davis, reynolds, washino, truncated, none };
 enum class MinSeparation { constant, glass_transition, max };
 
 /// The model switches of DESIGN.md §4 `[model]`.
@@ -36,6 +36,8 @@ struct Model {
   MinSeparation min_separation = MinSeparation::glass_transition;
   double glass_transition_pressure = 9e6;  ///< P_gt [Pa] (Eq. 7); seed's best fit, smooth steel
   double roughness = 1e-6;                 ///< Ra [m], the constant h_min
+  /// Radius of the liquid domain for `lubrication = "truncated"` (the SPH cross-check) [m].
+  std::optional<double> domain_radius;
   /// Optional stop at this time after film contact [s] (the seed's DEM used 0.2 s). Unset: the
   /// model's own outcome, however long the exit takes (see README, "time limit").
   std::optional<double> time_limit;

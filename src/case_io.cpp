@@ -78,6 +78,7 @@ void apply_model_key(Model& m, const std::string& key, const toml::node& node) {
                            std::array{std::pair{std::string_view("davis"), Lubrication::davis},
                                       std::pair{std::string_view("reynolds"), Lubrication::reynolds},
                                       std::pair{std::string_view("washino"), Lubrication::washino},
+                                      std::pair{std::string_view("truncated"), Lubrication::truncated},
                                       std::pair{std::string_view("none"), Lubrication::none}});
   } else if (key == "min_separation") {
     m.min_separation = choice(
@@ -91,6 +92,8 @@ void apply_model_key(Model& m, const std::string& key, const toml::node& node) {
     m.roughness = number(node, field);
   } else if (key == "time_limit") {
     m.time_limit = number(node, field);
+  } else if (key == "domain_radius") {
+    m.domain_radius = number(node, field);
   } else {
     unknown_key(field);
   }
@@ -212,6 +215,7 @@ nlohmann::json to_json(const Case& c) {
                 {"glass_transition_pressure", c.model.glass_transition_pressure},
                 {"roughness", c.model.roughness}};
   j["model"]["time_limit"] = c.model.time_limit ? nlohmann::json(*c.model.time_limit) : nullptr;
+  j["model"]["domain_radius"] = c.model.domain_radius ? nlohmann::json(*c.model.domain_radius) : nullptr;
   j["solver"] = {{"rtol", c.solver.rtol},
                  {"dem", {{"dt", c.solver.dem.dt},
                           {"stride", c.solver.dem.stride},

@@ -109,7 +109,8 @@ bool CollisionModel::viscous_acts(Phase p) const noexcept {
     case Lubrication::none: return false;
     case Lubrication::washino: return p != Phase::free_approach && p != Phase::finished;
     case Lubrication::davis:
-    case Lubrication::reynolds: return p == Phase::film_approach || p == Phase::film_recede;
+    case Lubrication::reynolds:
+    case Lubrication::truncated: return p == Phase::film_approach || p == Phase::film_recede;
   }
   return false;
 }

@@ -183,6 +183,8 @@ inline double CollisionModel::viscous_force(double h, double v) const noexcept {
     case Lubrication::reynolds: return kernels::reynolds_force(l.viscosity, r_star_, h, v);
     case Lubrication::washino:
       return kernels::washino_force(l.viscosity, r_star_, h, min_separation(v), v);
+    case Lubrication::truncated:
+      return kernels::truncated_force(l.viscosity, r_star_, case_.model.domain_radius.value_or(0.0), h, v);
     case Lubrication::none: return 0.0;
   }
   return 0.0;

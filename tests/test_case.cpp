@@ -129,7 +129,7 @@ TEST(CaseInput, BadInputNamesFieldValueAndRange) {
   EXPECT_NE(msg.find("model.colour"), std::string::npos) << msg;
 
   msg = input_error_of({std::nullopt, std::nullopt, {"model.lubrication=stokes"}});
-  EXPECT_NE(msg.find("davis, reynolds, washino, none"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("davis, reynolds, washino, truncated, none"), std::string::npos) << msg;
 
   msg = input_error_of({std::nullopt, "glass-beads", {}});
   EXPECT_NE(msg.find("glass-beads"), std::string::npos) << msg;
@@ -140,6 +140,15 @@ TEST(CaseInput, BadInputNamesFieldValueAndRange) {
 
   msg = input_error_of({std::nullopt, std::nullopt, {"sphere.radius=big"}});
   EXPECT_NE(msg.find("sphere.radius"), std::string::npos) << msg;
+}
+
+TEST(CaseInput, TruncatedLawNeedsItsDomainRadius) {
+  EXPECT_NE(input_error_of({std::nullopt, std::nullopt, {"model.lubrication=truncated"}}).find("model.domain_radius"),
+            std::string::npos);
+  const Case c = load_case({std::nullopt, std::nullopt, {"model.lubrication=truncated", "model.domain_radius=2e-3"}});
+  EXPECT_EQ(c.model.domain_radius.value(), 2e-3);
+  EXPECT_NE(input_error_of({std::nullopt, std::nullopt, {"model.lubrication=truncated", "model.domain_radius=1"}})
+                .find("0 < domain_radius"), std::string::npos);
 }
 
 TEST(CaseInput, FileMustGiveEverySphereAndLiquidKey) {

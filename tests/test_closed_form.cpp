@@ -31,6 +31,7 @@ TEST_P(ReferenceAgainstClosedForm, SweepOverStokesNumber) {
   c.model.min_separation = k.criterion;
   c.model.contact = k.contact;
   c.model.damping = k.damping;
+  c.model.domain_radius = 2e-3;  // used by the truncated law only
   const int n = 24;
   double worst = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -61,6 +62,9 @@ const Combination combinations[] = {
     {"alumina-smooth", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::hertz, Damping::liggghts},
     {"alumina-44um", Lubrication::davis, MinSeparation::constant, ContactLaw::hertz, Damping::limited},
     {"alumina-57um", Lubrication::reynolds, MinSeparation::max, ContactLaw::instantaneous, Damping::liggghts},
+    // the SPH cross-check's law, truncated at a 2 mm domain (model.domain_radius below)
+    {"stainless-steel-smooth", Lubrication::truncated, MinSeparation::glass_transition, ContactLaw::hertz, Damping::liggghts},
+    {"alumina-44um", Lubrication::truncated, MinSeparation::constant, ContactLaw::hertz, Damping::limited},
 };
 
 std::string combination_name(const ::testing::TestParamInfo<Combination>& info) {

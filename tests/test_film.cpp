@@ -53,7 +53,9 @@ TEST(Film, ThicknessWithinOnePixel) {
                         {120.0, 20.3, 250.9, 260.4}};
   unsigned seed = 1;
   for (const Case& k : cases) {
-    const std::string path = render("pendular_film_" + std::to_string(seed) + ".png", k.outer_px, k.film_px, k.cx, k.cy, seed);
+    std::string name = "pendular_film_";  // appended, not +: GCC 12 warns falsely on the + form
+    name.append(std::to_string(seed)).append(".png");
+    const std::string path = render(name, k.outer_px, k.film_px, k.cx, k.cy, seed);
     ++seed;
     FilmSettings s;
     s.pixel_size = pixel;

@@ -56,6 +56,24 @@ TEST(Davis, IntegralIsTheAntiderivativeOfFactorOverU) {
   EXPECT_NEAR(reynolds_integral(0.5), std::log(2.0), 1e-16);
 }
 
+TEST(Truncated, ForceTendsToReynoldsAndIntegralIsItsAntiderivative) {
+  const double r = 6.35e-3, h = 20e-6;
+  // a domain 1000 times wider than the contact zone: the truncation changes F by ~(2 r h)/R^2
+  EXPECT_NEAR(truncated_force(3, r, 1.0, h, 0.2) / reynolds_force(3, r, h, 0.2), 1.0, 1e-6);
+  // at the domain edge gap h_c = h + R^2/(2 r*), F = F_Reynolds (1 - h/h_c)^2
+  const double R = 2e-3, hc = h + R * R / (2 * r);
+  EXPECT_NEAR(truncated_force(3, r, R, h, 0.2), reynolds_force(3, r, h, 0.2) * (1 - h / hc) * (1 - h / hc), 1e-12);
+  const double A = R * R / (2 * r * 168e-6);
+  EXPECT_NEAR(truncated_integral(1.0, A), 0.0, 1e-15);
+  for (double u : {0.01, 0.1, 0.5, 0.9}) {
+    const double d = 1e-4 * u;
+    const double numeric = (truncated_integral(u + d, A) - truncated_integral(u - d, A)) / (2 * d);
+    const double f = A / (u + A);
+    // dI/du = -f^2/u; central-difference truncation is below 1e-7 relative at this step
+    EXPECT_NEAR(numeric, -f * f / u, 1e-7 * f * f / u) << u;
+  }
+}
+
 TEST(MinSeparation, GlassTransitionGapIsEquationSeven) {
   const double h = glass_transition_gap(3.0, 6.35e-3, 0.2, 9e6);
   EXPECT_NEAR(h, std::sqrt(3 * 3.0 * 6.35e-3 * 0.2 / 9e6), 1e-20);

@@ -143,7 +143,7 @@ TEST(Fitting, RecoversAKnownGlassTransitionPressure) {
   std::normal_distribution<double> noise(0.0, 0.01);
   for (int i = 0; i < 12; ++i) {
     Measurement m;
-    m.series = i < 6 ? "a" : "b";
+    m.series = std::string(1, i < 6 ? 'a' : 'b');
     m.collision = base;
     m.collision.model.glass_transition_pressure = 20e6;
     m.v0 = impact_speed(base, 3.0 + 1.5 * i);

@@ -55,6 +55,24 @@ namespace pendular::kernels {
          std::max(gap, min_separation);
 }
 
+/// Reynolds lubrication on a liquid domain truncated at radius R_d (pressure zero there), as an
+/// SPH model of the squeezed film has it: for the paraboloidal gap h(r) = h + r^2/(2 r*),
+/// integrating p(r) = 3 mu V r* (1/h(r)^2 - 1/h_c^2) over the disk gives
+///   F = 6 pi mu r*^2 v / h (1 - h/h_c)^2,   h_c = h + R_d^2/(2 r*)  (the gap at the domain edge),
+/// which tends to the Reynolds force as R_d -> infinity (issue 4, rung 6 and 7).
+[[nodiscard]] inline double truncated_force(double viscosity, double reduced_radius, double domain_radius,
+                                            double gap, double approach_speed) noexcept {
+  const double a = domain_radius * domain_radius / (2.0 * reduced_radius);  // h_c - h
+  const double q = a / (gap + a);                                          // 1 - h/h_c
+  return lubrication_coefficient(viscosity, reduced_radius) * approach_speed / gap * q * q;
+}
+
+/// I(u) for the truncated law, with A = R_d^2/(2 r* h0): the integral of (A/(w + A))^2 / w,
+///   I(u) = ln((u + A)/(u (1 + A))) + A/(1 + A) - A/(u + A);  I -> -ln u as A -> infinity.
+[[nodiscard]] inline double truncated_integral(double u, double A) noexcept {
+  return std::log((u + A) / (u * (1.0 + A))) + A / (1.0 + A) - A / (u + A);
+}
+
 /// I(u) = integral_u^1 f(w h0)/w dw for the Davis factor (u = h/h0, 0 < u <= 1):
 ///   I(u) = 2 - ln u - 3 ln(2 - u) - 2/(2 - u)    (DESIGN.md §2).
 /// With it, v(h)/v0 = 1 - I(h/h0)/St through a viscous phase.
