@@ -79,7 +79,7 @@ struct StateForce {
     [[nodiscard]] double total() const noexcept { return contact + viscous; }
   };
 
-  [[nodiscard]] Parts operator()(double h, double v) const noexcept {
+  [[nodiscard, gnu::always_inline]] Parts operator()(double h, double v) const noexcept {
     Parts f;
     if (hertz && h < 0.0) f.contact = model.contact_force(-h, v);
     if (law == Lubrication::none || h >= h0) return f;
@@ -92,7 +92,9 @@ struct StateForce {
   }
 };
 
-Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
+// flatten: inline the whole force evaluation into the step loop (GCC otherwise stopped doing so
+// as this file grew, and the step cost went from 16 to 26 ns)
+[[gnu::flatten]] Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
   const DemSettings& s = c.solver.dem;
   const double m_i = mass(c.striker), m_j = mass(c.target);
   const double kick_i = 0.5 * s.dt / m_i, kick_j = 0.5 * s.dt / m_j;  // half kick per unit force
@@ -110,6 +112,7 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
   bool was_viscous = false, in_film = false, touched = false, in_contact = false;
   bool force_seen = false, released = c.model.contact == ContactLaw::instantaneous;
   double peak_recede = 0.0;  // largest separating speed in contact
+  unsigned last_flags = 0;   // switch flags of the last step (see below)
   StateForce::Parts parts = force(start_gap + p.xj - p.xi, p.vi - p.vj);
   double f = parts.total();
   const long steps = static_cast<long>(std::ceil((s.t_end - t0) / dt));
@@ -129,12 +132,19 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
     ++n;
     const bool output = --until_output == 0;
     if (output) until_output = s.stride;
-    // Bookkeeping only where something can change: inside the film or with a force acting.
+    // Bookkeeping only where something can change: inside the film or with a force acting; the
+    // event records only when a switch flag differs from the last step's.
     if (h >= h0 && f == 0.0 && !output && !in_film) continue;
+    const unsigned flags = (h < h0 ? 1u : 0u) | (parts.above_min ? 2u : 0u) | (h < 0.0 ? 4u : 0u) |
+                           (parts.contact > 0.0 ? 8u : 0u);
+    const bool switched = flags != last_flags;
+    last_flags = flags;
+    double v = p.vi - p.vj;
+    if (h < 0.0) out.max_overlap = std::max(out.max_overlap, -h);
+    if (!switched && !output && s.readout == DemReadout::paper) continue;
     // the film's switch: the h_min crossing (for washino the force stays on, with h_min)
     const bool viscous_on = parts.above_min;
     const double t = t0 + static_cast<double>(n) * dt;  // computed here, off the hot path
-    double v = p.vi - p.vj;
     if (!touched && h < 0.0 && c.model.contact == ContactLaw::instantaneous && v > 0.0) {
       // instantaneous contact: the relative velocity reverses at the end of this step
       const double v_after = kernels::instantaneous_rebound(c.restitution_dry, v);
@@ -169,7 +179,6 @@ Outcome solve_plain(const Case& c, const CollisionModel& model, Outcome out) {
       in_contact = false;
       released = true;
     }
-    if (h < 0.0) out.max_overlap = std::max(out.max_overlap, -h);
 
     if (s.readout == DemReadout::film_exit) {
       if (touched && released && h >= h0) {
