@@ -4,6 +4,11 @@
 #include <limits>
 #include <optional>
 
+#include <memory>
+#include <vector>
+
+#include <gsl/gsl_min.h>
+
 #include "src/errors.hpp"
 #include "src/gsl_raii.hpp"
 #include "src/kernels/lubrication.hpp"
@@ -51,23 +56,54 @@ double stopping_gap(const Dimensionless& d) {
   return std::exp(s);
 }
 
+/// Brent minimisation of F on [lo, hi] from an interior guess with F(guess) below both ends.
+template <class Fn>
+double minimise(Fn& F, double lo, double guess, double hi) {
+  struct MinimizerDeleter {
+    void operator()(gsl_min_fminimizer* m) const noexcept { gsl_min_fminimizer_free(m); }
+  };
+  gsl_function fn;
+  fn.function = [](double x, void* p) { return (*static_cast<Fn*>(p))(x); };
+  fn.params = &F;
+  std::unique_ptr<gsl_min_fminimizer, MinimizerDeleter> m(gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent));
+  gsl::check(gsl_min_fminimizer_set(m.get(), &fn, guess, lo, hi), "closed form: switch-off minimum");
+  for (int it = 0; it < 200; ++it) {
+    gsl::check(gsl_min_fminimizer_iterate(m.get()), "closed form: switch-off minimum");
+    if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m.get()), gsl_min_fminimizer_x_upper(m.get()), 0.0, 1e-14) ==
+        GSL_SUCCESS) {
+      break;
+    }
+  }
+  return gsl_min_fminimizer_x_minimum(m.get());
+}
+
 /// First u below 1 where u = h_gt(V(u))/h0 while approaching, i.e. F(u) = u^2 - g^2 V(u)
-/// turns negative; F > 0 at u = 1 and at u_stop. Scans a geometric grid in u - u_stop (the
-/// crossing is on the branch where V/u^2 still rises) and refines the bracket with Brent.
+/// turns negative; F > 0 at u = 1 and at u_stop. Scans a geometric grid in u - u_stop for the
+/// first sign change (then Brent); if there is none, a negative dip narrower than the grid may
+/// hide at a local minimum of the grid values, so each one, from u = 1 down, is refined by
+/// Brent minimisation before the approach is declared arrested.
 std::optional<double> glass_transition_switch_off(const Dimensionless& d, double u_stop) {
   auto F = [&](double u) { return u * u - d.gt_scale * d.gt_scale * d.approach_speed(u); };
   const int points = 4000;
-  const double span = 1.0 - u_stop;
   const double ratio = std::pow(1e-15, 1.0 / points);
-  double u_prev = 1.0;
-  double dist = span;
+  std::vector<double> us = {1.0}, fs = {F(1.0)};
+  double dist = 1.0 - u_stop;
   for (int k = 1; k <= points; ++k) {
     dist *= ratio;
     const double u = u_stop + dist;
-    if (F(u) <= 0.0) {
-      return gsl::brent_root(F, u, u_prev, 0.0, 1e-14, "closed form: glass-transition switch-off");
+    const double f = F(u);
+    if (f <= 0.0) {
+      return gsl::brent_root(F, u, us.back(), 0.0, 1e-14, "closed form: glass-transition switch-off");
     }
-    u_prev = u;
+    us.push_back(u);
+    fs.push_back(f);
+  }
+  for (std::size_t k = 1; k + 1 < us.size(); ++k) {
+    if (!(fs[k] < fs[k - 1] && fs[k] < fs[k + 1])) continue;
+    const double u_min = minimise(F, us[k + 1], us[k], us[k - 1]);
+    if (F(u_min) <= 0.0) {
+      return gsl::brent_root(F, u_min, us[k - 1], 0.0, 1e-14, "closed form: glass-transition switch-off");
+    }
   }
   return std::nullopt;
 }
