@@ -33,6 +33,7 @@ configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular
 add_subdirectory(src)
 add_subdirectory(reference)
 add_subdirectory(validation)
+add_subdirectory(sph)
 add_subdirectory(src/cli)
 
 include(CTest)

@@ -24,6 +24,10 @@ target_link_libraries(validation_tests PRIVATE pendular_validation GTest::gtest_
 target_compile_definitions(validation_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(validation_tests PROPERTIES LABELS validation)
 
+add_executable(sph_tests test_sph_operators.cpp)
+target_link_libraries(sph_tests PRIVATE pendular_sph GTest::gtest_main pendular_warnings)
+gtest_discover_tests(sph_tests PROPERTIES LABELS sph)
+
 add_executable(dem_tests test_dem.cpp)
 target_link_libraries(dem_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
 gtest_discover_tests(dem_tests PROPERTIES LABELS "dem;convergence")
