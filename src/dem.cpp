@@ -464,31 +464,36 @@ double dem_start_gap(const Case& c, double v0) {
   return c.liquid.film_thickness + (dem_free_steps + 0.5) * v0 * c.solver.dem.dt;
 }
 
-Outcome solve_dem(const Case& c, double v0) {
+namespace {
+
+/// The checks and the empty outcome every DEM run starts from.
+Outcome start_outcome(const Case& c, double v0) {
   const DemSettings& s = c.solver.dem;
   if (s.t_end / s.dt > 4e10) {
     throw InputError(fmt::format("--dt = {} with a run of {} s (model.time_limit, default 0.2 s) is {:.3g} steps; "
                                  "allowed: at most 4e10", s.dt, s.t_end, s.t_end / s.dt));
   }
-  const CollisionModel model(c, v0, dem_start_gap(c, v0));
   Outcome out;
   out.v0 = v0;
   out.St = stokes_number(c, v0);
   out.Ca = capillary_number(c, v0);
   out.rtol = nan;
   out.closest_gap = nan;
+  return out;
+}
+
+}  // namespace
+
+Outcome solve_dem(const Case& c, double v0) {
+  Outcome out = start_outcome(c, v0);
+  const CollisionModel model(c, v0, dem_start_gap(c, v0));
   if (c.solver.dem.scheme == DemScheme::plain) return solve_plain(c, model, out);
   return solve_event_aware(c, model, out, {});
 }
 
 Outcome solve_dem_observed(const Case& c, double v0, const StepObserver& observe) {
+  Outcome out = start_outcome(c, v0);
   const CollisionModel model(c, v0, dem_start_gap(c, v0));
-  Outcome out;
-  out.v0 = v0;
-  out.St = stokes_number(c, v0);
-  out.Ca = capillary_number(c, v0);
-  out.rtol = nan;
-  out.closest_gap = nan;
   observe(model.initial_time(), model.initial_state());
   return solve_event_aware(c, model, out, observe);
 }
