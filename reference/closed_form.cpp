@@ -29,7 +29,7 @@ struct Dimensionless {
 
   double truncation;  ///< A = R_d^2/(2 r* h0) for the truncated law
   [[nodiscard]] double I(double u) const {
-    return law == Lubrication::truncated ? kernels::truncated_integral(u, truncation) : film_integral(law, u);
+    return film_integral(law, u, truncation);
   }
   /// Approach speed after a viscous phase from u = 1 down to u.
   [[nodiscard]] double approach_speed(double u) const { return 1.0 - I(u) / St; }
@@ -117,12 +117,12 @@ double receding_arrest_gap(const Dimensionless& d, double u_out, double w_out) {
 
 }  // namespace
 
-double film_integral(Lubrication law, double u) {
+double film_integral(Lubrication law, double u, double truncation) {
   switch (law) {
     case Lubrication::davis: return kernels::davis_integral(u);
     case Lubrication::reynolds: return kernels::reynolds_integral(u);
-    case Lubrication::truncated:  // needs the domain: see Dimensionless::I
-    case Lubrication::washino:
+    case Lubrication::truncated: return kernels::truncated_integral(u, truncation);
+    case Lubrication::washino: throw InputError("the washino law has no film integral (its force acts in contact)");
     case Lubrication::none: return 0.0;
   }
   return 0.0;

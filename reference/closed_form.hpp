@@ -16,7 +16,9 @@ namespace pendular {
 /// NaN), the closest gap, the signed outcome and the energy account. Solver stats are zero.
 Outcome solve_closed_form(const Case& c, double v0);
 
-/// The film integral I(u) of the case's lubrication law (0 for `none`).
-double film_integral(Lubrication law, double u);
+/// The film integral I(u) of a lubrication law (0 for `none`); `truncation` is
+/// A = R_d^2/(2 r* h0), used by the truncated law only. Throws InputError for washino, which
+/// has none (its force acts in contact).
+double film_integral(Lubrication law, double u, double truncation);
 
 }  // namespace pendular

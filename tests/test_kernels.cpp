@@ -23,7 +23,6 @@ TEST(Hertz, DampingOpposesTheOverlapRate) {
   EXPECT_LT(hertz_force(p, 1e-6, -0.1), hertz_force(p, 1e-6, 0.0));
   EXPECT_LT(hertz_force(p, 1e-9, -0.5), 0.0);            // unclipped: attractive near the end
   EXPECT_EQ(hertz_force_limited(p, 1e-9, -0.5), 0.0);    // clipped at zero
-  EXPECT_NEAR(hertz_force(p, 1e-6, 0.1) - hertz_force(p, 1e-6, 0.0), hertz_damping_force(p, 1e-6, 0.1), 1e-9);
 }
 
 TEST(Hertz, LiggghtsBeta) {

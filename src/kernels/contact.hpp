@@ -38,13 +38,6 @@ struct HertzParams {
   return k_n * overlap + gamma_n * overlap_rate;
 }
 
-/// The damping part alone, gamma_n d(delta)/dt: its work is the contact dissipation.
-[[nodiscard]] inline double hertz_damping_force(const HertzParams& p, double overlap,
-                                                double overlap_rate) noexcept {
-  const double s_n = 2.0 * p.effective_modulus * std::sqrt(p.reduced_radius * overlap);
-  return -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(s_n * p.reduced_mass) * overlap_rate;
-}
-
 /// The Hertz force clipped at zero (no tension; LIGGGHTS `limitForce on`).
 [[nodiscard]] inline double hertz_force_limited(const HertzParams& p, double overlap,
                                                 double overlap_rate) noexcept {
