@@ -283,10 +283,10 @@ void write_fit_plot(const std::string& folder, const std::vector<validation::Mea
   const auto path = [&](const std::string& f) { return (std::filesystem::path(folder) / f).string(); };
   {
     std::ofstream pts(path("fit_points.csv"));
-    pts << "# measured points: St, e, e error bar (one sigma, e_sigma and v0_sigma through the slope)\n";
+    pts << "# measured points: St, e, e error bar (one sigma, e_sigma and v0_sigma through the slope), series\n";
     for (const auto& f : fits) {
       for (std::size_t i = 0; i < f.St.size(); ++i) {
-        pts << fmt::format("{:.10g},{:.10g},{:.10g}\n", f.St[i], f.e_measured[i], f.sigma[i]);
+        pts << fmt::format("{:.10g},{:.10g},{:.10g},{}\n", f.St[i], f.e_measured[i], f.sigma[i], f.point_series[i]);
       }
     }
     std::ofstream curves(path("fit_curves.csv"));
