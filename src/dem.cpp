@@ -74,7 +74,6 @@ struct StateForce {
   struct Parts {
     double contact = 0.0;  ///< solid contact force
     double viscous = 0.0;  ///< film force
-    bool viscous_on = false;
     bool above_min = false;  ///< h > h_min(v): washino's force uses h itself there, h_min below
     [[nodiscard]] double total() const noexcept { return contact + viscous; }
   };
@@ -84,10 +83,7 @@ struct StateForce {
     if (hertz && h < 0.0) f.contact = model.contact_force(-h, v);
     if (law == Lubrication::none || h >= h0) return f;
     f.above_min = h > model.min_separation(v);
-    if (law == Lubrication::washino || f.above_min) {
-      f.viscous_on = true;
-      f.viscous = model.viscous_force(h, v);
-    }
+    if (law == Lubrication::washino || f.above_min) f.viscous = model.viscous_force(h, v);
     return f;
   }
 };
