@@ -15,6 +15,7 @@ target_compile_options(pendular_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
 find_package(SUNDIALS 6 REQUIRED)
 find_package(GSL REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of input files in reports
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

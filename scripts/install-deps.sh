@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config git
   libsundials-dev libgsl-dev libeigen3-dev libhdf5-dev
   libgtest-dev libbenchmark-dev
-  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev libssl-dev
   gnuplot-nox python3
   libopencv-imgproc-dev libopencv-imgcodecs-dev
   liggghts python3-pysph

@@ -10,6 +10,7 @@ add_library(pendular_core
   io/table.cpp
   io/metadata.cpp
   io/atomic_file.cpp
+  io/file_hash.cpp
 )
 add_library(pendular::core ALIAS pendular_core)
 target_include_directories(pendular_core PUBLIC
@@ -18,4 +19,4 @@ target_include_directories(pendular_core PUBLIC
 target_link_libraries(pendular_core
   PUBLIC GSL::gsl fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
          SUNDIALS::cvode_shared
-  PRIVATE pendular_warnings HDF5::HDF5)
+  PRIVATE pendular_warnings HDF5::HDF5 OpenSSL::Crypto)

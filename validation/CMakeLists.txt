@@ -11,9 +11,13 @@ add_library(pendular_validation
   fitting.cpp
   film.cpp
   synthesize.cpp
+  discrepancy_model.cpp
+  model_fit.cpp
+  gp_floor.cpp
+  discrepancy.cpp
 )
 add_library(pendular::validation ALIAS pendular_validation)
 target_include_directories(pendular_validation SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})
 target_link_libraries(pendular_validation
-  PUBLIC pendular_reference ${OPENCV_IMGCODECS_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY}
+  PUBLIC pendular_reference Eigen3::Eigen ${OPENCV_IMGCODECS_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY}
   PRIVATE pendular_warnings)

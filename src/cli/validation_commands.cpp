@@ -15,6 +15,7 @@
 
 #include "reference/closed_form.hpp"
 #include "src/case_io.hpp"
+#include "src/cli/discrepancy_command.hpp"
 #include "src/cli/validation_report.hpp"
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
@@ -22,7 +23,6 @@
 #include "src/io/table.hpp"
 #include "validation/film.hpp"
 #include "validation/fitting.hpp"
-#include "validation/synthesize.hpp"
 #include "validation/synthesize.hpp"
 #include "validation/tracking.hpp"
 
@@ -367,6 +367,7 @@ void register_validation_commands(CLI::App& app) {
   add_fit(app);
   add_validate(app);
   add_film(app);
+  add_discrepancy(app);
 }
 
 }  // namespace pendular::cli

@@ -1,0 +1,10 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace pendular::cli {
+
+/// `pendular discrepancy --data FILE.csv --baseline glass-transition|constant [--effects LIST]
+/// [--report DIR] [--json]` (issue 6; validation/discrepancy.hpp).
+void add_discrepancy(CLI::App& app);
+
+}  // namespace pendular::cli

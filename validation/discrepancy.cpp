@@ -1,0 +1,520 @@
+#include "validation/discrepancy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+
+#include <fmt/format.h>
+#include <gsl/gsl_cdf.h>
+
+#include "src/errors.hpp"
+#include "validation/gp_floor.hpp"
+
+namespace pendular::validation {
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+Index idx(std::size_t i) { return static_cast<Index>(i); }
+
+void say(const DiscrepancySettings& s, const std::string& line) {
+  if (s.progress) s.progress(line);
+}
+
+/// Bad input the workflow cannot analyse: too few points, series without variation.
+void check_data(const DataSet& data, const ModelSpec& spec) {
+  const std::size_t n = data.points.size();
+  const std::size_t needed = spec.global_count() + 2 + 3;
+  if (n < needed) {
+    throw InputError(fmt::format("--data: {} points are too few to fit the {} baseline ({} parameters) and test a "
+                                 "candidate; at least {} are needed",
+                                 n, to_string(spec.baseline), spec.global_count(), needed));
+  }
+  for (std::size_t s = 0; s < data.series.size(); ++s) {
+    double vlo = std::numeric_limits<double>::infinity(), vhi = -vlo, elo = vlo, ehi = -vlo;
+    int count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (data.series_of[i] != s) continue;
+      const Measurement& m = data.points[i];
+      vlo = std::min(vlo, m.v0);
+      vhi = std::max(vhi, m.v0);
+      elo = std::min(elo, m.e);
+      ehi = std::max(ehi, m.e);
+      ++count;
+    }
+    if (count < 3 || vhi <= vlo * (1.0 + 1e-9) || ehi <= elo) {
+      throw InputError(fmt::format("--data: series {} has {} point(s) with v0 in [{:g}, {:g}] m/s and e in [{:g}, {:g}]; "
+                                   "a series needs at least 3 points whose v0 and e vary",
+                                   data.series[s], count, vlo, vhi, elo, ehi));
+    }
+  }
+}
+
+double chi2_q(double chi2, int dof) { return dof > 0 ? gsl_cdf_chisq_Q(chi2, dof) : 1.0; }
+
+/// The starting baseline: a scan of each baseline parameter (the closed form is cheap), the
+/// offsets at 0. e(St) is flat where the spheres stick, so a local method needs this start.
+std::vector<double> baseline_start(const DataSet& data, const ModelSpec& spec, const std::vector<double>& sigma) {
+  std::vector<double> theta(spec.size(), 0.0);
+  const std::size_t n = data.points.size();
+  for (std::size_t k = 0; k < spec.baseline_count(); ++k) {
+    double lo = std::log(1e4), hi = std::log(1e11);
+    if (spec.baseline == Baseline::constant) {
+      double h0 = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (data.class_of[i] == k) h0 = std::min(h0, data.points[i].collision.liquid.film_thickness);
+      }
+      lo = std::log(1e-8);
+      hi = std::log(0.9 * h0);
+    }
+    double best = std::numeric_limits<double>::infinity(), best_x = lo;
+    for (int g = 0; g <= 40; ++g) {
+      theta[k] = lo + (hi - lo) * g / 40.0;
+      double chi2 = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (spec.baseline == Baseline::constant && data.class_of[i] != k) continue;
+        const double r = (data.points[i].e - predict(data, i, spec, theta)) / sigma[i];
+        chi2 += r * r;
+      }
+      if (chi2 < best) {
+        best = chi2;
+        best_x = theta[k];
+      }
+    }
+    theta[k] = best_x;
+  }
+  return theta;
+}
+
+ModelSummary summarise(const Fit& fit, const DataSet& data) {
+  ModelSummary m;
+  m.name = fit.spec.name();
+  for (std::size_t k = 0; k < fit.spec.size(); ++k) m.parameter_names.push_back(fit.spec.parameter_name(k, data));
+  m.theta = fit.theta;
+  m.theta_se = fit.theta_se;
+  m.chi2 = fit.chi2;
+  m.dof = fit.dof;
+  m.gof_p = chi2_q(fit.chi2, fit.dof);
+  m.e_model = fit.e_model;
+  return m;
+}
+
+/// The whitened change of the model when candidate c at strength x joins the fitted baseline.
+VectorXd signature(const DataSet& data, const Fit& base, const Candidate& c, double x, const std::vector<double>& sigma) {
+  const ModelSpec spec = with_effect(base.spec, c);
+  std::vector<double> theta = base.theta;
+  theta.insert(theta.begin() + static_cast<std::ptrdiff_t>(spec.strength_index()), std::log(x));
+  VectorXd d = VectorXd::Zero(base.residual.size());
+  for (std::size_t i = 0; i < data.points.size(); ++i) {
+    d(idx(i)) = (predict(data, i, spec, theta) - base.e_model[i]) / sigma[i];
+  }
+  return d;
+}
+
+struct Screen {
+  std::vector<std::vector<double>> strengths;   ///< per candidate, the grid
+  std::vector<std::vector<VectorXd>> raw, projected;
+};
+
+/// Projection off the columns of J: v - Q (Q^T v).
+struct Projector {
+  MatrixXd Q;
+  explicit Projector(const MatrixXd& J) {
+    Eigen::ColPivHouseholderQR<MatrixXd> qr(J);
+    const Index rank = qr.rank();
+    Q = MatrixXd(qr.householderQ()).leftCols(rank);
+  }
+  [[nodiscard]] VectorXd operator()(const VectorXd& v) const { return v - Q * (Q.transpose() * v); }
+};
+
+double gain(const VectorXd& r, const VectorXd& u) { return 2.0 * r.dot(u) - u.squaredNorm(); }
+
+/// (1 - a) quantile of max(0, max_j gain(P z, u_j)) over z ~ N(0, I).
+double null_quantile(const std::vector<VectorXd>& u, double a, int draws, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss;
+  const Index rows = u.front().size();
+  MatrixXd U(rows, idx(u.size()));
+  VectorXd norms(idx(u.size()));
+  for (std::size_t j = 0; j < u.size(); ++j) {
+    U.col(idx(j)) = u[j];
+    norms(idx(j)) = u[j].squaredNorm();
+  }
+  std::vector<double> maxima(static_cast<std::size_t>(draws));
+  VectorXd z(rows);
+  for (int t = 0; t < draws; ++t) {
+    for (Index k = 0; k < rows; ++k) z(k) = gauss(rng);
+    // u_j are projected, so (P z)^T u_j = z^T u_j
+    const VectorXd g = 2.0 * (U.transpose() * z) - norms;
+    maxima[static_cast<std::size_t>(t)] = std::max(0.0, g.maxCoeff());
+  }
+  const auto q = static_cast<std::size_t>(std::ceil((1.0 - a) * draws)) - 1;
+  std::nth_element(maxima.begin(), maxima.begin() + static_cast<std::ptrdiff_t>(q), maxima.end());
+  return maxima[q];
+}
+
+/// Linearised leave-one-series-out gap of the baseline plus, optionally, one of the grid's
+/// signatures (the strength chosen on the training series).
+double linear_cv_gap(const DataSet& data, const Fit& base, const NoiseModel& noise, const std::vector<VectorXd>& grid) {
+  const std::size_t n = data.points.size();
+  const ModelSpec& spec = base.spec;
+  const Index rows = base.residual.size();
+  const auto g = idx(spec.global_count());
+  double total = 0.0;
+  for (std::size_t s = 0; s < data.series.size(); ++s) {
+    VectorXd w = VectorXd::Ones(rows);
+    std::vector<Index> held;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (data.series_of[i] == s) {
+        w(idx(i)) = 0.0;
+        held.push_back(idx(i));
+      }
+    }
+    const MatrixXd JT = w.asDiagonal() * base.jacobian;
+    const auto solver = JT.completeOrthogonalDecomposition();
+    const MatrixXd cov = (JT.transpose() * JT).completeOrthogonalDecomposition().pseudoInverse().topLeftCorner(g, g);
+    double best_train = std::numeric_limits<double>::infinity();
+    VectorXd best_resid;
+    auto consider = [&](const VectorXd& d) {
+      const VectorXd target = base.residual - d;
+      const VectorXd delta = solver.solve(VectorXd(w.asDiagonal() * target));
+      const VectorXd resid = target - base.jacobian * delta;
+      const double train = (w.asDiagonal() * resid).squaredNorm();
+      if (train < best_train) {
+        best_train = train;
+        best_resid = resid;
+      }
+    };
+    consider(VectorXd::Zero(rows));
+    for (const VectorXd& d : grid) consider(d);
+    const auto m = idx(held.size());
+    VectorXd r(m);
+    MatrixXd Jg(m, g), Jo(m, 2);
+    for (Index a = 0; a < m; ++a) {
+      r(a) = best_resid(held[static_cast<std::size_t>(a)]);
+      Jg.row(a) = base.jacobian.row(held[static_cast<std::size_t>(a)]).head(g);
+      Jo(a, 0) = base.jacobian(held[static_cast<std::size_t>(a)], idx(spec.viscosity_index(s)));
+      Jo(a, 1) = base.jacobian(held[static_cast<std::size_t>(a)], idx(spec.film_index(s)));
+    }
+    Eigen::Matrix2d prior = Eigen::Matrix2d::Zero();
+    prior(0, 0) = noise.viscosity_offset * noise.viscosity_offset;
+    prior(1, 1) = noise.film_offset * noise.film_offset;
+    const MatrixXd Sigma = MatrixXd::Identity(m, m) + Jo * prior * Jo.transpose() + Jg * cov * Jg.transpose();
+    total += r.dot(Sigma.ldlt().solve(r));
+  }
+  return total / static_cast<double>(n);
+}
+
+/// Leave-one-series-out refits of a model from its full-data fit: the gap and its per-series
+/// parts; the held-out predictions for the floor.
+struct CrossValidation {
+  double gap = 0.0;
+  std::vector<double> per_series;
+  std::vector<HeldOut> held;
+  std::vector<Fit> folds;
+};
+
+CrossValidation cross_validate(const DataSet& data, const Fit& full, const NoiseModel& noise,
+                               const std::vector<double>& sigma) {
+  CrossValidation cv;
+  double total = 0.0;
+  for (std::size_t s = 0; s < data.series.size(); ++s) {
+    std::vector<bool> used(data.points.size());
+    for (std::size_t i = 0; i < used.size(); ++i) used[i] = data.series_of[i] != s;
+    std::vector<double> start = full.theta;
+    start[full.spec.viscosity_index(s)] = 0.0;
+    start[full.spec.film_index(s)] = 0.0;
+    Fit fold = fit_model(data, full.spec, noise, sigma, start, used);
+    HeldOut h = held_out(data, fold, noise, sigma, s);
+    const double score = h.score();
+    total += score;
+    cv.per_series.push_back(score / static_cast<double>(h.points.size()));
+    cv.held.push_back(std::move(h));
+    cv.folds.push_back(std::move(fold));
+  }
+  cv.gap = total / static_cast<double>(data.points.size());
+  return cv;
+}
+
+/// Where the two models differ most, in units of one collision's sigma: each series' spheres at
+/// speeds from half its lowest to twice its highest, with the viscosity and film scaled.
+SeparatingMeasurement separate(const DataSet& data, const CandidateScore& a, const CandidateScore& b,
+                               const ModelSpec& base) {
+  SeparatingMeasurement best;
+  best.first = a.id;
+  best.second = b.id;
+  const ModelSpec sa = with_effect(base, find_candidate(a.id)), sb = with_effect(base, find_candidate(b.id));
+  for (std::size_t s = 0; s < data.series.size(); ++s) {
+    std::size_t first = 0;
+    double vlo = std::numeric_limits<double>::infinity(), vhi = 0.0, sv = 0.0;
+    int count = 0;
+    for (std::size_t i = 0; i < data.points.size(); ++i) {
+      if (data.series_of[i] != s) continue;
+      if (count++ == 0) first = i;
+      vlo = std::min(vlo, data.points[i].v0);
+      vhi = std::max(vhi, data.points[i].v0);
+      const double v0s = data.points[i].v0_sigma;
+      sv += std::isnan(v0s) ? data.points[i].e_sigma * data.points[i].v0 : v0s;
+    }
+    sv /= count;
+    const Case ca = point_case(data, first, sa, a.theta), cb = point_case(data, first, sb, b.theta);
+    for (const double mu_factor : {1.0 / 3.0, 1.0, 3.0}) {
+      for (const double h_factor : {0.5, 1.0, 2.0}) {
+        for (int k = 0; k < 10; ++k) {
+          const double v0 = 0.5 * vlo * std::pow(4.0 * vhi / vlo, k / 9.0);
+          Case xa = ca, xb = cb;
+          for (Case* c : {&xa, &xb}) {
+            c->liquid.viscosity *= mu_factor;
+            c->liquid.film_thickness *= h_factor;
+            const double cap = 0.95 * c->liquid.film_thickness;
+            c->model.roughness = std::min(c->model.roughness, cap);
+            c->model.effects.roughness = std::min(c->model.effects.roughness, cap);
+          }
+          double ea = 0.0, eb = 0.0;
+          try {
+            validate(xa);
+            validate(xb);
+            ea = restitution(xa, v0);
+            eb = restitution(xb, v0);
+          } catch (const InputError&) {
+            continue;  // a scaled film the bridge does not outlast: not a measurement to propose
+          }
+          const double se = sv * std::sqrt(1.0 + 0.5 * (ea * ea + eb * eb)) / v0;
+          const double sep = std::abs(ea - eb) / se;
+          if (sep > best.separation) {
+            best.separation = sep;
+            best.series = data.series[s];
+            best.v0 = v0;
+            best.viscosity = xa.liquid.viscosity;
+            best.film_thickness = xa.liquid.film_thickness;
+            best.e_first = ea;
+            best.e_second = eb;
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settings) {
+  const std::vector<const Candidate*> candidates =
+      settings.candidates.empty() ? parse_candidates("all") : settings.candidates;
+  ModelSpec spec = baseline_spec(settings.baseline, data);
+  spec.rtol = settings.rtol;
+  check_data(data, spec);
+  DiscrepancyResult out;
+  out.alpha_gof = settings.alpha * settings.gof_share;
+  out.alpha_screen = settings.alpha - out.alpha_gof;
+  const std::size_t n = data.points.size();
+  for (const Measurement& m : data.points) out.St.push_back(stokes_number(m.collision, m.v0));
+
+  // 1. baseline fit; sigmas re-evaluated once at its optimum, then fixed for every model
+  say(settings, "fitting the " + spec.name() + " baseline");
+  std::vector<double> sigma = effective_sigmas(data, spec, std::vector<double>(spec.size(), 0.0));
+  std::vector<double> start = baseline_start(data, spec, sigma);
+  sigma = effective_sigmas(data, spec, start);
+  Fit base = fit_model(data, spec, settings.noise, sigma, start);
+  sigma = effective_sigmas(data, spec, base.theta);
+  base = fit_model(data, spec, settings.noise, sigma, base.theta);
+  out.sigma = sigma;
+  out.baseline = summarise(base, data);
+
+  // 2. screening and the family-wise threshold
+  say(settings, fmt::format("screening {} candidates at {} strengths each", candidates.size(), settings.grid));
+  const Projector P(base.jacobian);
+  const VectorXd r = P(base.residual);
+  std::vector<VectorXd> all_projected;
+  std::vector<std::vector<VectorXd>> projected(candidates.size()), raw(candidates.size());
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const Candidate& c = *candidates[k];
+    CandidateScore score;
+    score.id = c.id;
+    for (int g = 0; g < settings.grid; ++g) {
+      const double x = c.scan_lo * std::pow(c.scan_hi / c.scan_lo, settings.grid > 1 ? g / (settings.grid - 1.0) : 0.0);
+      VectorXd d;
+      try {
+        d = signature(data, base, c, x, sigma);
+      } catch (const NumericalError& e) {
+        // an extreme of the scan the solver cannot finish (a bridge creeping apart for
+        // seconds): left out of the screen and of its threshold alike
+        out.notes.push_back(fmt::format("screening {} at {:g} left out: {}", c.id, x, e.what()));
+        continue;
+      }
+      const VectorXd u = P(d);
+      raw[k].push_back(d);
+      projected[k].push_back(u);
+      all_projected.push_back(u);
+      const double t = gain(r, u);
+      if (t > score.screen_statistic || projected[k].size() == 1) {
+        score.screen_statistic = std::max(0.0, t);
+        score.screen_strength = x;
+        score.noncentrality = u.norm();
+        score.identifiability = d.norm() > 0.0 ? u.norm() / d.norm() : 0.0;
+      }
+    }
+    out.candidates.push_back(score);
+  }
+  out.threshold = null_quantile(all_projected, out.alpha_screen, settings.draws, settings.seed);
+  const double gof_p = out.baseline.gof_p;
+  for (CandidateScore& c : out.candidates) {
+    c.passes = c.screen_statistic > out.threshold;
+    out.max_statistic = std::max(out.max_statistic, c.screen_statistic);
+  }
+  out.discrepancy = out.max_statistic > out.threshold || gof_p < out.alpha_gof;
+
+  // confusion: cosines between projected signatures at a noncentrality near 4 (the design's view)
+  const std::size_t K = candidates.size();
+  std::vector<VectorXd> reference(K);
+  for (std::size_t k = 0; k < K; ++k) {
+    std::size_t pick = 0;
+    for (std::size_t g = 0; g < projected[k].size(); ++g) {
+      if (std::abs(std::log(projected[k][g].norm() / 4.0)) < std::abs(std::log(projected[k][pick].norm() / 4.0))) pick = g;
+    }
+    reference[k] = projected[k].empty() ? VectorXd::Zero(base.residual.size()) : projected[k][pick];
+  }
+  out.confusion.assign(K, std::vector<double>(K, 0.0));
+  for (std::size_t j = 0; j < K; ++j) {
+    for (std::size_t k = 0; k < K; ++k) {
+      const double den = reference[j].norm() * reference[k].norm();
+      out.confusion[j][k] = den > 0.0 ? reference[j].dot(reference[k]) / den : 0.0;
+    }
+  }
+  for (std::size_t k = 0; k < K; ++k) out.candidates[k].cv_gap_linear = linear_cv_gap(data, base, settings.noise, raw[k]);
+  out.gap_before_linear = linear_cv_gap(data, base, settings.noise, {});
+
+  // 3. refits of the candidates that pass
+  for (std::size_t k = 0; k < K; ++k) {
+    CandidateScore& c = out.candidates[k];
+    if (!c.passes) continue;
+    say(settings, "refitting " + spec.name() + " + " + c.id);
+    const ModelSpec ks = with_effect(spec, *candidates[k]);
+    std::vector<double> s0 = base.theta;
+    s0.insert(s0.begin() + static_cast<std::ptrdiff_t>(ks.strength_index()), std::log(c.screen_strength));
+    Fit f;
+    try {
+      f = fit_model(data, ks, settings.noise, sigma, s0);
+    } catch (const NumericalError& e) {
+      c.refit_error = e.what();
+      out.notes.push_back("refit of " + c.id + " failed: " + c.refit_error);
+      continue;
+    }
+    c.refitted = true;
+    c.theta = f.theta;
+    c.strength = std::exp(f.theta[ks.strength_index()]);
+    c.strength_se = c.strength * f.theta_se[ks.strength_index()];
+    c.chi2 = f.chi2;
+    c.delta_chi2 = base.chi2 - f.chi2;
+    const double npts = static_cast<double>(f.points);
+    c.aic = f.chi2 + 2.0 * static_cast<double>(ks.global_count());
+    c.bic = f.chi2 + static_cast<double>(ks.global_count()) * std::log(npts);
+    c.gof_p = chi2_q(f.chi2, f.dof);
+    c.plausible = c.strength >= candidates[k]->plausible_lo && c.strength <= candidates[k]->plausible_hi;
+    c.viable = c.plausible && c.gof_p >= settings.gof_level;
+    c.e_model = f.e_model;
+  }
+
+  // 4. decision
+  const CandidateScore* best = nullptr;   // best refitted
+  const CandidateScore* chosen = nullptr; // best viable
+  for (const CandidateScore& c : out.candidates) {
+    if (!c.refitted) continue;
+    if (!best || c.delta_chi2 > best->delta_chi2) best = &c;
+    if (c.viable && (!chosen || c.delta_chi2 > chosen->delta_chi2)) chosen = &c;
+  }
+  auto describe = [&](const CandidateScore& c) {
+    return fmt::format("{}: chi2 gain {:.2f}, strength {:.3g} +- {:.2g}{}, goodness-of-fit p = {:.3g}", c.id,
+                       c.delta_chi2, c.strength, c.strength_se, c.plausible ? "" : " (implausible)", c.gof_p);
+  };
+  if (!out.discrepancy) {
+    out.decision = "none";
+    out.reasons.push_back(fmt::format("no candidate's screen statistic exceeds the family-wise threshold {:.2f} "
+                                      "(largest {:.2f}) and the baseline fits (chi2 = {:.1f} on {} dof, p = {:.3g})",
+                                      out.threshold, out.max_statistic, base.chi2, base.dof, gof_p));
+  } else if (!chosen) {
+    out.decision = "unexplained";
+    if (!best) {
+      out.reasons.push_back(fmt::format("the baseline fails its goodness of fit (chi2 = {:.1f} on {} dof, p = {:.3g} < "
+                                        "{:.3g}) but no candidate's signature passes the threshold {:.2f}",
+                                        base.chi2, base.dof, gof_p, out.alpha_gof, out.threshold));
+    } else {
+      for (const CandidateScore& c : out.candidates) {
+        if (c.refitted) out.reasons.push_back("not viable: " + describe(c));
+      }
+    }
+  } else if (best != chosen && best->delta_chi2 - chosen->delta_chi2 > settings.margin) {
+    out.decision = "unexplained";
+    out.reasons.push_back("the data prefer a candidate that is not viable: " + describe(*best));
+    out.reasons.push_back("the best viable one explains less: " + describe(*chosen));
+  } else {
+    std::vector<const CandidateScore*> rivals;
+    for (const CandidateScore& c : out.candidates) {
+      if (&c != chosen && c.viable && chosen->delta_chi2 - c.delta_chi2 <= settings.margin) rivals.push_back(&c);
+    }
+    if (rivals.empty()) {
+      out.decision = "named";
+      out.effect = chosen->id;
+      out.reasons.push_back("named: " + describe(*chosen));
+      for (const CandidateScore& c : out.candidates) {
+        if (c.refitted && &c != chosen) {
+          out.reasons.push_back(fmt::format("behind by {:.2f} (margin {:.1f}): ", chosen->delta_chi2 - c.delta_chi2,
+                                            settings.margin) + describe(c));
+        }
+      }
+    } else {
+      out.decision = "ambiguous";
+      out.ambiguous_set.push_back(chosen->id);
+      out.reasons.push_back("viable: " + describe(*chosen));
+      for (const CandidateScore* c : rivals) {
+        out.ambiguous_set.push_back(c->id);
+        out.reasons.push_back(fmt::format("within {:.1f} of it: ", settings.margin) + describe(*c));
+      }
+      say(settings, "searching the measurement that separates " + chosen->id + " from " + rivals.front()->id);
+      out.separating = separate(data, *chosen, *rivals.front(), spec);
+    }
+  }
+
+  // 5. gaps on held-out series
+  say(settings, "leave-one-series-out refits of the baseline");
+  const CrossValidation before = cross_validate(data, base, settings.noise, sigma);
+  out.gap_before = before.gap;
+  out.gap_before_series = before.per_series;
+  if (out.effect) {
+    const Candidate& c = find_candidate(*out.effect);
+    const ModelSpec ks = with_effect(spec, c);
+    const CandidateScore& score = *chosen;
+    say(settings, "leave-one-series-out refits of " + ks.name());
+    Fit named = fit_model(data, ks, settings.noise, sigma, score.theta);
+    out.final_model = summarise(named, data);
+    const CrossValidation after = cross_validate(data, named, settings.noise, sigma);
+    out.gap_after = after.gap;
+    out.gap_after_series = after.per_series;
+  }
+  if (settings.floor) {
+    say(settings, "Gaussian-process floor");
+    std::vector<GpFold> folds;
+    for (std::size_t s = 0; s < data.series.size(); ++s) {
+      GpFold f;
+      f.held = before.held[s];
+      for (std::size_t i = 0; i < n; ++i) {
+        if (data.series_of[i] != s) {
+          f.train_points.push_back(i);
+          f.train_residual.push_back(before.folds[s].residual(idx(i)));
+        }
+      }
+      folds.push_back(std::move(f));
+    }
+    std::vector<double> full_residual(n);
+    for (std::size_t i = 0; i < n; ++i) full_residual[i] = base.residual(idx(i));
+    out.gap_floor = gp_floor(data, full_residual, folds);
+  }
+  return out;
+}
+
+}  // namespace pendular::validation

@@ -1,0 +1,125 @@
+#pragma once
+/// The discrepancy workflow (issue 6; shared/research/discrepancy.md, section 4): on measured
+/// (v0, e) points, fit a baseline minimum-separation model with per-series offsets, decide whether
+/// model and data disagree, score every candidate effect of the catalogue, name one only when the
+/// data single it out, add it and report the held-out gap before and after.
+///
+/// Method, in order:
+///  1. baseline fit (validation/model_fit.hpp), sigmas fixed from it for every later model, so
+///     chi^2 differences compare like with like;
+///  2. screening: each candidate at a grid of strengths, its change of the whitened model d
+///     projected off what the baseline's own parameters can absorb (P = I - Q Q^T, Q from the
+///     QR of the baseline's Jacobian, Eigen); the linearised likelihood-ratio gain
+///     2 r^T P d - |P d|^2, maximised over the grid, is its statistic. Its family-wise threshold
+///     is the (1 - alpha_screen) quantile of the maximum over all candidates and strengths under
+///     the null, r = P z with z standard normal (Monte Carlo), which accounts for the boundary at
+///     strength 0, for the strengths that exist only under the alternative and for the
+///     correlations between candidates. A discrepancy exists if a candidate passes it or the
+///     baseline's chi^2 fails its goodness of fit at alpha_gof (alpha_screen + alpha_gof = alpha);
+///  3. every candidate that passes is refitted (strength and all baseline parameters, GSL):
+///     strength with standard error, chi^2 gain, AIC, BIC, goodness of fit, plausibility; every
+///     candidate gets a linearised leave-one-series-out gap and its identifiability (the part of
+///     its signature the baseline cannot absorb); the confusion matrix is the cosine between
+///     projected signatures at a noncentrality of about 4;
+///  4. decision: `named` when the best viable candidate (plausible strength, residuals
+///     consistent with the noise at gof_level) beats every other passing candidate by `margin`
+///     in chi^2 (= BIC: one parameter each); `ambiguous` when viable rivals are within the
+///     margin (with the measurement that would separate them); `unexplained` when a discrepancy
+///     exists but no candidate is viable or the data prefer a non-viable one; `none` otherwise;
+///  5. gaps: leave-one-series-out refits of the baseline and of the named model (the gap G is
+///     the held-out whitened chi^2 per point with its predictive covariance, 1 at the noise), and
+///     the floor a Gaussian-process discrepancy on the baseline's residuals reaches.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "validation/model_fit.hpp"
+
+namespace pendular::validation {
+
+struct DiscrepancySettings {
+  Baseline baseline = Baseline::glass_transition;
+  std::vector<const Candidate*> candidates;  ///< empty: the whole catalogue
+  NoiseModel noise;
+  double alpha = 0.05;        ///< family-wise false-alarm rate of "a discrepancy exists"
+  double gof_share = 0.2;     ///< part of alpha given to the baseline's goodness of fit
+  double gof_level = 0.01;    ///< a model whose chi^2 p-value is below this does not explain the data
+  double margin = 2.0;        ///< chi^2 (= BIC) lead the named candidate needs over any rival
+  int grid = 6;               ///< strengths per candidate in the screening
+  int draws = 20000;          ///< Monte Carlo draws for the threshold
+  std::uint64_t seed = 1;     ///< of those draws
+  double rtol = 1e-9;         ///< reference solver tolerance of the fits
+  bool floor = true;          ///< compute the Gaussian-process floor
+  std::function<void(const std::string&)> progress;  ///< one line per stage, may be empty
+};
+
+struct CandidateScore {
+  std::string id;
+  double screen_statistic = 0.0;  ///< linearised chi^2 gain, maximised over the grid
+  double screen_strength = 0.0;   ///< grid strength at that maximum
+  double noncentrality = 0.0;     ///< |P d| at the screen strength
+  double identifiability = 0.0;   ///< |P d| / |d| there, in [0, 1]
+  double cv_gap_linear = 0.0;     ///< linearised leave-one-series-out gap
+  bool passes = false;            ///< screen statistic above the family-wise threshold
+  bool refitted = false;
+  std::string refit_error;        ///< the solver's diagnosis when the refit failed
+  double strength = 0.0, strength_se = 0.0;  ///< refit
+  double chi2 = 0.0, delta_chi2 = 0.0, aic = 0.0, bic = 0.0, gof_p = 0.0;
+  bool plausible = false;
+  bool viable = false;            ///< refitted, plausible and gof_p >= gof_level
+  std::vector<double> e_model;    ///< refit, per point
+  std::vector<double> theta;      ///< refit parameters
+};
+
+struct SeparatingMeasurement {
+  std::string series;      ///< whose spheres and film
+  double v0 = 0.0;         ///< [m/s]
+  double viscosity = 0.0;  ///< [Pa s]
+  double film_thickness = 0.0;
+  std::string first, second;
+  double e_first = 0.0, e_second = 0.0;
+  double separation = 0.0;  ///< |e_first - e_second| / sigma_e of one such collision
+};
+
+struct ModelSummary {
+  std::string name;
+  std::vector<std::string> parameter_names;
+  std::vector<double> theta, theta_se;
+  double chi2 = 0.0;
+  int dof = 0;
+  double gof_p = 0.0;
+  std::vector<double> e_model;
+};
+
+struct DiscrepancyResult {
+  std::string decision;                   ///< named | ambiguous | unexplained | none
+  std::optional<std::string> effect;      ///< when named
+  std::vector<std::string> ambiguous_set; ///< when ambiguous
+  std::vector<std::string> reasons;       ///< why, one line each
+  std::vector<std::string> notes;         ///< what the solver could not do (left out, failed)
+  ModelSummary baseline;
+  std::optional<ModelSummary> final_model;  ///< baseline + the named effect
+  double threshold = 0.0;                 ///< family-wise threshold of the screen statistic
+  double alpha_screen = 0.0, alpha_gof = 0.0;
+  double max_statistic = 0.0;
+  bool discrepancy = false;
+  std::vector<CandidateScore> candidates;
+  std::vector<std::vector<double>> confusion;  ///< candidates x candidates
+  std::optional<SeparatingMeasurement> separating;
+  double gap_before = 0.0;
+  double gap_before_linear = 0.0;         ///< the baseline's gap by the screening's linearisation
+  std::optional<double> gap_after;
+  std::optional<double> gap_floor;
+  std::vector<double> gap_before_series, gap_after_series;  ///< per series
+  std::vector<double> sigma;              ///< per point
+  std::vector<double> St;                 ///< per point, nominal
+};
+
+/// Runs the workflow. Throws InputError for data it cannot analyse (too few points for the
+/// parameters, a series whose speeds or e do not vary, no uncertainties), NumericalError when
+/// a solver fails.
+DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settings);
+
+}  // namespace pendular::validation

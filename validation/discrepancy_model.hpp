@@ -1,0 +1,79 @@
+#pragma once
+/// The models the discrepancy workflow fits (issue 6): a baseline minimum-separation criterion
+/// with its free parameters, optionally one candidate effect of the catalogue with its strength,
+/// and per-series nuisance offsets of viscosity and film thickness. Every parameter is a
+/// logarithm, so strengths stay positive and "off" is the model without the effect.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "validation/measured_data.hpp"
+
+namespace pendular::validation {
+
+enum class Baseline { glass_transition, constant };
+Baseline parse_baseline(const std::string& name);
+std::string to_string(Baseline b);
+
+/// One candidate of the catalogue as the workflow fits it: its strength (what
+/// `[model.effects]` gets, or for `roughness` the factor c_R on each row's own roughness, so
+/// h_min = max(c_R Ra, h_gt)), the range where a fitted strength is physically plausible, and
+/// the range of strengths the screening scans.
+struct Candidate {
+  std::string id;
+  std::string strength;      ///< symbol of the strength
+  std::string unit;
+  double plausible_lo, plausible_hi;
+  double scan_lo, scan_hi;
+  std::string signature;     ///< one line: what it does to e(St)
+};
+
+/// The eight candidates of issue 6, in a fixed order.
+const std::vector<Candidate>& catalogue();
+/// The candidate with this id; throws InputError naming the id and the allowed ones.
+const Candidate& find_candidate(const std::string& id);
+/// A comma-separated list of ids ("all" or empty: the whole catalogue), without repeats.
+std::vector<const Candidate*> parse_candidates(const std::string& list);
+
+/// The measured points with their groups: series (for offsets and cross-validation) and
+/// roughness classes (one h_min each for the constant baseline).
+struct DataSet {
+  std::vector<Measurement> points;
+  std::vector<std::string> series;       ///< names, in order of first appearance
+  std::vector<std::size_t> series_of;    ///< per point
+  std::vector<double> classes;           ///< distinct roughness values, ascending
+  std::vector<std::size_t> class_of;     ///< per point
+};
+DataSet make_data_set(std::vector<Measurement> points);
+
+/// The parameter layout of one model: [baseline | ln strength | (ln mu, ln h0) offset per series].
+struct ModelSpec {
+  Baseline baseline = Baseline::glass_transition;
+  std::size_t class_count = 1;         ///< constant baseline: one ln h_min per roughness class
+  const Candidate* effect = nullptr;   ///< the candidate added, if any
+  std::size_t series_count = 0;
+  double rtol = 1e-9;                  ///< of the reference solver (synthetic truth uses 1e-12)
+
+  [[nodiscard]] std::size_t baseline_count() const { return baseline == Baseline::glass_transition ? 1 : class_count; }
+  [[nodiscard]] std::size_t strength_index() const { return baseline_count(); }
+  [[nodiscard]] std::size_t global_count() const { return baseline_count() + (effect ? 1 : 0); }
+  [[nodiscard]] std::size_t viscosity_index(std::size_t s) const { return global_count() + 2 * s; }
+  [[nodiscard]] std::size_t film_index(std::size_t s) const { return global_count() + 2 * s + 1; }
+  [[nodiscard]] std::size_t size() const { return global_count() + 2 * series_count; }
+  [[nodiscard]] std::string name() const;           ///< "glass-transition" or "glass-transition + capillary"
+  [[nodiscard]] std::string parameter_name(std::size_t k, const DataSet& data) const;
+};
+
+ModelSpec baseline_spec(Baseline b, const DataSet& data);
+ModelSpec with_effect(ModelSpec spec, const Candidate& c);
+
+/// The case of point i under the parameters theta (size spec.size()).
+Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta);
+
+/// e of point i at its measured v0 (closed form without effects, the reference solver with).
+double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta);
+
+/// e of an arbitrary case at v0 by the same rule.
+double restitution(const Case& c, double v0);
+
+}  // namespace pendular::validation

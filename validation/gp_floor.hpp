@@ -1,0 +1,26 @@
+#pragma once
+/// The floor a flexible discrepancy term reaches (issue 6, step 5; Kennedy & O'Hagan 2001, JRSS-B
+/// 63, 425, used only as a detector and a floor, as discrepancy.md 2.1 advises): a Gaussian
+/// process on the baseline's whitened residuals over the standardised covariates of each point
+/// (ln St, ln v0, ln mu, ln h0, ln Ra, e_dry, ln r, ln E, ln rho), squared-exponential kernel,
+/// unit white noise, its amplitude and length chosen on a grid by the log marginal likelihood of
+/// all residuals. Each held-out series is then predicted from the other series' residuals; the
+/// floor is the held-out gap of baseline plus the process's prediction (its posterior covariance
+/// added to the predictive covariance).
+#include <vector>
+
+#include "validation/model_fit.hpp"
+
+namespace pendular::validation {
+
+struct GpFold {
+  HeldOut held;                            ///< the baseline's prediction of the held-out series
+  std::vector<std::size_t> train_points;   ///< the points of the other series
+  std::vector<double> train_residual;      ///< their whitened residuals under the fold's fit
+};
+
+/// The floor gap; `residual` are the whitened residuals of the full-data baseline fit per point
+/// (for the hyperparameters).
+double gp_floor(const DataSet& data, const std::vector<double>& residual, const std::vector<GpFold>& folds);
+
+}  // namespace pendular::validation

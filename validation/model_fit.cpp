@@ -1,0 +1,251 @@
+#include "validation/model_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <memory>
+
+#include <fmt/format.h>
+#include <gsl/gsl_multifit_nlinear.h>
+
+#include "src/errors.hpp"
+#include "src/gsl_raii.hpp"
+
+namespace pendular::validation {
+namespace {
+
+/// Forward-difference step in a ln parameter: large against the solver's 1e-9 noise in e,
+/// small against the curvature of e in any parameter.
+constexpr double kStep = 1e-4;
+
+std::vector<double> predict_all(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta,
+                                const std::vector<bool>& used) {
+  std::vector<double> e(data.points.size(), 0.0);
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (used[i]) e[i] = predict(data, i, spec, theta);
+  }
+  return e;
+}
+
+struct Problem {
+  const DataSet* data;
+  const ModelSpec* spec;
+  const NoiseModel* noise;
+  const std::vector<double>* sigma;
+  std::vector<bool> used;
+  std::exception_ptr error;
+  std::vector<double> last_theta, last_e;  ///< the model at the last residual evaluation
+};
+
+std::vector<double> to_vector(const gsl_vector* x) {
+  std::vector<double> v(x->size);
+  for (std::size_t k = 0; k < x->size; ++k) v[k] = gsl_vector_get(x, k);
+  return v;
+}
+
+/// GSL's f = (model - obs)/sigma on the points, offset / prior sigma on the prior rows.
+void fill_residual(const Problem& p, const std::vector<double>& theta, const std::vector<double>& e, gsl_vector* f) {
+  const std::size_t n = p.data->points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    gsl_vector_set(f, i, p.used[i] ? (e[i] - p.data->points[i].e) / (*p.sigma)[i] : 0.0);
+  }
+  for (std::size_t s = 0; s < p.spec->series_count; ++s) {
+    gsl_vector_set(f, n + 2 * s, theta[p.spec->viscosity_index(s)] / p.noise->viscosity_offset);
+    gsl_vector_set(f, n + 2 * s + 1, theta[p.spec->film_index(s)] / p.noise->film_offset);
+  }
+}
+
+int residual_callback(const gsl_vector* x, void* params, gsl_vector* f) {
+  auto* p = static_cast<Problem*>(params);
+  try {
+    const auto theta = to_vector(x);
+    const auto e = predict_all(*p->data, *p->spec, theta, p->used);
+    fill_residual(*p, theta, e, f);
+    p->last_theta = theta;
+    p->last_e = e;
+  } catch (...) {
+    p->error = std::current_exception();
+    return GSL_EBADFUNC;
+  }
+  return GSL_SUCCESS;
+}
+
+int jacobian_callback(const gsl_vector* x, void* params, gsl_matrix* J) {
+  auto* p = static_cast<Problem*>(params);
+  try {
+    const auto theta = to_vector(x);
+    const auto e = theta == p->last_theta ? p->last_e : predict_all(*p->data, *p->spec, theta, p->used);
+    const Eigen::MatrixXd jac = whitened_jacobian(*p->data, *p->spec, *p->noise, *p->sigma, theta, e, p->used);
+    for (Eigen::Index r = 0; r < jac.rows(); ++r) {
+      for (Eigen::Index c = 0; c < jac.cols(); ++c) gsl_matrix_set(J, r, c, jac(r, c));
+    }
+  } catch (...) {
+    p->error = std::current_exception();
+    return GSL_EBADFUNC;
+  }
+  return GSL_SUCCESS;
+}
+
+struct WorkspaceDeleter {
+  void operator()(gsl_multifit_nlinear_workspace* w) const noexcept { gsl_multifit_nlinear_free(w); }
+};
+
+}  // namespace
+
+std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta) {
+  std::vector<double> sigma, positive;
+  for (std::size_t i = 0; i < data.points.size(); ++i) {
+    const Measurement& m = data.points[i];
+    const double se = std::isnan(m.e_sigma) ? 0.0 : m.e_sigma;
+    double var = se * se;
+    if (!std::isnan(m.v0_sigma)) {
+      const Case c = point_case(data, i, spec, theta);
+      const double dv = 1e-4 * m.v0;
+      const double slope = (restitution(c, m.v0 + dv) - restitution(c, m.v0)) / dv;
+      const double sv2 = m.v0_sigma * m.v0_sigma;
+      const double independent = var + slope * slope * sv2;
+      // the covariance term cannot make the variance vanish for a ratio e = v_f / v0; floor it
+      var = std::max(independent + 2.0 * slope * m.e * sv2 / m.v0, 0.1 * independent);
+    }
+    sigma.push_back(std::sqrt(var));
+    if (sigma.back() > 0.0) positive.push_back(sigma.back());
+  }
+  if (positive.empty()) {
+    throw InputError("discrepancy: no point has an uncertainty (e_sigma or v0_sigma); the noise model needs them");
+  }
+  std::nth_element(positive.begin(), positive.begin() + positive.size() / 2, positive.end());
+  for (double& s : sigma) {
+    if (s <= 0.0) s = positive[positive.size() / 2];
+  }
+  return sigma;
+}
+
+Eigen::MatrixXd whitened_jacobian(const DataSet& data, const ModelSpec& spec, const NoiseModel& noise,
+                                  const std::vector<double>& sigma, const std::vector<double>& theta,
+                                  const std::vector<double>& e_at_theta, const std::vector<bool>& used) {
+  const std::size_t n = data.points.size();
+  const std::size_t S = spec.series_count;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n + 2 * S), static_cast<Eigen::Index>(spec.size()));
+  auto column = [&](std::vector<double> shifted, auto&& column_of_point) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!used[i]) continue;
+      const double de = predict(data, i, spec, shifted) - e_at_theta[i];
+      J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column_of_point(i))) = de / kStep / sigma[i];
+    }
+  };
+  for (std::size_t k = 0; k < spec.global_count(); ++k) {
+    auto shifted = theta;
+    shifted[k] += kStep;
+    column(shifted, [k](std::size_t) { return k; });
+  }
+  // every series' viscosity offset at once (each moves only its own points), then the films
+  for (int which = 0; which < 2; ++which) {
+    auto shifted = theta;
+    for (std::size_t s = 0; s < S; ++s) shifted[which == 0 ? spec.viscosity_index(s) : spec.film_index(s)] += kStep;
+    column(shifted, [&](std::size_t i) {
+      const std::size_t s = data.series_of[i];
+      return which == 0 ? spec.viscosity_index(s) : spec.film_index(s);
+    });
+  }
+  for (std::size_t s = 0; s < S; ++s) {
+    J(static_cast<Eigen::Index>(n + 2 * s), static_cast<Eigen::Index>(spec.viscosity_index(s))) = 1.0 / noise.viscosity_offset;
+    J(static_cast<Eigen::Index>(n + 2 * s + 1), static_cast<Eigen::Index>(spec.film_index(s))) = 1.0 / noise.film_offset;
+  }
+  return J;
+}
+
+Fit fit_model(const DataSet& data, const ModelSpec& spec, const NoiseModel& noise, const std::vector<double>& sigma,
+              std::vector<double> start, std::vector<bool> used) {
+  const std::size_t n = data.points.size();
+  if (used.empty()) used.assign(n, true);
+  if (start.size() != spec.size()) throw std::logic_error("fit_model: start has the wrong size");
+  Problem problem{&data, &spec, &noise, &sigma, used, nullptr, {}, {}};
+  gsl_set_error_handler_off();
+  const std::size_t rows = n + 2 * spec.series_count;
+  const std::size_t p = spec.size();
+  gsl_multifit_nlinear_fdf fdf{};
+  fdf.f = residual_callback;
+  fdf.df = jacobian_callback;
+  fdf.fvv = nullptr;
+  fdf.n = rows;
+  fdf.p = p;
+  fdf.params = &problem;
+  gsl_multifit_nlinear_parameters settings = gsl_multifit_nlinear_default_parameters();
+  std::unique_ptr<gsl_multifit_nlinear_workspace, WorkspaceDeleter> w(
+      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &settings, rows, p));
+  if (!w) throw NumericalError("gsl_multifit_nlinear_alloc failed");
+  gsl_vector_view x0 = gsl_vector_view_array(start.data(), p);
+  const int init = gsl_multifit_nlinear_init(&x0.vector, &fdf, w.get());
+  if (problem.error) std::rethrow_exception(problem.error);
+  gsl::check(init, "fit " + spec.name() + " (gsl_multifit_nlinear_init)");
+  int info = 0;
+  const int status = gsl_multifit_nlinear_driver(60, 1e-7, 1e-8, 0.0, nullptr, nullptr, &info, w.get());
+  if (problem.error) std::rethrow_exception(problem.error);
+  // a step the trust region cannot improve on (already at the optimum, or the iteration cap
+  // with the solution settled to the cap's tolerance) is an answer, not a failure
+  if (status != GSL_SUCCESS && status != GSL_EMAXITER && status != GSL_ENOPROG) {
+    gsl::check(status, "fit " + spec.name() + " (gsl_multifit_nlinear_driver)");
+  }
+  Fit fit;
+  fit.spec = spec;
+  fit.used = used;
+  fit.theta = to_vector(gsl_multifit_nlinear_position(w.get()));
+  fit.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w.get()));
+  std::vector<bool> all(n, true);
+  fit.e_model = predict_all(data, spec, fit.theta, all);
+  fit.residual = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(rows));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (used[i]) fit.residual(static_cast<Eigen::Index>(i)) = (data.points[i].e - fit.e_model[i]) / sigma[i];
+    fit.points += used[i] ? 1 : 0;
+  }
+  for (std::size_t s = 0; s < spec.series_count; ++s) {
+    fit.residual(static_cast<Eigen::Index>(n + 2 * s)) = -fit.theta[spec.viscosity_index(s)] / noise.viscosity_offset;
+    fit.residual(static_cast<Eigen::Index>(n + 2 * s + 1)) = -fit.theta[spec.film_index(s)] / noise.film_offset;
+  }
+  fit.chi2 = fit.residual.squaredNorm();
+  fit.dof = fit.points - static_cast<int>(spec.global_count());
+  fit.jacobian = whitened_jacobian(data, spec, noise, sigma, fit.theta, fit.e_model, used);
+  const Eigen::MatrixXd info_matrix = fit.jacobian.transpose() * fit.jacobian;
+  const Eigen::MatrixXd cov = info_matrix.completeOrthogonalDecomposition().pseudoInverse();
+  for (std::size_t k = 0; k < p; ++k) fit.theta_se.push_back(std::sqrt(std::max(0.0, cov(k, k))));
+  return fit;
+}
+
+HeldOut held_out(const DataSet& data, const Fit& fit, const NoiseModel& noise, const std::vector<double>& sigma,
+                 std::size_t series) {
+  const ModelSpec& spec = fit.spec;
+  const std::size_t n = data.points.size();
+  std::vector<bool> mine(n, false);
+  std::vector<Eigen::Index> rows;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (data.series_of[i] == series) {
+      mine[i] = true;
+      rows.push_back(static_cast<Eigen::Index>(i));
+    }
+  }
+  const Eigen::MatrixXd J = whitened_jacobian(data, spec, noise, sigma, fit.theta, fit.e_model, mine);
+  const auto m = static_cast<Eigen::Index>(rows.size());
+  const auto g = static_cast<Eigen::Index>(spec.global_count());
+  Eigen::VectorXd r(m);
+  Eigen::MatrixXd Jg(m, g), Jo(m, 2);
+  for (Eigen::Index a = 0; a < m; ++a) {
+    const auto i = static_cast<std::size_t>(rows[static_cast<std::size_t>(a)]);
+    r(a) = (data.points[i].e - fit.e_model[i]) / sigma[i];
+    Jg.row(a) = J.row(rows[static_cast<std::size_t>(a)]).head(g);
+    Jo(a, 0) = J(rows[static_cast<std::size_t>(a)], static_cast<Eigen::Index>(spec.viscosity_index(series)));
+    Jo(a, 1) = J(rows[static_cast<std::size_t>(a)], static_cast<Eigen::Index>(spec.film_index(series)));
+  }
+  // covariance of the global parameters from the fit's own rows
+  const Eigen::MatrixXd info_matrix = fit.jacobian.transpose() * fit.jacobian;
+  const Eigen::MatrixXd cov = info_matrix.completeOrthogonalDecomposition().pseudoInverse().topLeftCorner(g, g);
+  Eigen::Matrix2d prior = Eigen::Matrix2d::Zero();
+  prior(0, 0) = noise.viscosity_offset * noise.viscosity_offset;
+  prior(1, 1) = noise.film_offset * noise.film_offset;
+  HeldOut h;
+  for (const Eigen::Index i : rows) h.points.push_back(static_cast<std::size_t>(i));
+  h.residual = r;
+  h.covariance = Eigen::MatrixXd::Identity(m, m) + Jo * prior * Jo.transpose() + Jg * cov * Jg.transpose();
+  return h;
+}
+
+}  // namespace pendular::validation

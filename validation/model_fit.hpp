@@ -1,0 +1,72 @@
+#pragma once
+/// Weighted nonlinear least squares of a ModelSpec to a DataSet (issue 6, step 1): GSL's trust
+/// region (gsl_multifit_nlinear, Levenberg-Marquardt) on the whitened residuals of the points and
+/// the prior rows of the per-series offsets, with a Jacobian that knows each offset moves only
+/// its own series (so a Jacobian costs (global parameters + 2) solves per point, not one per
+/// column).
+///
+/// Noise model. A point's e = v_rebound / v0 is a ratio of two tracked speeds, so the error of
+/// the residual e - f(v0) at the measured v0 has the variance
+///   sigma^2 = e_sigma^2 + (f' v0_sigma)^2 + 2 f' e v0_sigma^2 / v0,
+/// the last term the covariance of e's error with v0's (d e / d v0 = -e / v0 at fixed v_rebound).
+/// Each series s carries offsets ln(mu_s/mu) and ln(h0_s/h0) with Gaussian priors of standard
+/// deviations `viscosity_offset` and `film_offset` (calibration errors of a lab's viscometer and
+/// film measurement), fitted with the rest.
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "validation/discrepancy_model.hpp"
+
+namespace pendular::validation {
+
+struct NoiseModel {
+  double viscosity_offset = 0.03;  ///< prior standard deviation of ln(mu_s / mu) [-]
+  double film_offset = 0.05;       ///< prior standard deviation of ln(h0_s / h0) [-]
+};
+
+/// sigma per point (the formula above) with f' = de/dv0 of the model at theta; a point whose
+/// sigma is 0 (no e_sigma, flat e) gets the median of the others.
+std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta);
+
+struct Fit {
+  ModelSpec spec;
+  std::vector<double> theta;       ///< ln parameters (layout of ModelSpec)
+  std::vector<double> theta_se;    ///< standard errors from (J^T J)^-1
+  std::vector<double> e_model;     ///< per point, at theta
+  /// Whitened residuals obs - model: the n point rows (0 for points left out), then the 2S prior
+  /// rows (-offset / prior sigma).
+  Eigen::VectorXd residual;
+  Eigen::MatrixXd jacobian;        ///< whitened d(model)/d theta, same rows
+  double chi2 = 0.0;               ///< |residual|^2
+  int points = 0;                  ///< points used
+  int dof = 0;                     ///< points - global parameters
+  int iterations = 0;
+  std::vector<bool> used;          ///< points the fit saw
+};
+
+/// Whitened Jacobian at theta over the rows of `used` points plus the prior rows.
+Eigen::MatrixXd whitened_jacobian(const DataSet& data, const ModelSpec& spec, const NoiseModel& noise,
+                                  const std::vector<double>& sigma, const std::vector<double>& theta,
+                                  const std::vector<double>& e_at_theta, const std::vector<bool>& used);
+
+/// Fits spec from `start` to the points marked in `used` (all if empty), sigmas held fixed.
+/// Throws NumericalError with GSL's diagnosis if the solver fails.
+Fit fit_model(const DataSet& data, const ModelSpec& spec, const NoiseModel& noise, const std::vector<double>& sigma,
+              std::vector<double> start, std::vector<bool> used = {});
+
+/// The prediction of series s by a fit that did not see it: its whitened residuals r (the
+/// series' offsets at their prior mean, 0) and their predictive covariance Sigma = I + the
+/// offsets' priors + the fit's covariance of the global parameters, through the Jacobian at the
+/// fit. r^T Sigma^-1 r summed over series and divided by the points is the gap G (1 when model
+/// and noise model are right).
+struct HeldOut {
+  std::vector<std::size_t> points;
+  Eigen::VectorXd residual;
+  Eigen::MatrixXd covariance;
+  [[nodiscard]] double score() const { return residual.dot(covariance.ldlt().solve(residual)); }
+};
+HeldOut held_out(const DataSet& data, const Fit& fit, const NoiseModel& noise, const std::vector<double>& sigma,
+                 std::size_t series);
+
+}  // namespace pendular::validation
