@@ -108,7 +108,7 @@ Outcome solve_reference(const Case& c, double v0) {
   sundials::check(CVodeSetUserData(mem.get(), &in), "CVodeSetUserData");
   sundials::check(CVodeSVtolerances(mem.get(), rtol, atol.get()), "CVodeSVtolerances");
   sundials::check(CVodeSetNonlinearSolver(mem.get(), nls.get()), "CVodeSetNonlinearSolver");
-  sundials::check(CVodeSetMaxNumSteps(mem.get(), 1000000), "CVodeSetMaxNumSteps");
+  sundials::check(CVodeSetMaxNumSteps(mem.get(), c.solver.max_steps), "CVodeSetMaxNumSteps");
 
   Outcome out;
   out.v0 = v0;

@@ -107,6 +107,8 @@ void validate(const Case& c) {
   }
   require(std::isfinite(c.solver.rtol) && c.solver.rtol >= 1e-14 && c.solver.rtol <= 1e-3,
           "solver.rtol", c.solver.rtol, "1e-14 <= rtol <= 1e-3");
+  require(c.solver.max_steps >= 1000 && c.solver.max_steps <= 1000000000, "solver.max_steps",
+          static_cast<double>(c.solver.max_steps), "1000 <= max_steps <= 1e9");
   const DemSettings& d = c.solver.dem;
   require(std::isfinite(d.dt) && d.dt >= 1e-12 && d.dt <= 1e-3, "--dt", d.dt, "1e-12 <= dt <= 1e-3 s");
   require(d.stride >= 1, "--stride", static_cast<double>(d.stride), "stride >= 1");

@@ -81,6 +81,9 @@ struct DemSettings {
 /// Numerical settings of the solvers.
 struct SolverSettings {
   double rtol = 1e-12;  ///< CVODE relative tolerance; absolute tolerances are scaled from it
+  /// CVODE's step budget per phase (CVodeSetMaxNumSteps); past it the solve fails with CVODE's
+  /// diagnosis. A normal collision takes a few thousand steps.
+  long max_steps = 1000000;
   DemSettings dem;
 };
 

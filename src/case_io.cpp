@@ -135,6 +135,7 @@ void apply_table(Case& c, toml::table& target_overrides, const std::string& tabl
     else if (table == "model") apply_model_key(c.model, key, node);
     else if (table == "solver") {
       if (key == "rtol") c.solver.rtol = number(node, "solver.rtol");
+      else if (key == "max_steps") c.solver.max_steps = static_cast<long>(number(node, "solver.max_steps"));
       else unknown_key("solver." + key);
     } else {
       throw InputError(fmt::format("[{}] is not a known case table; allowed: sphere, target, "
@@ -226,6 +227,7 @@ nlohmann::json to_json(const Case& c) {
                            {"capillary", e.capillary},         {"bridge-stretch", e.bridge_stretch},
                            {"contact-angle", e.contact_angle}, {"bridge-volume", e.bridge_volume}};
   j["solver"] = {{"rtol", c.solver.rtol},
+                 {"max_steps", c.solver.max_steps},
                  {"dem", {{"dt", c.solver.dem.dt},
                           {"stride", c.solver.dem.stride},
                           {"readout", to_string(c.solver.dem.readout)},

@@ -25,6 +25,12 @@ target_link_libraries(validation_tests PRIVATE pendular_validation GTest::gtest_
 target_compile_definitions(validation_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(validation_tests PROPERTIES LABELS validation)
 
+# The discrepancy workflow on synthetic data (issue 6): each test analyses a few data sets.
+add_executable(discrepancy_tests test_discrepancy.cpp)
+target_link_libraries(discrepancy_tests PRIVATE pendular_validation GTest::gtest_main pendular_warnings)
+target_compile_definitions(discrepancy_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(discrepancy_tests PROPERTIES LABELS "validation;discrepancy" DISCOVERY_TIMEOUT 60)
+
 add_executable(sph_tests test_sph_operators.cpp test_sph_flows.cpp)
 target_link_libraries(sph_tests PRIVATE pendular_sph_crosscheck GTest::gtest_main pendular_warnings)
 # one OpenMP thread each: ctest -j2 already fills both cores, and spinning threads oversubscribed

@@ -245,3 +245,59 @@ TEST(Cli, SynthesizeAndFit) {
   EXPECT_FALSE(std::filesystem::exists(bad));
   EXPECT_EQ(run("synthesize --design " + design + " --out " + temp_path("pendular_cli_syn.txt")).status, 2);
 }
+
+TEST(Cli, DiscrepancyJsonKeysAndReport) {
+  const std::string data = temp_path("pendular_cli_disc.csv");
+  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR + "/validation/designs/clean.toml --seed 5 --out " + data).status, 0);
+  const std::string report = temp_path("pendular_cli_disc_report");
+  std::filesystem::remove_all(report);
+  const auto j = json_of("discrepancy --quiet --no-floor --data " + data + " --report " + report);
+  for (const char* key : {"decision", "effect", "candidates", "gap_before", "gap_after", "fitted", "provenance", "confusion"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["candidates"].size(), 8u);
+  EXPECT_TRUE(j["candidates"][0].contains("id"));
+  EXPECT_EQ(j["provenance"]["data_sha256"].get<std::string>().size(), 64u);
+  EXPECT_TRUE(std::filesystem::exists(report + "/report.md"));
+  EXPECT_TRUE(std::filesystem::exists(report + "/report.json"));
+}
+
+TEST(Cli, DiscrepancyBadInput) {
+  const std::string data = temp_path("pendular_cli_disc_bad.csv");
+  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR + "/validation/designs/clean.toml --seed 5 --out " + data).status, 0);
+  const std::string report = temp_path("pendular_cli_disc_bad_report");
+  std::filesystem::remove_all(report);
+  const Result unknown = run("discrepancy --data " + data + " --effects roughness,colour --report " + report);
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.out.find("\"colour\" is not a known effect id"), std::string::npos) << unknown.out;
+  // a file cut to 4 points: too few to fit
+  std::ifstream in(data);
+  std::string line, text;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const bool row = !line.empty() && line[0] != '#' && line.rfind("series", 0) != 0;
+    if (row && ++rows > 4) break;
+    text += line + "\n";
+  }
+  const std::string few = temp_path("pendular_cli_disc_few.csv");
+  std::ofstream(few) << text;
+  const Result too_few = run("discrepancy --data " + few + " --report " + report);
+  EXPECT_EQ(too_few.status, 2);
+  EXPECT_NE(too_few.out.find("too few"), std::string::npos) << too_few.out;
+  // one series at a single speed and e
+  std::ifstream again(data);
+  std::string flat;
+  while (std::getline(again, line)) {
+    if (!line.empty() && line[0] != '#' && line.rfind("series", 0) != 0 && line.rfind("ss,", 0) == 0) {
+      line = line.substr(0, line.rfind(',', line.rfind(',', line.rfind(',', line.rfind(',') - 1) - 1) - 1)) +
+             ",0.3,0.0056,0.5,0.02";
+    }
+    flat += line + "\n";
+  }
+  const std::string same = temp_path("pendular_cli_disc_flat.csv");
+  std::ofstream(same) << flat;
+  const Result no_variation = run("discrepancy --data " + same + " --report " + report);
+  EXPECT_EQ(no_variation.status, 2);
+  EXPECT_NE(no_variation.out.find("series ss has"), std::string::npos) << no_variation.out;
+  EXPECT_FALSE(std::filesystem::exists(report));
+}

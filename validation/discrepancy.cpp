@@ -133,30 +133,6 @@ struct Projector {
 
 double gain(const VectorXd& r, const VectorXd& u) { return 2.0 * r.dot(u) - u.squaredNorm(); }
 
-/// (1 - a) quantile of max(0, max_j gain(P z, u_j)) over z ~ N(0, I).
-double null_quantile(const std::vector<VectorXd>& u, double a, int draws, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> gauss;
-  const Index rows = u.front().size();
-  MatrixXd U(rows, idx(u.size()));
-  VectorXd norms(idx(u.size()));
-  for (std::size_t j = 0; j < u.size(); ++j) {
-    U.col(idx(j)) = u[j];
-    norms(idx(j)) = u[j].squaredNorm();
-  }
-  std::vector<double> maxima(static_cast<std::size_t>(draws));
-  VectorXd z(rows);
-  for (int t = 0; t < draws; ++t) {
-    for (Index k = 0; k < rows; ++k) z(k) = gauss(rng);
-    // u_j are projected, so (P z)^T u_j = z^T u_j
-    const VectorXd g = 2.0 * (U.transpose() * z) - norms;
-    maxima[static_cast<std::size_t>(t)] = std::max(0.0, g.maxCoeff());
-  }
-  const auto q = static_cast<std::size_t>(std::ceil((1.0 - a) * draws)) - 1;
-  std::nth_element(maxima.begin(), maxima.begin() + static_cast<std::ptrdiff_t>(q), maxima.end());
-  return maxima[q];
-}
-
 /// Linearised leave-one-series-out gap of the baseline plus, optionally, one of the grid's
 /// signatures (the strength chosen on the training series).
 double linear_cv_gap(const DataSet& data, const Fit& base, const NoiseModel& noise, const std::vector<VectorXd>& grid) {
@@ -303,6 +279,29 @@ SeparatingMeasurement separate(const DataSet& data, const CandidateScore& a, con
 
 }  // namespace
 
+double screen_threshold(const std::vector<Eigen::VectorXd>& u, double a, int draws, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss;
+  const Index rows = u.front().size();
+  MatrixXd U(rows, idx(u.size()));
+  VectorXd norms(idx(u.size()));
+  for (std::size_t j = 0; j < u.size(); ++j) {
+    U.col(idx(j)) = u[j];
+    norms(idx(j)) = u[j].squaredNorm();
+  }
+  std::vector<double> maxima(static_cast<std::size_t>(draws));
+  VectorXd z(rows);
+  for (int t = 0; t < draws; ++t) {
+    for (Index k = 0; k < rows; ++k) z(k) = gauss(rng);
+    // u_j are projected, so (P z)^T u_j = z^T u_j
+    const VectorXd g = 2.0 * (U.transpose() * z) - norms;
+    maxima[static_cast<std::size_t>(t)] = std::max(0.0, g.maxCoeff());
+  }
+  const auto q = static_cast<std::size_t>(std::ceil((1.0 - a) * draws)) - 1;
+  std::nth_element(maxima.begin(), maxima.begin() + static_cast<std::ptrdiff_t>(q), maxima.end());
+  return maxima[q];
+}
+
 DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settings) {
   const std::vector<const Candidate*> candidates =
       settings.candidates.empty() ? parse_candidates("all") : settings.candidates;
@@ -361,7 +360,7 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
     }
     out.candidates.push_back(score);
   }
-  out.threshold = null_quantile(all_projected, out.alpha_screen, settings.draws, settings.seed);
+  out.threshold = screen_threshold(all_projected, out.alpha_screen, settings.draws, settings.seed);
   const double gof_p = out.baseline.gof_p;
   for (CandidateScore& c : out.candidates) {
     c.passes = c.screen_statistic > out.threshold;

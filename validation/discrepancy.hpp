@@ -47,7 +47,7 @@ struct DiscrepancySettings {
   double gof_share = 0.2;     ///< part of alpha given to the baseline's goodness of fit
   double gof_level = 0.01;    ///< a model whose chi^2 p-value is below this does not explain the data
   double margin = 2.0;        ///< chi^2 (= BIC) lead the named candidate needs over any rival
-  int grid = 6;               ///< strengths per candidate in the screening
+  int grid = 9;               ///< strengths per candidate in the screening (a factor of about 2 apart)
   int draws = 20000;          ///< Monte Carlo draws for the threshold
   std::uint64_t seed = 1;     ///< of those draws
   double rtol = 1e-9;         ///< reference solver tolerance of the fits
@@ -116,6 +116,10 @@ struct DiscrepancyResult {
   std::vector<double> sigma;              ///< per point
   std::vector<double> St;                 ///< per point, nominal
 };
+
+/// The (1 - a) quantile of max(0, max_j 2 z^T u_j - |u_j|^2) over z ~ N(0, I) (the u_j already
+/// projected), by `draws` Monte-Carlo draws from `seed`: the family-wise threshold of step 2.
+double screen_threshold(const std::vector<Eigen::VectorXd>& u, double a, int draws, std::uint64_t seed);
 
 /// Runs the workflow. Throws InputError for data it cannot analyse (too few points for the
 /// parameters, a series whose speeds or e do not vary, no uncertainties), NumericalError when

@@ -23,7 +23,11 @@ std::string to_string(Baseline b) { return b == Baseline::glass_transition ? "gl
 
 const std::vector<Candidate>& catalogue() {
   // Plausible ranges: where the fitted strength means the named physics (discrepancy.md 4.4);
-  // a value outside says the term absorbs something else. Scan ranges: the screening's grid.
+  // a value outside says the term absorbs something else. Factors on a measured quantity
+  // (c_R, lambda, c_e) within 0.3-3 of it; O(1) coefficients of phenomenological terms (c_b on
+  // the Pitois drag, c_m on the cap's film mass) within a decade; alpha of oils 3-100 GPa^-1;
+  // p_c from 10 kPa (degassed, below ambient) to 10 MPa (a liquid under tension, Joseph 1998).
+  // Scan ranges: the screening's grid.
   static const std::vector<Candidate> list = {
       {"roughness", "c_R", "-", 0.3, 3.0, 0.1, 3.0,
        "h_min = max(c_R Ra, h_gt): contact on asperities, St_c independent of mu v at fixed Ra"},
@@ -37,9 +41,9 @@ const std::vector<Candidate>& catalogue() {
        "e_dry falls as v^(1/5): e lowered at high St, the plateau slopes"},
       {"cavitation", "1/p_c", "1/Pa", 1e-7, 1e-4, 1e-8, 1e-3,
        "film tension limited to p_c on separation: e raised, more at high mu v"},
-      {"bridge-stretch", "c_b", "-", 0.3, 3.0, 0.1, 10.0,
+      {"bridge-stretch", "c_b", "-", 0.1, 10.0, 0.1, 30.0,
        "viscous drag of the bridge stretched past h0: e lowered by ~1/St on separation"},
-      {"liquid-inertia", "c_m", "-", 0.3, 3.0, 0.1, 30.0,
+      {"liquid-inertia", "c_m", "-", 0.1, 10.0, 0.1, 30.0,
        "speed lost to the film's mass on entry: a plateau below e_dry growing with h0^2/(r m*)"},
   };
   return list;
@@ -123,6 +127,7 @@ namespace {
 
 constexpr double kBeyondScan = 3.0;
 constexpr double kSeenStuckAfter = 0.05;  ///< [s] after film contact
+constexpr long kStepBudget = 50000;       ///< CVODE steps per phase; a collision takes < 2000
 
 /// Puts strength x of candidate c into the case of row m.
 void apply_effect(Case& c, const Candidate& candidate, double x, const Measurement& m) {
@@ -173,12 +178,16 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
     // camera decides instead: a pair still joined 50 ms after film contact is seen stuck (the
     // tracking reads the rebound within 50 frames, 10 ms at 5000 fps).
     c.model.time_limit = kSeenStuckAfter;
+    // a solve that chatters in some corner of a scan fails fast instead of after 1e6 steps
+    c.solver.max_steps = kStepBudget;
   }
   return c;
 }
 
 double restitution(const Case& c, double v0) {
-  return c.model.effects.any() ? solve_reference(c, v0).e : solve_closed_form(c, v0).e;
+  // a fitted strength can underflow to exactly 0 (off), with the model's time limit still set
+  const bool closed_form = !c.model.effects.any() && !c.model.time_limit;
+  return closed_form ? solve_closed_form(c, v0).e : solve_reference(c, v0).e;
 }
 
 double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta) {

@@ -179,7 +179,7 @@ Fit fit_model(const DataSet& data, const ModelSpec& spec, const NoiseModel& nois
   if (problem.error) std::rethrow_exception(problem.error);
   gsl::check(init, "fit " + spec.name() + " (gsl_multifit_nlinear_init)");
   int info = 0;
-  const int status = gsl_multifit_nlinear_driver(60, 1e-7, 1e-8, 0.0, nullptr, nullptr, &info, w.get());
+  const int status = gsl_multifit_nlinear_driver(40, 1e-7, 1e-8, 1e-8, nullptr, nullptr, &info, w.get());
   if (problem.error) std::rethrow_exception(problem.error);
   // a step the trust region cannot improve on (already at the optimum, or the iteration cap
   // with the solution settled to the cap's tolerance) is an answer, not a failure

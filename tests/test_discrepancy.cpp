@@ -1,0 +1,197 @@
+// The discrepancy workflow (issue 6) on synthetic data whose truth it does not share (the
+// reference at rtol 1e-12 against fits at 1e-9, hidden per-series offsets, tracking noise):
+// clean data name nothing, each hidden catalogue effect is named on a design that can reveal
+// it, the gap on held-out series shrinks to about the noise, an effect outside the catalogue is
+// not given a confident wrong name, and the seed's story names roughness. The designs are the
+// files in validation/designs (README, "Discrepancy workflow").
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "src/errors.hpp"
+#include "validation/discrepancy.hpp"
+#include "validation/synthesize.hpp"
+
+using namespace pendular;
+using namespace pendular::validation;
+
+namespace {
+
+std::string design_path(const std::string& name) {
+  return std::string(PENDULAR_SOURCE_DIR) + "/validation/designs/" + name + ".toml";
+}
+
+DiscrepancySettings fast_settings(Baseline b) {
+  DiscrepancySettings s;
+  s.baseline = b;
+  s.draws = 4000;   // the 96 % quantile to about +-0.2 in chi2: enough at these margins
+  s.floor = false;  // the floor has its own test
+  return s;
+}
+
+DiscrepancyResult analyse_design(const std::string& name, std::uint64_t seed, const DiscrepancySettings& s) {
+  Design d = read_design(design_path(name));
+  d.seed = seed;
+  return analyse(make_data_set(synthesize(d)), s);
+}
+
+double confusion(const DiscrepancyResult& r, const std::string& a, const std::string& b) {
+  std::size_t ia = 0, ib = 0;
+  for (std::size_t k = 0; k < r.candidates.size(); ++k) {
+    if (r.candidates[k].id == a) ia = k;
+    if (r.candidates[k].id == b) ib = k;
+  }
+  return r.confusion[ia][ib];
+}
+
+/// Hides `effect` in the design's data for three seeds: named correctly in at least two; any
+/// other name only for an effect the workflow reports as confusable with it (|C| > 0.9) or in
+/// an ambiguous set that holds it; the gap after below the gap before and near the noise.
+void expect_named(const std::string& effect, const std::string& design, Baseline baseline) {
+  int correct = 0;
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    const DiscrepancyResult r = analyse_design(design, seed, fast_settings(baseline));
+    SCOPED_TRACE(effect + " seed " + std::to_string(seed) + ": " + r.decision);
+    EXPECT_TRUE(r.discrepancy);
+    if (r.effect && *r.effect == effect) {
+      ++correct;
+      ASSERT_TRUE(r.gap_after.has_value());
+      EXPECT_LT(*r.gap_after, r.gap_before);
+      // held-out chi2 per point of 30 points from 3 series: 1 at the noise, +-0.4 by chance
+      EXPECT_LT(*r.gap_after, 1.6);
+    } else if (r.effect) {
+      EXPECT_GT(std::abs(confusion(r, effect, *r.effect)), 0.9) << "confident wrong name " << *r.effect;
+    } else if (r.decision == "ambiguous") {
+      EXPECT_NE(std::find(r.ambiguous_set.begin(), r.ambiguous_set.end(), effect), r.ambiguous_set.end());
+    }
+  }
+  EXPECT_GE(correct, 2);
+}
+
+}  // namespace
+
+TEST(Discrepancy, CleanDataNameNoEffect) {
+  // 20 clean data sets: at a 5 % family-wise rate one false alarm is expected; naming needs the
+  // alarm and more, so at most one named (5 %) and the gap at the noise
+  int named = 0, alarms = 0;
+  double gap = 0.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const DiscrepancyResult r = analyse_design("clean", seed, fast_settings(Baseline::glass_transition));
+    named += r.effect ? 1 : 0;
+    alarms += r.discrepancy ? 1 : 0;
+    gap += r.gap_before / 20.0;
+  }
+  EXPECT_LE(named, 1);
+  EXPECT_LE(alarms, 3);  // binomial(20, 0.05): P(> 3) = 1.6 %
+  // mean held-out chi2 per point of 20 x 30 points: no excess over the noise (it sits below 1:
+  // stuck points, e = 0 measured and modelled, add nothing, and the offset priors are wider
+  // than the truth's 2 % and 3 %)
+  EXPECT_LT(gap, 1.25);
+  EXPECT_GT(gap, 0.4);
+}
+
+TEST(Discrepancy, NamesRoughnessTheSeedsStory) {
+  const DiscrepancyResult r = analyse_design("seed-story", 2026, fast_settings(Baseline::glass_transition));
+  ASSERT_EQ(r.decision, "named");
+  EXPECT_EQ(*r.effect, "roughness");
+  // h_min = max(c_R Ra, h_gt) with the truth's c_R = 1
+  const CandidateScore* rough = nullptr;
+  for (const auto& c : r.candidates) {
+    if (c.id == "roughness") rough = &c;
+  }
+  ASSERT_NE(rough, nullptr);
+  EXPECT_NEAR(rough->strength, 1.0, 3.0 * rough->strength_se);
+  EXPECT_LT(*r.gap_after, r.gap_before / 10.0);
+}
+
+TEST(Discrepancy, NamesCapillary) { expect_named("capillary", "capillary", Baseline::glass_transition); }
+TEST(Discrepancy, NamesBarus) { expect_named("barus", "barus", Baseline::constant); }
+TEST(Discrepancy, NamesEhd) { expect_named("ehd", "ehd", Baseline::constant); }
+TEST(Discrepancy, NamesEdryVelocity) { expect_named("edry-velocity", "edry-velocity", Baseline::glass_transition); }
+TEST(Discrepancy, NamesCavitation) { expect_named("cavitation", "cavitation", Baseline::glass_transition); }
+TEST(Discrepancy, NamesLiquidInertia) { expect_named("liquid-inertia", "liquid-inertia", Baseline::glass_transition); }
+TEST(Discrepancy, NamesRoughnessOnRoughSeries) { expect_named("roughness", "roughness", Baseline::glass_transition); }
+
+TEST(Discrepancy, EffectOutsideTheLibraryIsNotConfidentlyNamed) {
+  // a velocity-dependent dry restitution hidden in the data, and a library without it: a
+  // discrepancy, and in most data sets unexplained or ambiguous rather than a wrong name
+  DiscrepancySettings s = fast_settings(Baseline::glass_transition);
+  s.candidates = parse_candidates("roughness,capillary,barus,ehd,cavitation,bridge-stretch,liquid-inertia");
+  int honest = 0;
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    const DiscrepancyResult r = analyse_design("edry-velocity", seed, s);
+    EXPECT_TRUE(r.discrepancy);
+    honest += (r.decision == "unexplained" || r.decision == "ambiguous") ? 1 : 0;
+  }
+  EXPECT_GE(honest, 2);
+}
+
+TEST(Discrepancy, FloorIsAtMostTheGapBefore) {
+  DiscrepancySettings s = fast_settings(Baseline::glass_transition);
+  s.floor = true;
+  const DiscrepancyResult r = analyse_design("seed-story", 2026, s);
+  ASSERT_TRUE(r.gap_floor.has_value());
+  // the process is chosen by its marginal likelihood, which includes "no process": its held-out
+  // gap can exceed the baseline's only by the cost of a process the data did not need
+  EXPECT_LT(*r.gap_floor, r.gap_before);
+  EXPECT_GT(*r.gap_floor, 0.3);
+}
+
+TEST(Discrepancy, BadInputIsRefusedByName) {
+  EXPECT_THROW(parse_candidates("roughness,colour"), InputError);
+  EXPECT_THROW(parse_candidates("roughness,roughness"), InputError);
+  EXPECT_THROW(parse_baseline("max"), InputError);
+  Design d = read_design(design_path("clean"));
+  auto rows = synthesize(d);
+  rows.resize(4);  // too few points for the baseline and its offsets
+  EXPECT_THROW(analyse(make_data_set(rows), fast_settings(Baseline::glass_transition)), InputError);
+  rows = synthesize(d);
+  for (auto& m : rows) {
+    if (m.series == rows.front().series) m.v0 = rows.front().v0;  // a series at one speed
+  }
+  EXPECT_THROW(analyse(make_data_set(rows), fast_settings(Baseline::glass_transition)), InputError);
+}
+
+TEST(Discrepancy, ThresholdMatchesTheClosedFormNull) {
+  // one signature of norm a: P(2 a Z - a^2 > c) = Q((c + a^2) / (2 a)), so c = 2 a z_(1-alpha) - a^2;
+  // two orthogonal ones: each at the level 1 - sqrt(1 - alpha)
+  const double a = 2.0, alpha = 0.04;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(30), w = Eigen::VectorXd::Zero(30);
+  u(3) = a;
+  w(7) = a;
+  const double z1 = 1.750686;   // z_(0.96)
+  const double z2 = 2.049552;   // z_(sqrt(0.96)) = z_(0.979796)
+  // 200 000 draws: the quantile's Monte-Carlo error is about 0.02 in chi2 here
+  EXPECT_NEAR(screen_threshold({u}, alpha, 200000, 3), 2.0 * a * z1 - a * a, 0.05);
+  EXPECT_NEAR(screen_threshold({u, w}, alpha, 200000, 3), 2.0 * a * z2 - a * a, 0.05);
+  // a second copy of the same signature changes nothing (perfectly confusable candidates)
+  EXPECT_NEAR(screen_threshold({u, u}, alpha, 200000, 3), 2.0 * a * z1 - a * a, 0.05);
+}
+
+TEST(Discrepancy, EffectiveSigmaIsTheSpreadOfTheResiduals) {
+  // 400 collisions at one speed (no offsets): the residual e - f(v0) at the measured v0,
+  // divided by the noise model's sigma (with the covariance of e = v_f / v0 with v0), has unit
+  // spread; the independent-errors formula would understate it
+  Design d = read_design(design_path("clean"));
+  d.series.resize(1);
+  d.series[0].points = 400;
+  d.series[0].v0_min = d.series[0].v0_max = 0.6;
+  d.noise.viscosity_offset = d.noise.film_offset = 0.0;
+  const DataSet data = make_data_set(synthesize(d));
+  ModelSpec spec = baseline_spec(Baseline::glass_transition, data);
+  std::vector<double> theta(spec.size(), 0.0);
+  theta[0] = std::log(d.series[0].collision.model.glass_transition_pressure);
+  const auto sigma = effective_sigmas(data, spec, theta);
+  double sum = 0.0, sum2 = 0.0;
+  for (std::size_t i = 0; i < data.points.size(); ++i) {
+    const double pull = (data.points[i].e - predict(data, i, spec, theta)) / sigma[i];
+    sum += pull;
+    sum2 += pull * pull;
+  }
+  const double n = static_cast<double>(data.points.size());
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(sd, 1.0, 0.1);      // SE of a standard deviation from 400 draws: 0.035
+  EXPECT_NEAR(mean, 0.0, 0.15);   // 3 SE
+}
