@@ -7,6 +7,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -249,8 +251,9 @@ TEST(Cli, SynthesizeAndFit) {
 TEST(Cli, DiscrepancyJsonKeysAndReport) {
   const std::string data = temp_path("pendular_cli_disc.csv");
   ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR + "/validation/designs/clean.toml --seed 5 --out " + data).status, 0);
-  const std::string report = temp_path("pendular_cli_disc_report");
-  std::filesystem::remove_all(report);
+  const std::string report = temp_path("pendular_cli_disc_report_" + std::to_string(::getpid()));
+  std::error_code ignored;
+  std::filesystem::remove_all(report, ignored);
   const auto j = json_of("discrepancy --quiet --no-floor --data " + data + " --report " + report);
   for (const char* key : {"decision", "effect", "candidates", "gap_before", "gap_after", "fitted", "provenance", "confusion"}) {
     EXPECT_TRUE(j.contains(key)) << key;
@@ -265,8 +268,9 @@ TEST(Cli, DiscrepancyJsonKeysAndReport) {
 TEST(Cli, DiscrepancyBadInput) {
   const std::string data = temp_path("pendular_cli_disc_bad.csv");
   ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR + "/validation/designs/clean.toml --seed 5 --out " + data).status, 0);
-  const std::string report = temp_path("pendular_cli_disc_bad_report");
-  std::filesystem::remove_all(report);
+  const std::string report = temp_path("pendular_cli_disc_bad_report_" + std::to_string(::getpid()));
+  std::error_code ignored;
+  std::filesystem::remove_all(report, ignored);
   const Result unknown = run("discrepancy --data " + data + " --effects roughness,colour --report " + report);
   EXPECT_EQ(unknown.status, 2);
   EXPECT_NE(unknown.out.find("\"colour\" is not a known effect id"), std::string::npos) << unknown.out;

@@ -388,10 +388,11 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   for (std::size_t k = 0; k < K; ++k) out.candidates[k].cv_gap_linear = linear_cv_gap(data, base, settings.noise, raw[k]);
   out.gap_before_linear = linear_cv_gap(data, base, settings.noise, {});
 
-  // 3. refits of the candidates that pass
+  // 3. refits: every candidate once a discrepancy exists (its scores are reported), none on data
+  // that show none; only those that pass the threshold take part in the decision
   for (std::size_t k = 0; k < K; ++k) {
     CandidateScore& c = out.candidates[k];
-    if (!c.passes) continue;
+    if (!out.discrepancy) break;
     say(settings, "refitting " + spec.name() + " + " + c.id);
     const ModelSpec ks = with_effect(spec, *candidates[k]);
     std::vector<double> s0 = base.theta;
@@ -423,7 +424,7 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   const CandidateScore* best = nullptr;   // best refitted
   const CandidateScore* chosen = nullptr; // best viable
   for (const CandidateScore& c : out.candidates) {
-    if (!c.refitted) continue;
+    if (!c.refitted || !c.passes) continue;
     if (!best || c.delta_chi2 > best->delta_chi2) best = &c;
     if (c.viable && (!chosen || c.delta_chi2 > chosen->delta_chi2)) chosen = &c;
   }
@@ -444,7 +445,7 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
                                         base.chi2, base.dof, gof_p, out.alpha_gof, out.threshold));
     } else {
       for (const CandidateScore& c : out.candidates) {
-        if (c.refitted) out.reasons.push_back("not viable: " + describe(c));
+        if (c.refitted && c.passes) out.reasons.push_back("not viable: " + describe(c));
       }
     }
   } else if (best != chosen && best->delta_chi2 - chosen->delta_chi2 > settings.margin) {
@@ -454,14 +455,14 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   } else {
     std::vector<const CandidateScore*> rivals;
     for (const CandidateScore& c : out.candidates) {
-      if (&c != chosen && c.viable && chosen->delta_chi2 - c.delta_chi2 <= settings.margin) rivals.push_back(&c);
+      if (&c != chosen && c.passes && c.viable && chosen->delta_chi2 - c.delta_chi2 <= settings.margin) rivals.push_back(&c);
     }
     if (rivals.empty()) {
       out.decision = "named";
       out.effect = chosen->id;
       out.reasons.push_back("named: " + describe(*chosen));
       for (const CandidateScore& c : out.candidates) {
-        if (c.refitted && &c != chosen) {
+        if (c.refitted && c.passes && &c != chosen) {
           out.reasons.push_back(fmt::format("behind by {:.2f} (margin {:.1f}): ", chosen->delta_chi2 - c.delta_chi2,
                                             settings.margin) + describe(c));
         }

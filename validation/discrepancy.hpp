@@ -16,13 +16,14 @@
 ///     strength 0, for the strengths that exist only under the alternative and for the
 ///     correlations between candidates. A discrepancy exists if a candidate passes it or the
 ///     baseline's chi^2 fails its goodness of fit at alpha_gof (alpha_screen + alpha_gof = alpha);
-///  3. every candidate that passes is refitted (strength and all baseline parameters, GSL):
-///     strength with standard error, chi^2 gain, AIC, BIC, goodness of fit, plausibility; every
+///  3. once a discrepancy exists every candidate is refitted (strength and all baseline
+///     parameters, GSL): strength with standard error, chi^2 gain, AIC, BIC, goodness of fit,
+///     plausibility (only those that pass the threshold take part in the decision); every
 ///     candidate gets a linearised leave-one-series-out gap and its identifiability (the part of
 ///     its signature the baseline cannot absorb); the confusion matrix is the cosine between
 ///     projected signatures at a noncentrality of about 4;
-///  4. decision: `named` when the best viable candidate (plausible strength, residuals
-///     consistent with the noise at gof_level) beats every other passing candidate by `margin`
+///  4. decision, among the candidates that pass: `named` when the best viable one (plausible
+///     strength, residuals consistent with the noise at gof_level) beats every other viable one by `margin`
 ///     in chi^2 (= BIC: one parameter each); `ambiguous` when viable rivals are within the
 ///     margin (with the measurement that would separate them); `unexplained` when a discrepancy
 ///     exists but no candidate is viable or the data prefer a non-viable one; `none` otherwise;

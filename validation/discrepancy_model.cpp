@@ -10,6 +10,7 @@
 #include "reference/closed_form.hpp"
 #include "reference/reference_solver.hpp"
 #include "src/errors.hpp"
+#include "src/kernels/effects.hpp"
 
 namespace pendular::validation {
 
@@ -126,8 +127,9 @@ ModelSpec with_effect(ModelSpec spec, const Candidate& c) {
 namespace {
 
 constexpr double kBeyondScan = 3.0;
-constexpr double kSeenStuckAfter = 0.05;  ///< [s] after film contact
-constexpr long kStepBudget = 50000;       ///< CVODE steps per phase; a collision takes < 2000
+constexpr double kSettle = 0.05;        ///< [s] after film contact, for the approach and contact
+constexpr double kSlowestExit = 1e-2;   ///< through a bridge, e below this counts as stuck
+constexpr long kStepBudget = 100000;      ///< CVODE steps per phase; a collision takes < 2000
 
 /// Puts strength x of candidate c into the case of row m.
 void apply_effect(Case& c, const Candidate& candidate, double x, const Measurement& m) {
@@ -174,10 +176,18 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
     const double x = std::min(std::exp(theta.at(spec.strength_index())), kBeyondScan * spec.effect->scan_hi);
     apply_effect(c, *spec.effect, x, m);
     // Near St_c a pair can creep through the last of the film (where the Davis factor
-    // vanishes) or a stretched bridge for seconds of model time and millions of steps. The
-    // camera decides instead: a pair still joined 50 ms after film contact is seen stuck (the
-    // tracking reads the rebound within 50 frames, 10 ms at 5000 fps).
-    c.model.time_limit = kSeenStuckAfter;
+    // vanishes), or through a stretched bridge, for seconds of model time and millions of steps.
+    // The camera decides instead: a pair not out of the film 50 ms after film contact is seen
+    // stuck (the tracking reads a rebound within 50 frames, 10 ms at 5000 fps); a bridge gets the
+    // time to stretch to rupture at kSlowestExit v0 on top, so a pair leaving it slower than
+    // that (e < kSlowestExit) is seen stuck.
+    const Effects& fx = c.model.effects;
+    const double stretch = fx.bridge() ? kernels::rupture_distance(fx.contact_angle,
+                                                                   kernels::bridge_volume(fx.bridge_volume, reduced_radius(c),
+                                                                                          c.liquid.film_thickness)) /
+                                             (kSlowestExit * m.v0)
+                                       : 0.0;
+    c.model.time_limit = kSettle + stretch;
     // a solve that chatters in some corner of a scan fails fast instead of after 1e6 steps
     c.solver.max_steps = kStepBudget;
   }

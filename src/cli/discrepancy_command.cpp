@@ -239,10 +239,13 @@ std::string markdown(const DataSet& data, const DiscrepancyResult& r, const nloh
     md += fmt::format("| {} | {:.2f} | {:.3g} | {:.2f} | {:.2f} | {} | {:.3f} |\n", c.id, c.screen_statistic,
                       c.screen_strength, c.noncentrality, c.identifiability, c.passes ? "yes" : "no", c.cv_gap_linear);
   }
-  md += "\n## 4. Refits of the candidates that pass\n\n| candidate | strength | stderr | chi2 gain | AIC | BIC | GOF p | plausible | viable |\n|---|---|---|---|---|---|---|---|---|\n";
+  md += "\n## 4. Refits (every candidate once a discrepancy exists; those that pass decide)\n\n"
+        "| candidate | passes | strength | stderr | chi2 gain | AIC | BIC | GOF p | plausible | viable |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.candidates) {
     if (!c.refitted) continue;
-    md += fmt::format("| {} | {:.4g} | {:.2g} | {:.2f} | {:.2f} | {:.2f} | {:.3g} | {} | {} |\n", c.id, c.strength,
+    md += fmt::format("| {} | {} | {:.4g} | {:.2g} | {:.2f} | {:.2f} | {:.2f} | {:.3g} | {} | {} |\n", c.id,
+                      c.passes ? "yes" : "no", c.strength,
                       c.strength_se, c.delta_chi2, c.aic, c.bic, c.gof_p, c.plausible ? "yes" : "no", c.viable ? "yes" : "no");
   }
   md += "\nConfusion (cosine of the projected signatures at noncentrality ~4; |C| > 0.9: this design cannot tell them apart):\n\n|   |";
