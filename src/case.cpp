@@ -185,4 +185,6 @@ std::string_view to_string(MinSeparation v) {
   return "?";
 }
 
+std::string_view to_string(CapillaryForm v) { return v == CapillaryForm::willett ? "willett" : "rabinovich"; }
+
 }  // namespace pendular

@@ -28,6 +28,11 @@ enum class Damping { liggghts, limited };
 enum class Lubrication { davis, reynolds, washino, truncated, none };
 enum class MinSeparation { constant, glass_transition, max };
 
+/// The closed form of the capillary bridge's force (`model.effects.capillary-form`): Willett et
+/// al. (2000), what the discrepancy workflow fits, or Rabinovich et al. (2005), which keeps the
+/// filling angle's term and serves synthetic data as a fuller truth than the fit's form.
+enum class CapillaryForm { willett, rabinovich };
+
 /// Candidate effects of the discrepancy workflow (issue 6), `[model.effects]`: each a real model
 /// term of the reference solver (kernels in src/kernels/effects.hpp, their equations and sources
 /// there), off at 0, where the model is exactly the baseline.
@@ -43,6 +48,7 @@ struct Effects {
   double bridge_stretch = 0.0;   ///< c_b [-]: viscous force of the bridge stretched past h0
   double contact_angle = 0.0;    ///< theta [rad] of the bridge (capillary, rupture distance)
   double bridge_volume = 1.0;    ///< c_V [-]: bridge volume V = c_V pi r* h0^2
+  CapillaryForm capillary_form = CapillaryForm::willett;
   [[nodiscard]] bool bridge() const noexcept { return capillary > 0.0 || bridge_stretch > 0.0; }
   [[nodiscard]] bool any() const noexcept {
     return roughness > 0.0 || barus > 0.0 || ehd > 0.0 || edry_velocity > 0.0 || cavitation > 0.0 ||
@@ -113,6 +119,7 @@ std::string_view to_string(ContactLaw v);
 std::string_view to_string(Damping v);
 std::string_view to_string(Lubrication v);
 std::string_view to_string(MinSeparation v);
+std::string_view to_string(CapillaryForm v);
 std::string_view to_string(DemScheme v);
 std::string_view to_string(DemReadout v);
 

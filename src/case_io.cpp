@@ -72,10 +72,15 @@ void apply_effect_key(Effects& e, const std::string& key, const toml::node& node
   else if (key == "bridge-stretch") e.bridge_stretch = number(node, field);
   else if (key == "contact-angle") e.contact_angle = number(node, field);
   else if (key == "bridge-volume") e.bridge_volume = number(node, field);
-  else {
+  else if (key == "capillary-form") {
+    const auto form = node.value<std::string>();
+    if (form == "willett") e.capillary_form = CapillaryForm::willett;
+    else if (form == "rabinovich") e.capillary_form = CapillaryForm::rabinovich;
+    else throw InputError(fmt::format("{} = {} is not allowed; allowed: \"willett\", \"rabinovich\"", field, toml_text(node)));
+  } else {
     throw InputError(fmt::format("{} is not a known effect; allowed: roughness, capillary, barus, ehd, "
                                  "edry-velocity, cavitation, bridge-stretch, liquid-inertia (and their "
-                                 "parameters edry-reference-speed, contact-angle, bridge-volume)",
+                                 "parameters edry-reference-speed, contact-angle, bridge-volume, capillary-form)",
                                  field));
   }
 }
@@ -225,7 +230,8 @@ nlohmann::json to_json(const Case& c) {
                            {"edry-reference-speed", e.edry_reference_speed},
                            {"cavitation", e.cavitation},       {"liquid-inertia", e.liquid_inertia},
                            {"capillary", e.capillary},         {"bridge-stretch", e.bridge_stretch},
-                           {"contact-angle", e.contact_angle}, {"bridge-volume", e.bridge_volume}};
+                           {"contact-angle", e.contact_angle}, {"bridge-volume", e.bridge_volume},
+                           {"capillary-form", to_string(e.capillary_form)}};
   j["solver"] = {{"rtol", c.solver.rtol},
                  {"max_steps", c.solver.max_steps},
                  {"dem", {{"dt", c.solver.dem.dt},

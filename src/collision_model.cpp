@@ -1,5 +1,6 @@
 #include "src/collision_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -102,6 +103,7 @@ CollisionModel::CollisionModel(const Case& c, double v0, std::optional<double> s
       if (e.edry_velocity > 0.0) {
         capture_e_max_ = std::min(1.0, capture_e_max_ * (1.0 + e.edry_velocity * std::pow(e.edry_reference_speed, 0.2)));
       }
+      if (e.capillary_form == CapillaryForm::rabinovich) tabulate_capillary_work();
       escape_speed2_ = 2.0 * capillary_work(rupture_gap_) / hertz_.reduced_mass;
     }
   }
@@ -145,8 +147,33 @@ double CollisionModel::viscous_force_with_effects(double h, double v) const noex
   return f;
 }
 
+double CollisionModel::capillary_force(double separation) const noexcept {
+  const Effects& e = case_.model.effects;
+  const auto force = e.capillary_form == CapillaryForm::willett ? kernels::capillary_force : kernels::capillary_force_rabinovich;
+  return force(e.capillary, case_.liquid.surface_tension, e.contact_angle, r_star_, bridge_volume_, separation);
+}
+
+void CollisionModel::tabulate_capillary_work() {
+  // composite Simpson on capillary_work_intervals equal steps to S_c (the force is smooth there),
+  // accumulated; linear interpolation between the nodes
+  const std::size_t n = capillary_work_intervals;
+  const double step = rupture_gap_ / static_cast<double>(n);
+  capillary_work_table_.assign(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = step * static_cast<double>(i);
+    capillary_work_table_[i + 1] = capillary_work_table_[i] + step / 6.0 *
+        (capillary_force(a) + 4.0 * capillary_force(a + 0.5 * step) + capillary_force(a + step));
+  }
+}
+
 double CollisionModel::capillary_work(double separation) const noexcept {
   const Effects& e = case_.model.effects;
+  if (e.capillary_form == CapillaryForm::rabinovich) {
+    const double x = std::clamp(separation, 0.0, rupture_gap_) / rupture_gap_ * static_cast<double>(capillary_work_intervals);
+    const auto i = std::min(static_cast<std::size_t>(x), capillary_work_intervals - 1);
+    const double f = x - static_cast<double>(i);
+    return (1.0 - f) * capillary_work_table_[i] + f * capillary_work_table_[i + 1];
+  }
   return kernels::capillary_work(e.capillary, case_.liquid.surface_tension, e.contact_angle, r_star_, bridge_volume_,
                                  separation);
 }
@@ -166,7 +193,7 @@ double CollisionModel::bridge_force(Phase p, double h, double v) const noexcept 
   if (!e.bridge() || p == Phase::free_approach || p == Phase::finished) return 0.0;
   double f = 0.0;
   if (e.capillary > 0.0) {
-    f -= kernels::capillary_force(e.capillary, case_.liquid.surface_tension, e.contact_angle, r_star_, bridge_volume_, h);
+    f -= capillary_force(h);
   }
   if (p == Phase::bridge_recede && e.bridge_stretch > 0.0) {
     f += kernels::bridge_viscous_force(e.bridge_stretch, case_.liquid.viscosity, r_star_, bridge_volume_, h, v);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "src/case.hpp"
 #include "src/kernels/contact.hpp"
@@ -189,7 +190,14 @@ class CollisionModel {
   double capture_e_max_ = 1.0;   ///< the largest dry restitution a contact can have
   double escape_speed2_ = 0.0;   ///< 2 W(0 -> S_c) / m*, the bridge's hold [m^2/s^2]
 
-  /// The capillary bridge's work from contact to `separation` (Willett, closed form) [J].
+  /// Rabinovich's work W(S) on [0, S_c], tabulated once per case (Willett's has a closed form).
+  static constexpr std::size_t capillary_work_intervals = 2000;
+  std::vector<double> capillary_work_table_;
+  void tabulate_capillary_work();
+
+  /// The capillary bridge's force at `separation` in the case's form [N].
+  [[nodiscard]] double capillary_force(double separation) const noexcept;
+  /// Its work from contact to `separation` (Willett in closed form, Rabinovich tabulated) [J].
   [[nodiscard]] double capillary_work(double separation) const noexcept;
 
   /// The dry restitution at impact speed v: e_dry(v) with edry-velocity, else the case's.

@@ -195,6 +195,44 @@ TEST(Effects, CapillaryBridgeMatchesItsEnergyBalance) {
   }
 }
 
+TEST(Effects, RabinovichBridgeMatchesItsEnergyBalance) {
+  // the fuller capillary form (synthetic truth): at contact Willett's F(0) plus the filling
+  // angle's term 2 pi R gamma sin(a0) sin(theta + a0), a0^2 = k / R, k^2 = 2 V / (pi R); the
+  // collision's energy balance with the work integrated here by Simpson on 2e5 steps
+  Case c = smooth_steel();
+  c.model.lubrication = Lubrication::none;
+  c.model.contact = ContactLaw::instantaneous;
+  c.model.effects.capillary = 20.0;
+  c.model.effects.contact_angle = 0.3;
+  c.model.effects.capillary_form = CapillaryForm::rabinovich;
+  const double r = reduced_radius(c), R = 2.0 * r, m = reduced_mass(c), h0 = c.liquid.film_thickness;
+  const double V = pi * r * h0 * h0, Sc = (1.0 + 0.15) * std::cbrt(V), gamma = c.liquid.surface_tension;
+  const double a0 = std::sqrt(std::sqrt(2.0 * V / (pi * R)) / R);
+  const double F0 = 20.0 * 2.0 * pi * R * gamma * (std::cos(0.3) + std::sin(a0) * std::sin(0.3 + a0));
+  auto force = [&](double S) { return kernels::capillary_force_rabinovich(20.0, gamma, 0.3, r, V, S); };
+  EXPECT_NEAR(force(0.0), F0, 1e-12 * F0);
+  EXPECT_GT(force(0.0), kernels::capillary_force(20.0, gamma, 0.3, r, V, 0.0));
+  EXPECT_LT(force(Sc), force(0.5 * Sc));
+  auto work = [&](double X) {
+    const int n = 200000;
+    double w = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double a = X * i / n, b = X * (i + 1) / n;
+      w += (b - a) / 6.0 * (force(a) + 4.0 * force(0.5 * (a + b)) + force(b));
+    }
+    return w;
+  };
+  const double w_in = work(h0), w_out = work(Sc);
+  for (double v0 : {0.05, 0.1, 0.3}) {
+    const double vf2 = c.restitution_dry * c.restitution_dry * (v0 * v0 + 2.0 * w_in / m) - 2.0 * w_out / m;
+    const Outcome o = solve_reference(c, v0);
+    ASSERT_GT(vf2, 0.0);
+    EXPECT_TRUE(o.rebound);
+    // the model's work table: 2000 Simpson steps, linear between them (~1e-9 relative here)
+    EXPECT_NEAR(o.e, std::sqrt(vf2) / v0, 1e-8) << v0;
+  }
+}
+
 TEST(Effects, BridgeStretchHoldsTheSpheresBackPastTheFilm) {
   const Case base = smooth_steel();
   Case stretch = base;

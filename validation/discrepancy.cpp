@@ -139,7 +139,6 @@ double linear_cv_gap(const DataSet& data, const Fit& base, const NoiseModel& noi
   const std::size_t n = data.points.size();
   const ModelSpec& spec = base.spec;
   const Index rows = base.residual.size();
-  const auto g = idx(spec.global_count());
   double total = 0.0;
   for (std::size_t s = 0; s < data.series.size(); ++s) {
     VectorXd w = VectorXd::Ones(rows);
@@ -152,7 +151,6 @@ double linear_cv_gap(const DataSet& data, const Fit& base, const NoiseModel& noi
     }
     const MatrixXd JT = w.asDiagonal() * base.jacobian;
     const auto solver = JT.completeOrthogonalDecomposition();
-    const MatrixXd cov = (JT.transpose() * JT).completeOrthogonalDecomposition().pseudoInverse().topLeftCorner(g, g);
     double best_train = std::numeric_limits<double>::infinity();
     VectorXd best_resid;
     auto consider = [&](const VectorXd& d) {
@@ -167,19 +165,9 @@ double linear_cv_gap(const DataSet& data, const Fit& base, const NoiseModel& noi
     };
     consider(VectorXd::Zero(rows));
     for (const VectorXd& d : grid) consider(d);
-    const auto m = idx(held.size());
-    VectorXd r(m);
-    MatrixXd Jg(m, g), Jo(m, 2);
-    for (Index a = 0; a < m; ++a) {
-      r(a) = best_resid(held[static_cast<std::size_t>(a)]);
-      Jg.row(a) = base.jacobian.row(held[static_cast<std::size_t>(a)]).head(g);
-      Jo(a, 0) = base.jacobian(held[static_cast<std::size_t>(a)], idx(spec.viscosity_index(s)));
-      Jo(a, 1) = base.jacobian(held[static_cast<std::size_t>(a)], idx(spec.film_index(s)));
-    }
-    Eigen::Matrix2d prior = Eigen::Matrix2d::Zero();
-    prior(0, 0) = noise.viscosity_offset * noise.viscosity_offset;
-    prior(1, 1) = noise.film_offset * noise.film_offset;
-    const MatrixXd Sigma = MatrixXd::Identity(m, m) + Jo * prior * Jo.transpose() + Jg * cov * Jg.transpose();
+    VectorXd r(idx(held.size()));
+    for (std::size_t a = 0; a < held.size(); ++a) r(idx(a)) = best_resid(held[a]);
+    const MatrixXd Sigma = predictive_covariance(base.jacobian, held, JT, spec, s, noise);
     total += r.dot(Sigma.ldlt().solve(r));
   }
   return total / static_cast<double>(n);

@@ -224,28 +224,33 @@ HeldOut held_out(const DataSet& data, const Fit& fit, const NoiseModel& noise, c
     }
   }
   const Eigen::MatrixXd J = whitened_jacobian(data, spec, noise, sigma, fit.theta, fit.e_model, mine);
+  HeldOut h;
+  h.residual = Eigen::VectorXd(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t a = 0; a < rows.size(); ++a) {
+    const auto i = static_cast<std::size_t>(rows[a]);
+    h.points.push_back(i);
+    h.residual(static_cast<Eigen::Index>(a)) = (data.points[i].e - fit.e_model[i]) / sigma[i];
+  }
+  h.covariance = predictive_covariance(J, rows, fit.jacobian, spec, series, noise);
+  return h;
+}
+
+Eigen::MatrixXd predictive_covariance(const Eigen::MatrixXd& J, const std::vector<Eigen::Index>& rows,
+                                      const Eigen::MatrixXd& fit_jacobian, const ModelSpec& spec, std::size_t series,
+                                      const NoiseModel& noise) {
   const auto m = static_cast<Eigen::Index>(rows.size());
   const auto g = static_cast<Eigen::Index>(spec.global_count());
-  Eigen::VectorXd r(m);
   Eigen::MatrixXd Jg(m, g), Jo(m, 2);
   for (Eigen::Index a = 0; a < m; ++a) {
-    const auto i = static_cast<std::size_t>(rows[static_cast<std::size_t>(a)]);
-    r(a) = (data.points[i].e - fit.e_model[i]) / sigma[i];
-    Jg.row(a) = J.row(rows[static_cast<std::size_t>(a)]).head(g);
-    Jo(a, 0) = J(rows[static_cast<std::size_t>(a)], static_cast<Eigen::Index>(spec.viscosity_index(series)));
-    Jo(a, 1) = J(rows[static_cast<std::size_t>(a)], static_cast<Eigen::Index>(spec.film_index(series)));
+    const Eigen::Index row = rows[static_cast<std::size_t>(a)];
+    Jg.row(a) = J.row(row).head(g);
+    Jo(a, 0) = J(row, static_cast<Eigen::Index>(spec.viscosity_index(series)));
+    Jo(a, 1) = J(row, static_cast<Eigen::Index>(spec.film_index(series)));
   }
-  // covariance of the global parameters from the fit's own rows
-  const Eigen::MatrixXd info_matrix = fit.jacobian.transpose() * fit.jacobian;
+  const Eigen::MatrixXd info_matrix = fit_jacobian.transpose() * fit_jacobian;
   const Eigen::MatrixXd cov = info_matrix.completeOrthogonalDecomposition().pseudoInverse().topLeftCorner(g, g);
-  Eigen::Matrix2d prior = Eigen::Matrix2d::Zero();
-  prior(0, 0) = noise.viscosity_offset * noise.viscosity_offset;
-  prior(1, 1) = noise.film_offset * noise.film_offset;
-  HeldOut h;
-  for (const Eigen::Index i : rows) h.points.push_back(static_cast<std::size_t>(i));
-  h.residual = r;
-  h.covariance = Eigen::MatrixXd::Identity(m, m) + Jo * prior * Jo.transpose() + Jg * cov * Jg.transpose();
-  return h;
+  const Eigen::Vector2d prior(noise.viscosity_offset * noise.viscosity_offset, noise.film_offset * noise.film_offset);
+  return Eigen::MatrixXd::Identity(m, m) + Jo * prior.asDiagonal() * Jo.transpose() + Jg * cov * Jg.transpose();
 }
 
 }  // namespace pendular::validation

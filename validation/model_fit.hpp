@@ -55,6 +55,14 @@ Eigen::MatrixXd whitened_jacobian(const DataSet& data, const ModelSpec& spec, co
 Fit fit_model(const DataSet& data, const ModelSpec& spec, const NoiseModel& noise, const std::vector<double>& sigma,
               std::vector<double> start, std::vector<bool> used = {});
 
+/// The predictive covariance of a held-out series' whitened residuals from the Jacobian J of a
+/// fit (rows of any points): I + J_o diag(viscosity_offset^2, film_offset^2) J_o^T + J_g C J_g^T,
+/// J_o the columns of the series' two offsets, J_g those of the global parameters, C their
+/// covariance from the fit (`fit_jacobian`, the rows it saw).
+Eigen::MatrixXd predictive_covariance(const Eigen::MatrixXd& J, const std::vector<Eigen::Index>& rows,
+                                      const Eigen::MatrixXd& fit_jacobian, const ModelSpec& spec, std::size_t series,
+                                      const NoiseModel& noise);
+
 /// The prediction of series s by a fit that did not see it: its whitened residuals r (the
 /// series' offsets at their prior mean, 0) and their predictive covariance Sigma = I + the
 /// offsets' priors + the fit's covariance of the global parameters, through the Jacobian at the

@@ -72,8 +72,10 @@ Design read_design(const std::string& path, const std::vector<std::string>& sets
   require(n.viscosity_offset >= 0.0 && n.viscosity_offset < 0.3, "noise.viscosity_offset", n.viscosity_offset,
           "0 <= offset < 0.3 (relative)");
   require(n.film_offset >= 0.0 && n.film_offset < 0.3, "noise.film_offset", n.film_offset, "0 <= offset < 0.3");
-  // the truth model, as --set overrides of each series' case
-  std::vector<std::string> truth;
+  // the truth model, as --set overrides of each series' case; its capillary bridge, where one is
+  // switched on, takes the fuller Rabinovich form unless the design names the form (the fit's is
+  // Willett's: the data are not the fit's own model)
+  std::vector<std::string> truth = {"model.effects.capillary-form=\"rabinovich\""};
   if (const toml::table* t = file["truth"].as_table()) {
     for (const auto& [key, node] : *t) {
       const std::string k(key.str());

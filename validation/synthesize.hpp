@@ -2,7 +2,8 @@
 /// Synthetic measured data for the discrepancy workflow (issue 6): collisions of a design (series
 /// of cases, impact-speed ranges, points per series) solved by the reference solver under a
 /// "truth" model (any [model] switch and [model.effects] on, at rtol 1e-12, tighter than any fit
-/// uses), with the measurement's own errors:
+/// uses, and a capillary bridge in Rabinovich's fuller form rather than the fits' Willett form,
+/// unless the design's [truth.effects] says `capillary-form`), with the measurement's own errors:
 ///  - tracking noise: a position resolution sigma_x per frame at a frame rate, averaged over a
 ///    window of N frames by Holoborodko's differentiator, gives each relative speed the standard
 ///    error sqrt(2) sigma_x sqrt(40) / (8 dt N) (validation/tracking.hpp); v0 and the rebound

@@ -58,6 +58,7 @@ nlohmann::json result_json(const DataSet& data, const DiscrepancyResult& r, cons
     nlohmann::json j = {{"id", c.id},
                         {"strength_symbol", cat.strength},
                         {"unit", cat.unit},
+                        {"signature", cat.signature},
                         {"plausible_range", {cat.plausible_lo, cat.plausible_hi}},
                         {"screen_statistic", c.screen_statistic},
                         {"screen_strength", c.screen_strength},
@@ -238,6 +239,12 @@ std::string markdown(const DataSet& data, const DiscrepancyResult& r, const nloh
   for (const auto& c : r.candidates) {
     md += fmt::format("| {} | {:.2f} | {:.3g} | {:.2f} | {:.2f} | {} | {:.3f} |\n", c.id, c.screen_statistic,
                       c.screen_strength, c.noncentrality, c.identifiability, c.passes ? "yes" : "no", c.cv_gap_linear);
+  }
+  md += "\nWhat each candidate does to e(St):\n\n";
+  for (const auto& c : r.candidates) {
+    const Candidate& cat = validation::find_candidate(c.id);
+    md += fmt::format("- `{}` ({} [{}], plausible {:g}-{:g}): {}\n", c.id, cat.strength, cat.unit, cat.plausible_lo,
+                      cat.plausible_hi, cat.signature);
   }
   md += "\n## 4. Refits (every candidate once a discrepancy exists; those that pass decide)\n\n"
         "| candidate | passes | strength | stderr | chi2 gain | AIC | BIC | GOF p | plausible | viable |\n"

@@ -112,6 +112,26 @@ namespace pendular::kernels {
          (1.0 + 2.1 * s + 10.0 * s * s);
 }
 
+/// `capillary` with `capillary-form = "rabinovich"`: the bridge's attraction of Rabinovich,
+/// Esayanur & Moudgil (2005, Langmuir 21, 10992), as quoted in discrepancy.md 3(b):
+///   F = 2 pi R gamma cos theta / (1 + H / (2 d_sp)) + 2 pi R gamma sin(alpha) sin(theta + alpha),
+///   d_sp = (H / 2)(-1 + sqrt(1 + 2 V / (pi R H^2))),  alpha^2 = (H / R)(-1 + sqrt(1 + 2 V / (pi R H^2))),
+/// written with k^2 = 2 V / (pi R) so that it holds down to H = 0: 2 d_sp = sqrt(H^2 + k^2) - H,
+/// the first term 2 pi R gamma cos theta (1 - H / sqrt(H^2 + k^2)), alpha^2 = 2 d_sp / R. It keeps
+/// the filling angle's (surface-tension) term that Willett's fit folds in: at contact it is
+/// Willett's F(0) times 1 + sin(alpha0) sin(theta + alpha0) / cos theta, alpha0^2 = k / R. R = 2 r*
+/// as for Willett; `strength` scales gamma.
+[[nodiscard]] inline double capillary_force_rabinovich(double strength, double surface_tension, double contact_angle,
+                                                       double reduced_radius, double volume, double separation) noexcept {
+  const double R = 2.0 * reduced_radius;
+  const double H = std::max(separation, 0.0);
+  const double k2 = 2.0 * volume / (std::numbers::pi * R);
+  const double root = std::sqrt(H * H + k2);
+  const double alpha = std::sqrt((root - H) / R);
+  return strength * 2.0 * std::numbers::pi * R * surface_tension *
+         (std::cos(contact_angle) * (1.0 - H / root) + std::sin(alpha) * std::sin(contact_angle + alpha));
+}
+
 /// `capillary`: the work of the Willett force from separation 0 to X,
 ///   W = F(0) 2 sqrt(V / R) int_0^{s(X)} ds / (1 + 2.1 s + 10 s^2), s = (X / 2) sqrt(R / V),
 ///     = F(0) 2 sqrt(V / R) (2 / d) [atan((20 s + 2.1) / d) - atan(2.1 / d)],  d = sqrt(40 - 2.1^2).
