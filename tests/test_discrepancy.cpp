@@ -102,6 +102,7 @@ TEST(Discrepancy, NamesRoughnessTheSeedsStory) {
     if (c.id == "roughness") rough = &c;
   }
   ASSERT_NE(rough, nullptr);
+  EXPECT_LT(rough->strength_se, 0.2);  // 48 points pin c_R to a few per cent
   EXPECT_NEAR(rough->strength, 1.0, 3.0 * rough->strength_se);
   EXPECT_LT(*r.gap_after, r.gap_before / 10.0);
 }
@@ -133,9 +134,9 @@ TEST(Discrepancy, FloorIsAtMostTheGapBefore) {
   s.floor = true;
   const DiscrepancyResult r = analyse_design("seed-story", 2026, s);
   ASSERT_TRUE(r.gap_floor.has_value());
-  // the process is chosen by its marginal likelihood, which includes "no process": its held-out
-  // gap can exceed the baseline's only by the cost of a process the data did not need
-  EXPECT_LT(*r.gap_floor, r.gap_before);
+  // the seed story's baseline misses roughness by far (gap ~38): a process fitted to the other
+  // series' residuals predicts much of a held-out series' misfit
+  EXPECT_LE(*r.gap_floor, r.gap_before);
   EXPECT_GT(*r.gap_floor, 0.3);
 }
 
@@ -145,13 +146,21 @@ TEST(Discrepancy, BadInputIsRefusedByName) {
   EXPECT_THROW(parse_baseline("max"), InputError);
   Design d = read_design(design_path("clean"));
   auto rows = synthesize(d);
+  auto message_of = [](const std::vector<Measurement>& points) {
+    try {
+      analyse(make_data_set(points), fast_settings(Baseline::glass_transition));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
   rows.resize(4);  // too few points for the baseline and its offsets
-  EXPECT_THROW(analyse(make_data_set(rows), fast_settings(Baseline::glass_transition)), InputError);
+  EXPECT_NE(message_of(rows).find("4 points are too few"), std::string::npos) << message_of(rows);
   rows = synthesize(d);
   for (auto& m : rows) {
     if (m.series == rows.front().series) m.v0 = rows.front().v0;  // a series at one speed
   }
-  EXPECT_THROW(analyse(make_data_set(rows), fast_settings(Baseline::glass_transition)), InputError);
+  EXPECT_NE(message_of(rows).find("whose v0 and e vary"), std::string::npos) << message_of(rows);
 }
 
 TEST(Discrepancy, ThresholdMatchesTheClosedFormNull) {
@@ -171,27 +180,34 @@ TEST(Discrepancy, ThresholdMatchesTheClosedFormNull) {
 }
 
 TEST(Discrepancy, EffectiveSigmaIsTheSpreadOfTheResiduals) {
-  // 400 collisions at one speed (no offsets): the residual e - f(v0) at the measured v0,
-  // divided by the noise model's sigma (with the covariance of e = v_f / v0 with v0), has unit
-  // spread; the independent-errors formula would understate it
+  // 400 collisions at one speed on the steep part of e(v0) (no offsets): the residual e - f(v0)
+  // at the measured v0, divided by the noise model's sigma (with the covariance of e = v_f / v0
+  // with v0), has unit spread; the independent-errors sigma sqrt(e_sigma^2 + (f' v0_sigma)^2)
+  // understates it
   Design d = read_design(design_path("clean"));
   d.series.resize(1);
   d.series[0].points = 400;
-  d.series[0].v0_min = d.series[0].v0_max = 0.6;
+  d.series[0].v0_min = d.series[0].v0_max = 0.45;  // St_c at about 0.37 m/s
   d.noise.viscosity_offset = d.noise.film_offset = 0.0;
   const DataSet data = make_data_set(synthesize(d));
   ModelSpec spec = baseline_spec(Baseline::glass_transition, data);
   std::vector<double> theta(spec.size(), 0.0);
   theta[0] = std::log(d.series[0].collision.model.glass_transition_pressure);
   const auto sigma = effective_sigmas(data, spec, theta);
-  double sum = 0.0, sum2 = 0.0;
+  double sum = 0.0, sum2 = 0.0, independent2 = 0.0;
   for (std::size_t i = 0; i < data.points.size(); ++i) {
-    const double pull = (data.points[i].e - predict(data, i, spec, theta)) / sigma[i];
+    const Measurement& m = data.points[i];
+    const double residual = m.e - predict(data, i, spec, theta);
+    const double pull = residual / sigma[i];
     sum += pull;
     sum2 += pull * pull;
+    const Case c = point_case(data, i, spec, theta);
+    const double slope = (restitution(c, 1.0001 * m.v0) - restitution(c, m.v0)) / (1e-4 * m.v0);
+    independent2 += residual * residual / (m.e_sigma * m.e_sigma + slope * slope * m.v0_sigma * m.v0_sigma);
   }
   const double n = static_cast<double>(data.points.size());
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(sd, 1.0, 0.1);      // SE of a standard deviation from 400 draws: 0.035
   EXPECT_NEAR(mean, 0.0, 0.15);   // 3 SE
+  EXPECT_GT(std::sqrt(independent2 / n), 1.15);  // the covariance term matters here
 }

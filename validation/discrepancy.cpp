@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <set>
 
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
@@ -114,11 +113,6 @@ VectorXd signature(const DataSet& data, const Fit& base, const Candidate& c, dou
   }
   return d;
 }
-
-struct Screen {
-  std::vector<std::vector<double>> strengths;   ///< per candidate, the grid
-  std::vector<std::vector<VectorXd>> raw, projected;
-};
 
 /// Projection off the columns of J: v - Q (Q^T v).
 struct Projector {
@@ -246,6 +240,8 @@ SeparatingMeasurement separate(const DataSet& data, const CandidateScore& a, con
             eb = restitution(xb, v0);
           } catch (const InputError&) {
             continue;  // a scaled film the bridge does not outlast: not a measurement to propose
+          } catch (const NumericalError&) {
+            continue;  // a corner the solver cannot finish within its budget: not proposed either
           }
           const double se = sv * std::sqrt(1.0 + 0.5 * (ea * ea + eb * eb)) / v0;
           const double sep = std::abs(ea - eb) / se;
@@ -268,6 +264,8 @@ SeparatingMeasurement separate(const DataSet& data, const CandidateScore& a, con
 }  // namespace
 
 double screen_threshold(const std::vector<Eigen::VectorXd>& u, double a, int draws, std::uint64_t seed) {
+  if (u.empty()) return 0.0;  // no signature: no statistic can exceed 0
+  if (draws < 1) throw std::invalid_argument("screen_threshold: draws must be positive");
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss;
   const Index rows = u.front().size();
@@ -328,6 +326,7 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
       VectorXd d;
       try {
         d = signature(data, base, c, x, sigma);
+        if (!d.allFinite()) throw NumericalError("the model's e is not finite there");
       } catch (const NumericalError& e) {
         // an extreme of the scan the solver cannot finish (a bridge creeping apart for
         // seconds): left out of the screen and of its threshold alike
@@ -356,7 +355,7 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   }
   out.discrepancy = out.max_statistic > out.threshold || gof_p < out.alpha_gof;
 
-  // confusion: cosines between projected signatures at a noncentrality near 4 (the design's view)
+  // confusion: cosines between projected signatures where |P d| is near 4 (a 4-sigma effect: the design's view)
   const std::size_t K = candidates.size();
   std::vector<VectorXd> reference(K);
   for (std::size_t k = 0; k < K; ++k) {
@@ -376,6 +375,7 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   for (std::size_t k = 0; k < K; ++k) out.candidates[k].cv_gap_linear = linear_cv_gap(data, base, settings.noise, raw[k]);
   out.gap_before_linear = linear_cv_gap(data, base, settings.noise, {});
 
+  std::vector<std::optional<Fit>> refits(K);
   // 3. refits: every candidate once a discrepancy exists (its scores are reported), none on data
   // that show none; only those that pass the threshold take part in the decision
   for (std::size_t k = 0; k < K; ++k) {
@@ -383,6 +383,7 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
     if (!out.discrepancy) break;
     say(settings, "refitting " + spec.name() + " + " + c.id);
     const ModelSpec ks = with_effect(spec, *candidates[k]);
+    if (projected[k].empty()) continue;  // every strength of its scan failed: nothing to start from
     std::vector<double> s0 = base.theta;
     s0.insert(s0.begin() + static_cast<std::ptrdiff_t>(ks.strength_index()), std::log(c.screen_strength));
     Fit f;
@@ -394,6 +395,7 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
       continue;
     }
     c.refitted = true;
+    refits[k] = f;
     c.theta = f.theta;
     c.strength = std::exp(f.theta[ks.strength_index()]);
     c.strength_se = c.strength * f.theta_se[ks.strength_index()];
@@ -404,7 +406,8 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
     c.bic = f.chi2 + static_cast<double>(ks.global_count()) * std::log(npts);
     c.gof_p = chi2_q(f.chi2, f.dof);
     c.plausible = c.strength >= candidates[k]->plausible_lo && c.strength <= candidates[k]->plausible_hi;
-    c.viable = c.plausible && c.gof_p >= settings.gof_level;
+    // the refit must confirm the screen: its own chi2 gain past the threshold
+    c.viable = c.plausible && c.gof_p >= settings.gof_level && c.delta_chi2 > out.threshold;
     c.e_model = f.e_model;
   }
 
@@ -417,8 +420,9 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
     if (c.viable && (!chosen || c.delta_chi2 > chosen->delta_chi2)) chosen = &c;
   }
   auto describe = [&](const CandidateScore& c) {
-    return fmt::format("{}: chi2 gain {:.2f}, strength {:.3g} +- {:.2g}{}, goodness-of-fit p = {:.3g}", c.id,
-                       c.delta_chi2, c.strength, c.strength_se, c.plausible ? "" : " (implausible)", c.gof_p);
+    return fmt::format("{}: chi2 gain {:.2f}{}, strength {:.3g} +- {:.2g}{}, goodness-of-fit p = {:.3g}", c.id,
+                       c.delta_chi2, c.delta_chi2 > out.threshold ? "" : " (below the threshold)", c.strength,
+                       c.strength_se, c.plausible ? "" : " (implausible)", c.gof_p);
   };
   if (!out.discrepancy) {
     out.decision = "none";
@@ -474,15 +478,16 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   out.gap_before = before.gap;
   out.gap_before_series = before.per_series;
   if (out.effect) {
-    const Candidate& c = find_candidate(*out.effect);
-    const ModelSpec ks = with_effect(spec, c);
-    const CandidateScore& score = *chosen;
-    say(settings, "leave-one-series-out refits of " + ks.name());
-    Fit named = fit_model(data, ks, settings.noise, sigma, score.theta);
+    const Fit& named = *refits[static_cast<std::size_t>(chosen - out.candidates.data())];
+    say(settings, "leave-one-series-out refits of " + named.spec.name());
     out.final_model = summarise(named, data);
-    const CrossValidation after = cross_validate(data, named, settings.noise, sigma);
-    out.gap_after = after.gap;
-    out.gap_after_series = after.per_series;
+    try {
+      const CrossValidation after = cross_validate(data, named, settings.noise, sigma);
+      out.gap_after = after.gap;
+      out.gap_after_series = after.per_series;
+    } catch (const NumericalError& e) {
+      out.notes.push_back("the held-out refits of " + named.spec.name() + " failed (no gap after): " + e.what());
+    }
   }
   if (settings.floor) {
     say(settings, "Gaussian-process floor");

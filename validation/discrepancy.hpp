@@ -21,7 +21,7 @@
 ///     plausibility (only those that pass the threshold take part in the decision); every
 ///     candidate gets a linearised leave-one-series-out gap and its identifiability (the part of
 ///     its signature the baseline cannot absorb); the confusion matrix is the cosine between
-///     projected signatures at a noncentrality of about 4;
+///     projected signatures where |P d| is about 4 (an effect 4 sigma strong);
 ///  4. decision, among the candidates that pass: `named` when the best viable one (plausible
 ///     strength, residuals consistent with the noise at gof_level) beats every other viable one by `margin`
 ///     in chi^2 (= BIC: one parameter each); `ambiguous` when viable rivals are within the
@@ -60,7 +60,7 @@ struct CandidateScore {
   std::string id;
   double screen_statistic = 0.0;  ///< linearised chi^2 gain, maximised over the grid
   double screen_strength = 0.0;   ///< grid strength at that maximum
-  double noncentrality = 0.0;     ///< |P d| at the screen strength
+  double noncentrality = 0.0;     ///< |P d| at the screen strength (its square is the chi2 noncentrality)
   double identifiability = 0.0;   ///< |P d| / |d| there, in [0, 1]
   double cv_gap_linear = 0.0;     ///< linearised leave-one-series-out gap
   bool passes = false;            ///< screen statistic above the family-wise threshold

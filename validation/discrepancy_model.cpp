@@ -127,9 +127,8 @@ ModelSpec with_effect(ModelSpec spec, const Candidate& c) {
 namespace {
 
 constexpr double kBeyondScan = 3.0;
-constexpr double kSettle = 0.05;        ///< [s] after film contact, for the approach and contact
-constexpr double kSlowestExit = 1e-2;   ///< through a bridge, e below this counts as stuck
-constexpr long kStepBudget = 100000;      ///< CVODE steps per phase; a collision takes < 2000
+constexpr double kSettle = 0.05;  ///< [s] after film contact, for the approach and contact
+constexpr long kStepBudget = 400000;      ///< CVODE steps per phase; a collision takes < 2000
 
 /// Puts strength x of candidate c into the case of row m.
 void apply_effect(Case& c, const Candidate& candidate, double x, const Measurement& m) {
@@ -176,28 +175,33 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
     const double x = std::min(std::exp(theta.at(spec.strength_index())), kBeyondScan * spec.effect->scan_hi);
     apply_effect(c, *spec.effect, x, m);
     // Near St_c a pair can creep through the last of the film (where the Davis factor
-    // vanishes), or through a stretched bridge, for seconds of model time and millions of steps.
-    // The camera decides instead: a pair not out of the film 50 ms after film contact is seen
-    // stuck (the tracking reads a rebound within 50 frames, 10 ms at 5000 fps); a bridge gets the
-    // time to stretch to rupture at kSlowestExit v0 on top, so a pair leaving it slower than
-    // that (e < kSlowestExit) is seen stuck.
+    // vanishes), or through a stretched bridge, for seconds of model time and millions of
+    // steps. It is given the time to settle and to cross the film (or stretch the bridge to
+    // rupture) at kReadable v0; one still inside then would leave with e < kReadable, which
+    // restitution() reads as 0 for every model alike.
     const Effects& fx = c.model.effects;
-    const double stretch = fx.bridge() ? kernels::rupture_distance(fx.contact_angle,
-                                                                   kernels::bridge_volume(fx.bridge_volume, reduced_radius(c),
-                                                                                          c.liquid.film_thickness)) /
-                                             (kSlowestExit * m.v0)
-                                       : 0.0;
-    c.model.time_limit = kSettle + stretch;
+    const double reach = fx.bridge() ? kernels::rupture_distance(fx.contact_angle,
+                                                                 kernels::bridge_volume(fx.bridge_volume, reduced_radius(c),
+                                                                                        c.liquid.film_thickness))
+                                     : c.liquid.film_thickness;
+    c.model.time_limit = kSettle + reach / (kReadable * m.v0);
     // a solve that chatters in some corner of a scan fails fast instead of after 1e6 steps
     c.solver.max_steps = kStepBudget;
   }
   return c;
 }
 
+double camera_reading(double e) {
+  // 0 below kReadable, a linear ramp to 2 kReadable, e above: continuous, so that a
+  // finite-difference Jacobian sees no step where a pair starts to rebound
+  if (e <= kReadable) return 0.0;
+  return e < 2.0 * kReadable ? 2.0 * (e - kReadable) : e;
+}
+
 double restitution(const Case& c, double v0) {
-  // a fitted strength can underflow to exactly 0 (off), with the model's time limit still set
+  // the closed form where it applies (no effects, no time limit), else the reference solver
   const bool closed_form = !c.model.effects.any() && !c.model.time_limit;
-  return closed_form ? solve_closed_form(c, v0).e : solve_reference(c, v0).e;
+  return camera_reading(closed_form ? solve_closed_form(c, v0).e : solve_reference(c, v0).e);
 }
 
 double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta) {

@@ -70,10 +70,20 @@ ModelSpec with_effect(ModelSpec spec, const Candidate& c);
 /// The case of point i under the parameters theta (size spec.size()).
 Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta);
 
-/// e of point i at its measured v0 (closed form without effects, the reference solver with).
-double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta);
+/// e below this is read as 0 (a pair leaving at under 1 % of its impact speed: below the noise
+/// of every tracking design here), with a linear ramp from it to twice it.
+inline constexpr double kReadable = 0.01;
 
-/// e of an arbitrary case at v0 by the same rule.
+/// How the workflow reads a model's e: camera_reading(e) = 0 for e <= kReadable, 2 (e - kReadable)
+/// up to 2 kReadable, e above. The same for every model, so that a time limit a candidate needs
+/// (near St_c) puts nothing of its own into the candidate's signature.
+double camera_reading(double e);
+
+/// e of an arbitrary case at v0 as read (closed form without effects and time limit, the
+/// reference solver otherwise).
 double restitution(const Case& c, double v0);
+
+/// e of point i at its measured v0 by the same rule.
+double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta);
 
 }  // namespace pendular::validation

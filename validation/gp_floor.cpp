@@ -1,5 +1,6 @@
 #include "validation/gp_floor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <gsl/gsl_multifit_nlinear.h>

@@ -1,11 +1,13 @@
 #include "src/cli/discrepancy_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -161,6 +163,12 @@ void write_atomically(const std::string& path, const std::string& text) {
 }
 
 /// e(St) per series: measured points, the baseline and the final model on a dense speed grid.
+/// A text inside gnuplot's single quotes ('' is its escaped quote).
+std::string gnuplot_quoted(std::string text) {
+  for (std::size_t at = text.find('\''); at != std::string::npos; at = text.find('\'', at + 2)) text.insert(at, 1, '\'');
+  return text;
+}
+
 std::string write_plot(const std::string& dir, const DataSet& data, const DiscrepancyResult& r,
                        const DiscrepancySettings& s) {
   const validation::ModelSpec base = validation::baseline_spec(s.baseline, data);
@@ -202,7 +210,7 @@ std::string write_plot(const std::string& dir, const DataSet& data, const Discre
     gp += fmt::format("set title '{1}' noenhanced\nset xlabel 'St'\nset ylabel 'e'\nset grid\nset key bottom right\n"
                       "plot 'points.csv' using ($1=={0}?$2:1/0):3:4 with yerrorbars pt 7 ps 0.6 lc rgb 'black' title 'measured', "
                       "'curves.csv' using ($1=={0}?$2:1/0):3 with lines lw 2 lc rgb '#1f77b4' title 'baseline'{2}\n",
-                      k, data.series[k],
+                      k, gnuplot_quoted(data.series[k]),
                       named ? ", 'curves.csv' using ($1==" + std::to_string(k) +
                                   "?$2:1/0):4 with lines lw 2 dt 2 lc rgb '#d62728' title '+ " + *r.effect + "'"
                             : std::string());
@@ -255,7 +263,7 @@ std::string markdown(const DataSet& data, const DiscrepancyResult& r, const nloh
                       c.passes ? "yes" : "no", c.strength,
                       c.strength_se, c.delta_chi2, c.aic, c.bic, c.gof_p, c.plausible ? "yes" : "no", c.viable ? "yes" : "no");
   }
-  md += "\nConfusion (cosine of the projected signatures at noncentrality ~4; |C| > 0.9: this design cannot tell them apart):\n\n|   |";
+  md += "\nConfusion (cosine of the projected signatures where |P d| ~ 4, a 4-sigma effect; |C| > 0.9: this design cannot tell them apart):\n\n|   |";
   for (const auto& c : r.candidates) md += " " + c.id + " |";
   md += "\n|---|";
   for (std::size_t k = 0; k < r.candidates.size(); ++k) md += "---|";
@@ -325,6 +333,10 @@ void add_discrepancy(CLI::App& app) {
     check(s.noise.film_offset > 0 && s.noise.film_offset < 1, "--film-offset", s.noise.film_offset, "0 < x < 1");
     check(s.alpha > 0 && s.alpha < 0.5, "--alpha", s.alpha, "0 < alpha < 0.5");
     check(s.margin >= 0 && std::isfinite(s.margin), "--margin", s.margin, "margin >= 0");
+    if (o->report.find('\'') != std::string::npos) {
+      throw InputError("--report " + o->report + ": a folder name with a single quote is not allowed (the plot runs "
+                       "gnuplot in it through the shell)");
+    }
     if (!o->quiet) s.progress = [](const std::string& line) { fmt::print(stderr, "discrepancy: {}\n", line); };
     const DataSet data = validation::make_data_set(validation::read_measurements(o->data));
     const DiscrepancyResult r = validation::analyse(data, s);

@@ -127,7 +127,8 @@ namespace pendular::kernels {
   const double H = std::max(separation, 0.0);
   const double k2 = 2.0 * volume / (std::numbers::pi * R);
   const double root = std::sqrt(H * H + k2);
-  const double alpha = std::sqrt((root - H) / R);
+  const double two_d = k2 / (root + H);  // = root - H, without its cancellation where H >> k
+  const double alpha = std::sqrt(two_d / R);
   return strength * 2.0 * std::numbers::pi * R * surface_tension *
          (std::cos(contact_angle) * (1.0 - H / root) + std::sin(alpha) * std::sin(contact_angle + alpha));
 }
