@@ -140,6 +140,12 @@ TEST(CaseInput, BadInputNamesFieldValueAndRange) {
 
   msg = input_error_of({std::nullopt, std::nullopt, {"sphere.radius=big"}});
   EXPECT_NE(msg.find("sphere.radius"), std::string::npos) << msg;
+
+  msg = input_error_of({std::nullopt, std::nullopt, {"solver.max_steps=10"}});
+  EXPECT_NE(msg.find("1000 <= max_steps <= 1e9"), std::string::npos) << msg;
+
+  msg = input_error_of({std::nullopt, std::nullopt, {"model.effects.capillary-form=\"lambert\""}});
+  EXPECT_NE(msg.find("\"willett\", \"rabinovich\""), std::string::npos) << msg;
 }
 
 TEST(CaseInput, TruncatedLawNeedsItsDomainRadius) {
