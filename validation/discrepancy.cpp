@@ -29,9 +29,10 @@ void check_data(const DataSet& data, const ModelSpec& spec) {
   const std::size_t n = data.points.size();
   const std::size_t needed = spec.global_count() + 2 + 3;
   if (n < needed) {
-    throw InputError(fmt::format("--data: {} points are too few to fit the {} baseline ({} parameters) and test a "
-                                 "candidate; at least {} are needed",
-                                 n, to_string(spec.baseline), spec.global_count(), needed));
+    throw InputError(fmt::format("--data: {} points are too few to fit the {} baseline ({} parameter{}, 2 offsets "
+                                 "per series) and test a candidate; at least {} are needed",
+                                 n, to_string(spec.baseline), spec.global_count(), spec.global_count() == 1 ? "" : "s",
+                                 needed));
   }
   for (std::size_t s = 0; s < data.series.size(); ++s) {
     double vlo = std::numeric_limits<double>::infinity(), vhi = -vlo, elo = vlo, ehi = -vlo;
