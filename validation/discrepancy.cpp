@@ -35,21 +35,11 @@ void check_data(const DataSet& data, const ModelSpec& spec) {
                                  needed));
   }
   for (std::size_t s = 0; s < data.series.size(); ++s) {
-    double vlo = std::numeric_limits<double>::infinity(), vhi = -vlo, elo = vlo, ehi = -vlo;
-    int count = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (data.series_of[i] != s) continue;
-      const Measurement& m = data.points[i];
-      vlo = std::min(vlo, m.v0);
-      vhi = std::max(vhi, m.v0);
-      elo = std::min(elo, m.e);
-      ehi = std::max(ehi, m.e);
-      ++count;
-    }
-    if (count < 3 || vhi <= vlo * (1.0 + 1e-9) || ehi <= elo) {
+    const SeriesSpan sp = series_span(data, s);
+    if (sp.count < 3 || sp.v0_max <= sp.v0_min * (1.0 + 1e-9) || sp.e_max <= sp.e_min) {
       throw InputError(fmt::format("--data: series {} has {} point(s) with v0 in [{:g}, {:g}] m/s and e in [{:g}, {:g}]; "
                                    "a series needs at least 3 points whose v0 and e vary",
-                                   data.series[s], count, vlo, vhi, elo, ehi));
+                                   data.series[s], sp.count, sp.v0_min, sp.v0_max, sp.e_min, sp.e_max));
     }
   }
 }
@@ -208,19 +198,16 @@ SeparatingMeasurement separate(const DataSet& data, const CandidateScore& a, con
   best.second = b.id;
   const ModelSpec sa = with_effect(base, find_candidate(a.id)), sb = with_effect(base, find_candidate(b.id));
   for (std::size_t s = 0; s < data.series.size(); ++s) {
-    std::size_t first = 0;
-    double vlo = std::numeric_limits<double>::infinity(), vhi = 0.0, sv = 0.0;
-    int count = 0;
+    const SeriesSpan sp = series_span(data, s);
+    const double vlo = sp.v0_min, vhi = sp.v0_max;
+    double sv = 0.0;  // the series' mean speed error
     for (std::size_t i = 0; i < data.points.size(); ++i) {
       if (data.series_of[i] != s) continue;
-      if (count++ == 0) first = i;
-      vlo = std::min(vlo, data.points[i].v0);
-      vhi = std::max(vhi, data.points[i].v0);
       const double v0s = data.points[i].v0_sigma;
       sv += std::isnan(v0s) ? data.points[i].e_sigma * data.points[i].v0 : v0s;
     }
-    sv /= count;
-    const Case ca = point_case(data, first, sa, a.theta), cb = point_case(data, first, sb, b.theta);
+    sv /= sp.count;
+    const Case ca = point_case(data, sp.first, sa, a.theta), cb = point_case(data, sp.first, sb, b.theta);
     for (const double mu_factor : {1.0 / 3.0, 1.0, 3.0}) {
       for (const double h_factor : {0.5, 1.0, 2.0}) {
         for (int k = 0; k < 10; ++k) {

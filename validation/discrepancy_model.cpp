@@ -97,6 +97,24 @@ DataSet make_data_set(std::vector<Measurement> points) {
   return d;
 }
 
+SeriesSpan series_span(const DataSet& data, std::size_t series) {
+  SeriesSpan span;
+  for (std::size_t i = 0; i < data.points.size(); ++i) {
+    if (data.series_of[i] != series) continue;
+    const Measurement& m = data.points[i];
+    if (span.count++ == 0) {
+      span.first = i;
+      span.v0_min = span.v0_max = m.v0;
+      span.e_min = span.e_max = m.e;
+    }
+    span.v0_min = std::min(span.v0_min, m.v0);
+    span.v0_max = std::max(span.v0_max, m.v0);
+    span.e_min = std::min(span.e_min, m.e);
+    span.e_max = std::max(span.e_max, m.e);
+  }
+  return span;
+}
+
 std::string ModelSpec::name() const {
   return to_string(baseline) + (effect ? " + " + effect->id : std::string());
 }

@@ -46,6 +46,14 @@ struct DataSet {
 };
 DataSet make_data_set(std::vector<Measurement> points);
 
+/// What one series' points span: its first point, how many, and the ranges of v0 and e.
+struct SeriesSpan {
+  std::size_t first = 0;
+  int count = 0;
+  double v0_min = 0.0, v0_max = 0.0, e_min = 0.0, e_max = 0.0;
+};
+SeriesSpan series_span(const DataSet& data, std::size_t series);
+
 /// The parameter layout of one model: [baseline | ln strength | (ln mu, ln h0) offset per series].
 struct ModelSpec {
   Baseline baseline = Baseline::glass_transition;

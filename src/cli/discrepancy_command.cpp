@@ -179,16 +179,9 @@ std::string write_plot(const std::string& dir, const DataSet& data, const Discre
     points += fmt::format("{},{:.8g},{:.8g},{:.6g}\n", data.series_of[i], r.St[i], data.points[i].e, r.sigma[i]);
   }
   for (std::size_t k = 0; k < data.series.size(); ++k) {
-    std::size_t first = 0;
-    double vlo = 1e300, vhi = 0;
-    bool found = false;
-    for (std::size_t i = 0; i < data.points.size(); ++i) {
-      if (data.series_of[i] != k) continue;
-      if (!found) first = i;
-      found = true;
-      vlo = std::min(vlo, data.points[i].v0);
-      vhi = std::max(vhi, data.points[i].v0);
-    }
+    const validation::SeriesSpan sp = validation::series_span(data, k);
+    const std::size_t first = sp.first;
+    const double vlo = sp.v0_min, vhi = sp.v0_max;
     const Case cb = validation::point_case(data, first, base, r.baseline.theta);
     const Case cn = named ? validation::point_case(data, first, *named, r.final_model->theta) : cb;
     for (int g = 0; g < 40; ++g) {
