@@ -31,11 +31,15 @@ if(NOT PENDULAR_GIT_REVISION)
 endif()
 configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular/version.hpp @ONLY)
 
+# The layers, bottom up (README, "Layout"): the model, the integrators, the sweeps over St, the
+# SPH film and the validation studies, and the command layer on top.
 add_subdirectory(src)
 add_subdirectory(reference)
-add_subdirectory(validation)
+add_subdirectory(dem)
+add_subdirectory(sweep)
 add_subdirectory(sph)
-add_subdirectory(src/cli)
+add_subdirectory(validation)
+add_subdirectory(app)
 
 include(CTest)
 if(BUILD_TESTING)

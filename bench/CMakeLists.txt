@@ -1,12 +1,12 @@
 add_executable(bench_reference bench_reference.cpp)
-target_link_libraries(bench_reference PRIVATE pendular_reference benchmark::benchmark)
+target_link_libraries(bench_reference PRIVATE pendular_sweep benchmark::benchmark)
 
 # Not a timing: the accuracy study quoted in the README (reference against closed form).
 add_executable(reference_accuracy reference_accuracy.cpp)
-target_link_libraries(reference_accuracy PRIVATE pendular_reference)
+target_link_libraries(reference_accuracy PRIVATE pendular_sweep)
 
 add_executable(bench_dem bench_dem.cpp)
-target_link_libraries(bench_dem PRIVATE pendular_core benchmark::benchmark)
+target_link_libraries(bench_dem PRIVATE pendular_dem benchmark::benchmark)
 
 add_executable(bench_sph bench_sph.cpp)
 target_link_libraries(bench_sph PRIVATE pendular_sph benchmark::benchmark)

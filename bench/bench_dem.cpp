@@ -4,7 +4,7 @@
 // same run. LIGGGHTS' own loop time per step is printed by validation/peers/liggghts/run_peer.py.
 #include <benchmark/benchmark.h>
 
-#include "src/dem.hpp"
+#include "dem/dem.hpp"
 #include "src/presets.hpp"
 
 using namespace pendular;

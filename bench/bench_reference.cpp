@@ -3,8 +3,8 @@
 // them as the baseline measured in the same run. Timings belong here, never in tests.
 #include <benchmark/benchmark.h>
 
-#include "reference/critical.hpp"
-#include "reference/sweep.hpp"
+#include "sweep/critical.hpp"
+#include "sweep/sweep.hpp"
 #include "src/presets.hpp"
 
 using namespace pendular;

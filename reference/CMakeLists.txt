@@ -1,9 +1,6 @@
 add_library(pendular_reference
   reference_solver.cpp
   closed_form.cpp
-  critical.cpp
-  solve.cpp
-  sweep.cpp
 )
 add_library(pendular::reference ALIAS pendular_reference)
 target_link_libraries(pendular_reference

@@ -9,6 +9,7 @@
 
 #include <gsl/gsl_min.h>
 
+#include "src/capabilities.hpp"
 #include "src/errors.hpp"
 #include "src/gsl_raii.hpp"
 #include "src/kernels/lubrication.hpp"
@@ -129,18 +130,7 @@ double film_integral(Lubrication law, double u, double truncation) {
 }
 
 Outcome solve_closed_form(const Case& c, double v0) {
-  if (c.model.effects.any()) {
-    throw InputError("--solver closed-form: [model.effects] are model terms of the reference solver only; "
-                     "use --solver reference");
-  }
-  if (c.model.time_limit) {
-    throw InputError("--solver closed-form: model.time_limit is not supported (the closed form has no time); "
-                     "use --solver reference");
-  }
-  if (c.model.lubrication == Lubrication::washino) {
-    throw InputError("--solver closed-form: model.lubrication = \"washino\" has no closed form (its viscous "
-                     "force acts in contact); allowed: davis, reynolds, none");
-  }
+  require_supported(c, SolverKind::closed_form);
   const double h0 = c.liquid.film_thickness;
   const double r_star = reduced_radius(c);
   const double R_d = c.model.domain_radius.value_or(0.0);

@@ -168,7 +168,7 @@ Outcome solve_reference(const Case& c, double v0) {
     // rebound that its c v / h_min overdamps creeps back (d(delta)/dt ~ -delta^{3/2}, q ~
     // sigma^{-1/5}) and never ends: past contact_sigma_limit it counts as arrested in contact.
     double stop_at = 1e300;
-    if (in.contact_coordinates && c.model.lubrication == Lubrication::washino) stop_at = contact_sigma_limit;
+    if (in.contact_coordinates && traits(c.model.lubrication).acts_below_min_separation) stop_at = contact_sigma_limit;
     if (!in.contact_coordinates && c.model.time_limit) stop_at = *c.model.time_limit;
     sundials::check(CVodeSetStopTime(mem.get(), stop_at), "CVodeSetStopTime");
     ++out.stats.restarts;

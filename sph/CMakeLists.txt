@@ -15,4 +15,4 @@ target_link_libraries(pendular_sph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVA
 # The rung-7 cross-check against the reference solver (kept apart: the SPH module itself does not
 # depend on the ODE side).
 add_library(pendular_sph_crosscheck crosscheck.cpp)
-target_link_libraries(pendular_sph_crosscheck PUBLIC pendular_sph pendular_reference PRIVATE pendular_warnings)
+target_link_libraries(pendular_sph_crosscheck PUBLIC pendular_sph pendular_sweep PRIVATE pendular_warnings)

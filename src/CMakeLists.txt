@@ -1,12 +1,13 @@
 add_library(pendular_core
   case.cpp
   case_io.cpp
+  effects.cpp
+  capabilities.cpp
   toml_text.cpp
   presets.cpp
   damping_calibration.cpp
   collision_model.cpp
   outcome.cpp
-  dem.cpp
   io/table.cpp
   io/metadata.cpp
   io/atomic_file.cpp

@@ -35,7 +35,7 @@ void validate_sphere(const Sphere& s, std::string_view table) {
 
 }  // namespace
 
-void validate(const Case& c) {
+void validate_materials(const Case& c) {
   validate_sphere(c.striker, "sphere");
   validate_sphere(c.target, "target");
   require(std::isfinite(c.restitution_dry) && c.restitution_dry > 0.0 && c.restitution_dry <= 1.0,
@@ -49,19 +49,23 @@ void validate(const Case& c) {
   require(positive_finite(l.surface_tension), "liquid.surface_tension", l.surface_tension,
           "surface_tension > 0 N/m");
   require(positive_finite(l.density), "liquid.density", l.density, "density > 0 kg/m^3");
+}
+
+void validate_model(const Case& c) {
   const Model& m = c.model;
+  const double h0 = c.liquid.film_thickness;
   require(positive_finite(m.glass_transition_pressure), "model.glass_transition_pressure",
           m.glass_transition_pressure, "glass_transition_pressure > 0 Pa");
-  const bool needs_roughness = m.min_separation != MinSeparation::glass_transition;
-  if (needs_roughness) {
-    require(positive_finite(m.roughness) && m.roughness < l.film_thickness, "model.roughness",
-            m.roughness, fmt::format("0 < roughness < film_thickness ({} m) for min_separation = {}",
-                                     l.film_thickness, to_string(m.min_separation)));
+  if (traits(m.min_separation).uses_roughness) {
+    require(positive_finite(m.roughness) && m.roughness < h0, "model.roughness", m.roughness,
+            fmt::format("0 < roughness < film_thickness ({} m) for min_separation = {}", h0,
+                        to_string(m.min_separation)));
   } else {
     require(std::isfinite(m.roughness) && m.roughness >= 0.0, "model.roughness", m.roughness,
             "roughness >= 0 m");
   }
   if (m.lubrication == Lubrication::truncated) {
+    const double r_star = reduced_radius(c);
     if (!m.domain_radius) throw InputError("model.domain_radius is missing; required for lubrication = \"truncated\"");
     require(positive_finite(*m.domain_radius) && *m.domain_radius < r_star, "model.domain_radius", *m.domain_radius,
             fmt::format("0 < domain_radius < reduced radius ({} m)", r_star));
@@ -70,43 +74,36 @@ void validate(const Case& c) {
     require(positive_finite(*m.time_limit), "model.time_limit", *m.time_limit,
             "time_limit > 0 s");
   }
+}
+
+void validate_effects(const Case& c) {
+  const Model& m = c.model;
   const Effects& e = m.effects;
-  auto strength = [&](double value, const char* field, double upper, const char* unit) {
-    require(std::isfinite(value) && value >= 0.0 && value <= upper, field, value,
-            fmt::format("0 (off) <= {} <= {} {}", std::string_view(field).substr(14), upper, unit));
-  };
-  strength(e.roughness, "model.effects.roughness", l.film_thickness, "m (the film thickness)");
-  strength(e.barus, "model.effects.barus", 1e-5, "1/Pa");
-  strength(e.ehd, "model.effects.ehd", 1e3, "");
-  strength(e.edry_velocity, "model.effects.edry-velocity", 10.0, "(s/m)^(1/5)");
-  require(positive_finite(e.edry_reference_speed) && e.edry_reference_speed <= 100.0,
-          "model.effects.edry-reference-speed", e.edry_reference_speed, "0 < edry-reference-speed <= 100 m/s");
-  strength(e.cavitation, "model.effects.cavitation", 1e-2, "1/Pa (p_c >= 100 Pa)");
-  strength(e.liquid_inertia, "model.effects.liquid-inertia", 100.0, "");
-  strength(e.capillary, "model.effects.capillary", 100.0, "");
-  strength(e.bridge_stretch, "model.effects.bridge-stretch", 100.0, "");
-  strength(e.shear_thinning, "model.effects.shear-thinning", 1.0, "s");
-  require(std::isfinite(e.contact_angle) && e.contact_angle >= 0.0 && e.contact_angle < 1.5, "model.effects.contact-angle",
-          e.contact_angle, "0 <= contact-angle < 1.5 rad");
-  require(positive_finite(e.bridge_volume) && e.bridge_volume <= 100.0, "model.effects.bridge-volume",
-          e.bridge_volume, "0 < bridge-volume <= 100");
-  const bool film_law = m.lubrication != Lubrication::washino && m.lubrication != Lubrication::none;
-  for (const auto& [strength_value, id] : {std::pair{e.barus, "barus"}, std::pair{e.cavitation, "cavitation"},
-                                      std::pair{e.shear_thinning, "shear-thinning"}}) {
-    if (strength_value > 0.0 && !film_law) {
+  const double h0 = c.liquid.film_thickness;
+  for (const EffectSpec& spec : effect_specs) check_effect_value(spec, spec.key, e.*spec.value, h0);
+  if (!traits(m.lubrication).film_law) {
+    for (const EffectSpec& spec : effect_specs) {
+      if (!spec.needs_film_law() || !(e.*spec.value > 0.0)) continue;
+      std::string allowed;
+      for (const auto& law : lubrication_laws.rows) {
+        if (law.traits.film_law) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", law.name);
+      }
       throw InputError(fmt::format("model.effects.{} = {} needs a film law; lubrication = {} has none it can "
-                                   "change (allowed: davis, reynolds, truncated)",
-                                   id, strength_value, to_string(m.lubrication)));
+                                   "change (allowed: {})",
+                                   spec.key, e.*spec.value, to_string(m.lubrication), allowed));
     }
   }
   if (e.bridge()) {
     const double rupture = kernels::rupture_distance(
-        e.contact_angle, kernels::bridge_volume(e.bridge_volume, r_star, l.film_thickness));
-    require(rupture > l.film_thickness, "model.effects.bridge-volume", e.bridge_volume,
+        e.contact_angle, kernels::bridge_volume(e.bridge_volume, reduced_radius(c), h0));
+    require(rupture > h0, "model.effects.bridge_volume", e.bridge_volume,
             fmt::format("a bridge that outlasts the film: (1 + theta/2) (c_V pi r* h0^2)^(1/3) = {} m must exceed "
                         "film_thickness = {} m",
-                        rupture, l.film_thickness));
+                        rupture, h0));
   }
+}
+
+void validate_solver(const Case& c) {
   require(std::isfinite(c.solver.rtol) && c.solver.rtol >= 1e-14 && c.solver.rtol <= 1e-3,
           "solver.rtol", c.solver.rtol, "1e-14 <= rtol <= 1e-3");
   require(c.solver.max_steps >= 1000 && c.solver.max_steps <= 1000000000, "solver.max_steps",
@@ -115,6 +112,13 @@ void validate(const Case& c) {
   require(std::isfinite(d.dt) && d.dt >= 1e-12 && d.dt <= 1e-3, "--dt", d.dt, "1e-12 <= dt <= 1e-3 s");
   require(d.stride >= 1, "--stride", static_cast<double>(d.stride), "stride >= 1");
   require(positive_finite(d.t_end), "model.time_limit", d.t_end, "time_limit > 0 s");
+}
+
+void validate(const Case& c) {
+  validate_materials(c);
+  validate_model(c);
+  validate_effects(c);
+  validate_solver(c);
 }
 
 double mass(const Sphere& s) { return s.density * 4.0 / 3.0 * pi * s.radius * s.radius * s.radius; }
@@ -150,43 +154,5 @@ double capillary_number(const Case& c, double v0) {
   return 3.0 * c.liquid.viscosity * v0 * reduced_radius(c) /
          (c.liquid.surface_tension * c.liquid.film_thickness);
 }
-
-std::string_view to_string(ContactLaw v) {
-  switch (v) {
-    case ContactLaw::hertz: return "hertz";
-    case ContactLaw::instantaneous: return "instantaneous";
-  }
-  return "?";
-}
-std::string_view to_string(Damping v) {
-  switch (v) {
-    case Damping::liggghts: return "liggghts";
-    case Damping::limited: return "limited";
-  }
-  return "?";
-}
-std::string_view to_string(Lubrication v) {
-  switch (v) {
-    case Lubrication::davis: return "davis";
-    case Lubrication::reynolds: return "reynolds";
-    case Lubrication::washino: return "washino";
-    case Lubrication::truncated: return "truncated";
-    case Lubrication::none: return "none";
-  }
-  return "?";
-}
-std::string_view to_string(DemScheme v) { return v == DemScheme::plain ? "plain" : "event-aware"; }
-std::string_view to_string(DemReadout v) { return v == DemReadout::paper ? "paper" : "film-exit"; }
-
-std::string_view to_string(MinSeparation v) {
-  switch (v) {
-    case MinSeparation::constant: return "constant";
-    case MinSeparation::glass_transition: return "glass-transition";
-    case MinSeparation::max: return "max";
-  }
-  return "?";
-}
-
-std::string_view to_string(CapillaryForm v) { return v == CapillaryForm::willett ? "willett" : "rabinovich"; }
 
 }  // namespace pendular

@@ -1,9 +1,13 @@
 #pragma once
-/// A collision case: the two spheres, the liquid film and the model switches (DESIGN.md §2, §4).
+/// A collision case: the two spheres, the liquid film and the model switches (docs/model.md,
+/// docs/case-file.md).
 /// SI units throughout. Sphere i is the dry striker, sphere j the wetted target at rest.
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "src/effects.hpp"
+#include "src/switches.hpp"
 
 namespace pendular {
 
@@ -23,41 +27,7 @@ struct Liquid {
   double density = 970.0;          ///< rho_f [kg/m^3], recorded, not used by the DEM model
 };
 
-enum class ContactLaw { hertz, instantaneous };
-enum class Damping { liggghts, limited };
-enum class Lubrication { davis, reynolds, washino, truncated, none };
-enum class MinSeparation { constant, glass_transition, max };
-
-/// The closed form of the capillary bridge's force (`model.effects.capillary-form`): Willett et
-/// al. (2000), what the discrepancy workflow fits, or Rabinovich et al. (2005), which keeps the
-/// filling angle's term and serves synthetic data as a fuller truth than the fit's form.
-enum class CapillaryForm { willett, rabinovich };
-
-/// Candidate effects of the discrepancy workflow (issue 6), `[model.effects]`: each a real model
-/// term of the reference solver (kernels in src/kernels/effects.hpp, their equations and sources
-/// there), off at 0, where the model is exactly the baseline.
-struct Effects {
-  double roughness = 0.0;        ///< Ra_eff [m]: h_min = max(Ra_eff, the criterion's h_min)
-  double barus = 0.0;            ///< alpha [1/Pa]: mu = mu0 exp(alpha p) in the film; it locks at h_B
-  double ehd = 0.0;              ///< c_e [-]: h_min = max(h_min, c_e h_e), h_e the EHD gap
-  double edry_velocity = 0.0;    ///< c_g [(s/m)^{1/5}]: e_dry(v) = e_dry (1 - c_g (v^{1/5} - v_ref^{1/5}))
-  double edry_reference_speed = 0.1;  ///< v_ref [m/s], where e_dry(v) = e_dry
-  double cavitation = 0.0;       ///< 1 / p_c [1/Pa]: film tension limited to p_c on separation
-  double liquid_inertia = 0.0;   ///< c_m [-]: speed lost on film entry, c_m rho_l pi r* h0^2 / m*
-  double capillary = 0.0;        ///< lambda [-]: bridge capillary force, lambda x (gamma cos theta)
-  double bridge_stretch = 0.0;   ///< c_b [-]: viscous force of the bridge stretched past h0
-  double shear_thinning = 0.0;   ///< tau [s]: mu = mu0 / (1 + tau gamma_dot) in the film (not in the workflow's catalogue)
-  double contact_angle = 0.0;    ///< theta [rad] of the bridge (capillary, rupture distance)
-  double bridge_volume = 1.0;    ///< c_V [-]: bridge volume V = c_V pi r* h0^2
-  CapillaryForm capillary_form = CapillaryForm::willett;
-  [[nodiscard]] bool bridge() const noexcept { return capillary > 0.0 || bridge_stretch > 0.0; }
-  [[nodiscard]] bool any() const noexcept {
-    return roughness > 0.0 || barus > 0.0 || ehd > 0.0 || edry_velocity > 0.0 || cavitation > 0.0 ||
-           liquid_inertia > 0.0 || shear_thinning > 0.0 || bridge();
-  }
-};
-
-/// The model switches of DESIGN.md §4 `[model]`.
+/// The model switches of `[model]` (docs/case-file.md).
 struct Model {
   ContactLaw contact = ContactLaw::hertz;
   Damping damping = Damping::liggghts;
@@ -73,14 +43,11 @@ struct Model {
   Effects effects;  ///< `[model.effects]`, all off by default
 };
 
-enum class DemScheme { plain, event_aware };
-enum class DemReadout { paper, film_exit };
-
 /// Settings of the fixed-step DEM integrator (seed section III.D defaults).
 struct DemSettings {
   double dt = 1e-8;                        ///< time step [s]
   long stride = 1000;                      ///< output every `stride` steps
-  DemReadout readout = DemReadout::paper;  ///< how the outcome is read (see src/dem.hpp)
+  DemReadout readout = DemReadout::paper;  ///< how the outcome is read (see dem/dem.hpp)
   DemScheme scheme = DemScheme::plain;
   double t_end = 0.2;                      ///< stop after this time from film contact [s]
 };
@@ -105,9 +72,15 @@ struct Case {
 };
 
 /// Validates every field; throws InputError naming the field, its value and the allowed range.
+/// The checks by concern, in this order: materials (spheres, liquid), model switches, effects,
+/// solver settings.
 void validate(const Case& c);
+void validate_materials(const Case& c);
+void validate_model(const Case& c);
+void validate_effects(const Case& c);
+void validate_solver(const Case& c);
 
-// Derived quantities: functions, never cached (DESIGN.md §2).
+// Derived quantities: functions, never cached (docs/model.md).
 double mass(const Sphere& s);                       ///< m = rho 4/3 pi r^3 [kg]
 double reduced_radius(const Case& c);               ///< r* = r_i r_j / (r_i + r_j) [m]
 double reduced_mass(const Case& c);                 ///< m* = m_i m_j / (m_i + m_j) [kg]
@@ -115,13 +88,5 @@ double effective_modulus(const Case& c);            ///< Y*: 1/Y* = sum (1 - nu^
 double stokes_number(const Case& c, double v0);     ///< St = m* v0 / (6 pi mu r*^2), Eq. 2
 double impact_speed(const Case& c, double St);      ///< inverse of stokes_number
 double capillary_number(const Case& c, double v0);  ///< Ca = 3 mu v0 r* / (sigma h0), Eq. 1
-
-std::string_view to_string(ContactLaw v);
-std::string_view to_string(Damping v);
-std::string_view to_string(Lubrication v);
-std::string_view to_string(MinSeparation v);
-std::string_view to_string(CapillaryForm v);
-std::string_view to_string(DemScheme v);
-std::string_view to_string(DemReadout v);
 
 }  // namespace pendular

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "src/effects.hpp"
 #include "src/errors.hpp"
 #include "src/presets.hpp"
 #include "src/toml_text.hpp"
@@ -21,17 +22,9 @@ std::string text(const toml::node& node, const std::string& field) {
   throw InputError(fmt::format("{} = {} is not a string; allowed: a quoted name", field, toml_text(node)));
 }
 
-template <class Enum, std::size_t N>
-Enum choice(const toml::node& node, const std::string& field,
-            const std::array<std::pair<std::string_view, Enum>, N>& options) {
-  const std::string value = text(node, field);
-  std::string allowed;
-  for (const auto& [name, e] : options) {
-    if (name == value) return e;
-    allowed += allowed.empty() ? "" : ", ";
-    allowed += name;
-  }
-  throw InputError(fmt::format("{} = \"{}\" is not allowed; allowed: {}", field, value, allowed));
+template <class Enum, class Traits, std::size_t N>
+Enum choice(const toml::node& node, const std::string& field, const ChoiceTable<Enum, Traits, N>& table) {
+  return parse_choice(table, field, text(node, field));
 }
 
 void unknown_key(const std::string& field) {
@@ -58,56 +51,38 @@ void apply_liquid_key(Liquid& l, const std::string& key, const toml::node& node)
   else unknown_key(field);
 }
 
-/// One key of [model.effects]: the effect ids of issue 6 (strength 0 = off).
+/// One key of [model.effects] (strength 0 = off), by its row in effect_specs. A value out of its
+/// row's range is refused here, with the key spelled as given (snake_case, or an older
+/// kebab-case alias); validate() checks the whole case again after reading.
 void apply_effect_key(Effects& e, const std::string& key, const toml::node& node) {
   const std::string field = "model.effects." + key;
-  if (key == "roughness") e.roughness = number(node, field);
-  else if (key == "barus") e.barus = number(node, field);
-  else if (key == "ehd") e.ehd = number(node, field);
-  else if (key == "edry-velocity") e.edry_velocity = number(node, field);
-  else if (key == "edry-reference-speed") e.edry_reference_speed = number(node, field);
-  else if (key == "cavitation") e.cavitation = number(node, field);
-  else if (key == "liquid-inertia") e.liquid_inertia = number(node, field);
-  else if (key == "capillary") e.capillary = number(node, field);
-  else if (key == "bridge-stretch") e.bridge_stretch = number(node, field);
-  else if (key == "shear-thinning") e.shear_thinning = number(node, field);
-  else if (key == "contact-angle") e.contact_angle = number(node, field);
-  else if (key == "bridge-volume") e.bridge_volume = number(node, field);
-  else if (key == "capillary-form") {
+  if (key == capillary_form_key || key == capillary_form_alias) {
     const auto form = node.value<std::string>();
-    if (form == "willett") e.capillary_form = CapillaryForm::willett;
-    else if (form == "rabinovich") e.capillary_form = CapillaryForm::rabinovich;
-    else throw InputError(fmt::format("{} = {} is not allowed; allowed: \"willett\", \"rabinovich\"", field, toml_text(node)));
-  } else {
-    throw InputError(fmt::format("{} is not a known effect; allowed: roughness, capillary, barus, ehd, "
-                                 "edry-velocity, cavitation, bridge-stretch, liquid-inertia, shear-thinning (and their "
-                                 "parameters edry-reference-speed, contact-angle, bridge-volume, capillary-form)",
-                                 field));
+    const auto value = form ? capillary_forms.find(*form) : std::nullopt;
+    if (!value) {
+      throw InputError(fmt::format("{} = {} is not allowed; allowed: {}", field, toml_text(node),
+                                   capillary_forms.allowed(true)));
+    }
+    e.capillary_form = *value;
+    return;
   }
+  const EffectSpec* spec = find_effect_key(key);
+  if (!spec) throw InputError(fmt::format("{} is not a known effect; allowed: {}", field, allowed_effect_keys()));
+  const double value = number(node, field);
+  if (!spec->upper_is_film_thickness) check_effect_value(*spec, key, value, 0.0);
+  e.*spec->value = value;
 }
 
 void apply_model_key(Model& m, const std::string& key, const toml::node& node) {
   const std::string field = "model." + key;
   if (key == "contact") {
-    m.contact = choice(node, field, std::array{std::pair{std::string_view("hertz"), ContactLaw::hertz},
-                                               std::pair{std::string_view("instantaneous"),
-                                                         ContactLaw::instantaneous}});
+    m.contact = choice(node, field, contact_laws);
   } else if (key == "damping") {
-    m.damping = choice(node, field, std::array{std::pair{std::string_view("liggghts"), Damping::liggghts},
-                                               std::pair{std::string_view("limited"), Damping::limited}});
+    m.damping = choice(node, field, damping_modes);
   } else if (key == "lubrication") {
-    m.lubrication = choice(node, field,
-                           std::array{std::pair{std::string_view("davis"), Lubrication::davis},
-                                      std::pair{std::string_view("reynolds"), Lubrication::reynolds},
-                                      std::pair{std::string_view("washino"), Lubrication::washino},
-                                      std::pair{std::string_view("truncated"), Lubrication::truncated},
-                                      std::pair{std::string_view("none"), Lubrication::none}});
+    m.lubrication = choice(node, field, lubrication_laws);
   } else if (key == "min_separation") {
-    m.min_separation = choice(
-        node, field,
-        std::array{std::pair{std::string_view("constant"), MinSeparation::constant},
-                   std::pair{std::string_view("glass-transition"), MinSeparation::glass_transition},
-                   std::pair{std::string_view("max"), MinSeparation::max}});
+    m.min_separation = choice(node, field, min_separation_criteria);
   } else if (key == "glass_transition_pressure") {
     m.glass_transition_pressure = number(node, field);
   } else if (key == "roughness") {
@@ -184,7 +159,7 @@ Case load_case(const CaseSource& source) {
       const toml::table* t = node.as_table();
       if (!t) throw InputError(fmt::format("case file {}: {} must be a table", *source.file,
                                            name.str()));
-      if (name.str() == "sph") continue;  // read by `pendular sph` (src/cli/sph_command.cpp)
+      if (name.str() == "sph") continue;  // read by `pendular sph`
       apply_table(c, target_overrides, std::string(name.str()), *t);
     }
     c.name = *source.file;
@@ -226,14 +201,10 @@ nlohmann::json to_json(const Case& c) {
   j["model"]["time_limit"] = c.model.time_limit ? nlohmann::json(*c.model.time_limit) : nullptr;
   j["model"]["domain_radius"] = c.model.domain_radius ? nlohmann::json(*c.model.domain_radius) : nullptr;
   const Effects& e = c.model.effects;
-  j["model"]["effects"] = {{"roughness", e.roughness},         {"barus", e.barus},
-                           {"ehd", e.ehd},                     {"edry-velocity", e.edry_velocity},
-                           {"edry-reference-speed", e.edry_reference_speed},
-                           {"cavitation", e.cavitation},       {"liquid-inertia", e.liquid_inertia},
-                           {"capillary", e.capillary},         {"bridge-stretch", e.bridge_stretch},
-                           {"shear-thinning", e.shear_thinning},
-                           {"contact-angle", e.contact_angle}, {"bridge-volume", e.bridge_volume},
-                           {"capillary-form", to_string(e.capillary_form)}};
+  nlohmann::json effects;
+  for (const EffectSpec& spec : effect_specs) effects[std::string(spec.key)] = e.*spec.value;
+  effects[std::string(capillary_form_key)] = to_string(e.capillary_form);
+  j["model"]["effects"] = effects;
   j["solver"] = {{"rtol", c.solver.rtol},
                  {"max_steps", c.solver.max_steps},
                  {"dem", {{"dt", c.solver.dem.dt},

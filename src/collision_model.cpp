@@ -24,9 +24,10 @@ constexpr EventSpec cutoff_approach_events[] = {{EventKind::solid_contact, -1}};
 // a bridge can capture the pair on its way in (the arrest event then also tests for capture)
 constexpr EventSpec bridge_cutoff_approach_events[] = {{EventKind::solid_contact, -1}, {EventKind::arrest, -1}};
 constexpr EventSpec contact_events[] = {{EventKind::contact_end, -1}, {EventKind::max_overlap, -1}};
-// washino in contact: a viscous force c v / h_min that can overdamp the rebound, so that the
-// overlap only creeps back to zero (d(delta)/dt ~ -delta^{3/2}) and the contact never ends
-constexpr EventSpec washino_contact_events[] = {
+// a law acting below h_min (washino) in contact: a viscous force c v / h_min that can overdamp
+// the rebound, so that the overlap only creeps back to zero (d(delta)/dt ~ -delta^{3/2}) and the
+// contact never ends
+constexpr EventSpec below_min_contact_events[] = {
     {EventKind::contact_end, -1}, {EventKind::max_overlap, -1}, {EventKind::arrest, -1}};
 constexpr EventSpec cutoff_recede_events[] = {{EventKind::switch_on, +1}, {EventKind::separation, +1}};
 constexpr EventSpec cutoff_recede_dry_events[] = {{EventKind::separation, +1}};
@@ -36,9 +37,9 @@ constexpr EventSpec bridge_recede_events[] = {{EventKind::rupture, +1}, {EventKi
 constexpr EventSpec bridge_cutoff_recede_events[] = {
     {EventKind::switch_on, +1}, {EventKind::separation, +1}, {EventKind::arrest, -1}};
 constexpr EventSpec bridge_cutoff_recede_dry_events[] = {{EventKind::separation, +1}, {EventKind::arrest, -1}};
-// washino: the viscous force also acts below h_min and in contact, so the speed can vanish there
-constexpr EventSpec washino_cutoff_approach_events[] = {{EventKind::solid_contact, -1}, {EventKind::arrest, -1}};
-constexpr EventSpec washino_cutoff_recede_events[] = {
+// a law acting below h_min (washino): the speed can vanish there too
+constexpr EventSpec below_min_cutoff_approach_events[] = {{EventKind::solid_contact, -1}, {EventKind::arrest, -1}};
+constexpr EventSpec below_min_cutoff_recede_events[] = {
     {EventKind::switch_on, +1}, {EventKind::separation, +1}, {EventKind::arrest, -1}};
 
 }  // namespace
@@ -93,6 +94,9 @@ CollisionModel::CollisionModel(const Case& c, double v0, std::optional<double> s
   }
   hertz_ = kernels::HertzParams{effective_modulus(c), r_star_, reduced_mass(c), beta};
   effects_on_ = c.model.effects.any();
+  effect_context_ = EffectContext{c.liquid.viscosity, r_star_, hertz_.effective_modulus};
+  viscous_below_min_ = traits(c.model.lubrication).acts_below_min_separation;
+  dry_ = !traits(c.model.lubrication).has_force;
   const Effects& e = c.model.effects;
   if (e.bridge()) {  // the bridge's constants, used by every force and event evaluation
     bridge_volume_ = kernels::bridge_volume(e.bridge_volume, r_star_, c.liquid.film_thickness);
@@ -132,19 +136,15 @@ double CollisionModel::approach_speed(std::span<const double> y) const noexcept 
 }
 
 double CollisionModel::viscous_force_with_effects(double h, double v) const noexcept {
-  const Liquid& l = case_.liquid;
   const Effects& e = case_.model.effects;
   double f = law_force(h, v);
-  if (e.barus > 0.0) {
-    // the Barus film in place of the isoviscous Reynolds force, keeping the law's finite-film or
-    // truncation factor F_law / F_Reynolds (an approximation, discrepancy.md 3(c))
-    const double reynolds = kernels::reynolds_force(l.viscosity, r_star_, h, v);
-    f = reynolds != 0.0 ? kernels::barus_force(l.viscosity, r_star_, e.barus, h, v) * (f / reynolds) : 0.0;
-  }
-  if (e.cavitation > 0.0 && v < 0.0) {
-    f *= kernels::cavitation_factor(l.viscosity, r_star_, v, 1.0 / e.cavitation, h);
-  }
-  if (e.shear_thinning > 0.0) f *= kernels::shear_thinning_factor(e.shear_thinning, r_star_, v, h);
+  for_each_effect_spec([&]<std::size_t I>() {  // the film effects in row order (barus first)
+    constexpr const EffectSpec& spec = effect_specs[I];
+    if constexpr (spec.film != nullptr) {
+      const double strength = e.*spec.value;
+      if (strength > 0.0) f = spec.film(effect_context_, strength, h, v, f);
+    }
+  });
   return f;
 }
 
@@ -203,15 +203,9 @@ double CollisionModel::bridge_force(Phase p, double h, double v) const noexcept 
 }
 
 bool CollisionModel::viscous_acts(Phase p) const noexcept {
-  switch (case_.model.lubrication) {
-    case Lubrication::none: return false;
-    case Lubrication::washino:
-      return p != Phase::free_approach && p != Phase::bridge_recede && p != Phase::finished;
-    case Lubrication::davis:
-    case Lubrication::reynolds:
-    case Lubrication::truncated: return p == Phase::film_approach || p == Phase::film_recede;
-  }
-  return false;
+  if (dry_) return false;
+  if (viscous_below_min_) return p != Phase::free_approach && p != Phase::bridge_recede && p != Phase::finished;
+  return p == Phase::film_approach || p == Phase::film_recede;
 }
 
 void CollisionModel::rhs(Phase p, std::span<const double> y, std::span<double> ydot) const noexcept {
@@ -239,19 +233,19 @@ std::span<const EventSpec> CollisionModel::events(Phase p) const noexcept {
     case Phase::free_approach: return free_approach_events;
     case Phase::film_approach: return film_approach_events;
     case Phase::cutoff_approach:
-      if (case_.model.lubrication == Lubrication::washino) return washino_cutoff_approach_events;
+      if (viscous_below_min_) return below_min_cutoff_approach_events;
       if (case_.model.effects.capillary > 0.0) return bridge_cutoff_approach_events;
       return cutoff_approach_events;
     case Phase::contact:
-      if (case_.model.lubrication == Lubrication::washino) return washino_contact_events;
+      if (viscous_below_min_) return below_min_contact_events;
       return contact_events;
     case Phase::cutoff_recede:
-      if (case_.model.effects.bridge() && case_.model.lubrication != Lubrication::washino) {
-        if (case_.model.lubrication == Lubrication::none) return bridge_cutoff_recede_dry_events;
+      if (case_.model.effects.bridge() && !viscous_below_min_) {
+        if (dry_) return bridge_cutoff_recede_dry_events;
         return bridge_cutoff_recede_events;
       }
-      if (case_.model.lubrication == Lubrication::none) return cutoff_recede_dry_events;
-      if (case_.model.lubrication == Lubrication::washino) return washino_cutoff_recede_events;
+      if (dry_) return cutoff_recede_dry_events;
+      if (viscous_below_min_) return below_min_cutoff_recede_events;
       return cutoff_recede_events;
     case Phase::film_recede: return film_recede_events;
     case Phase::bridge_recede: return bridge_recede_events;
@@ -416,7 +410,7 @@ double CollisionModel::contact_event_value(const ContactFrame& f, EventKind k, s
 
 std::optional<CollisionModel::Immediate> CollisionModel::immediate(
     Phase p, std::span<const double> y) const noexcept {
-  const bool dry = case_.model.lubrication == Lubrication::none;
+  const bool dry = dry_;
   const double h = gap(y);
   const double v = approach_speed(y);
   if (p == Phase::film_approach && (dry || h <= min_separation(v))) {

@@ -1,5 +1,5 @@
 #pragma once
-/// The wet binary collision as a sequence of phases (DESIGN.md §2): film contact -> viscous
+/// The wet binary collision as a sequence of phases (docs/model.md): film contact -> viscous
 /// approach -> h_min switch-off -> solid contact -> contact end -> h_min switch-on -> separation
 /// at h = h0, or arrest in the film. Solver-neutral: integrators see a state vector, a
 /// right-hand side per phase, the phase's event functions and the transition at each event.
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "src/case.hpp"
+#include "src/effects.hpp"
 #include "src/kernels/contact.hpp"
 #include "src/kernels/effects.hpp"
 #include "src/kernels/lubrication.hpp"
@@ -128,8 +129,9 @@ class CollisionModel {
   /// The case's law alone, and with the film effects of [model.effects] (barus, cavitation).
   [[nodiscard]] double law_force(double gap, double speed) const noexcept;
   [[nodiscard]] double viscous_force_with_effects(double gap, double speed) const noexcept;
-  /// Whether the viscous force acts in phase p: in the film phases; for `washino` also below
-  /// h_min and in contact (with h_min in place of the gap), as LIGGGHTS applies it.
+  /// Whether the viscous force acts in phase p: in the film phases; for a law that acts below
+  /// h_min (washino) also there and in contact (with h_min in place of the gap), as LIGGGHTS
+  /// applies it.
   [[nodiscard]] bool viscous_acts(Phase p) const noexcept;
   /// The bridge's force at gap h and speed v (capillary attraction < 0, bridge-stretch), 0 without.
   [[nodiscard]] double bridge_force(Phase p, double gap, double speed) const noexcept;
@@ -183,6 +185,9 @@ class CollisionModel {
   double start_gap_;
   kernels::HertzParams hertz_;
   bool effects_on_;  ///< any of [model.effects] switched on
+  EffectContext effect_context_;   ///< what the effects' hooks read
+  bool viscous_below_min_;         ///< the law acts below h_min and in contact (washino)
+  bool dry_;                       ///< the law has no force (none)
   // the bridge (capillary, bridge-stretch), fixed by the case
   double bridge_volume_ = 0.0;   ///< V = c_V pi r* h0^2 [m^3]
   double rupture_gap_ = 0.0;     ///< S_c [m]
@@ -216,15 +221,16 @@ inline double CollisionModel::criterion_gap(double speed) const noexcept {
 }
 
 inline double CollisionModel::min_separation(double speed) const noexcept {
-  const Model& m = case_.model;
   double h = criterion_gap(speed);
-  if (effects_on_) {  // issue 6: effects that set a larger gap where the film stops acting
-    const Effects& e = m.effects;
-    if (e.roughness > 0.0) h = std::max(h, e.roughness);
-    if (e.ehd > 0.0) {
-      h = std::max(h, e.ehd * kernels::ehd_gap(case_.liquid.viscosity, r_star_, speed, hertz_.effective_modulus));
-    }
-    if (e.barus > 0.0) h = std::max(h, kernels::barus_gap(case_.liquid.viscosity, r_star_, speed, e.barus));
+  if (effects_on_) {  // effects that set a larger gap where the film stops acting (kind gap, barus)
+    const Effects& e = case_.model.effects;
+    for_each_effect_spec([&]<std::size_t I>() {
+      constexpr const EffectSpec& spec = effect_specs[I];
+      if constexpr (spec.gap != nullptr) {
+        const double strength = e.*spec.value;
+        if (strength > 0.0) h = std::max(h, spec.gap(effect_context_, strength, speed));
+      }
+    });
   }
   return h;
 }

@@ -7,7 +7,7 @@ add_executable(unit_tests
   test_damping.cpp
   test_table_io.cpp
 )
-target_link_libraries(unit_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
+target_link_libraries(unit_tests PRIVATE pendular_sweep GTest::gtest_main pendular_warnings)
 target_compile_definitions(unit_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
@@ -17,7 +17,7 @@ add_executable(reference_tests
   test_closed_form.cpp
   test_critical.cpp
 )
-target_link_libraries(reference_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
+target_link_libraries(reference_tests PRIVATE pendular_sweep GTest::gtest_main pendular_warnings)
 gtest_discover_tests(reference_tests PROPERTIES LABELS "regression;convergence")
 
 add_executable(validation_tests test_validation.cpp test_film.cpp test_synthesize.cpp)
@@ -38,7 +38,7 @@ target_link_libraries(sph_tests PRIVATE pendular_sph_crosscheck GTest::gtest_mai
 gtest_discover_tests(sph_tests PROPERTIES LABELS sph ENVIRONMENT OMP_NUM_THREADS=1)
 
 add_executable(dem_tests test_dem.cpp)
-target_link_libraries(dem_tests PRIVATE pendular_reference GTest::gtest_main pendular_warnings)
+target_link_libraries(dem_tests PRIVATE pendular_sweep GTest::gtest_main pendular_warnings)
 gtest_discover_tests(dem_tests PROPERTIES LABELS "dem;convergence")
 
 # The command-line contract: exit codes, JSON keys, no partial output on bad input.

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "reference/critical.hpp"
+#include "sweep/critical.hpp"
 #include "src/presets.hpp"
 
 using namespace pendular;

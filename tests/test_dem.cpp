@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "reference/reference_solver.hpp"
-#include "src/dem.hpp"
+#include "dem/dem.hpp"
 #include "src/errors.hpp"
 #include "src/presets.hpp"
 

@@ -10,11 +10,11 @@
 #include <gtest/gtest.h>
 
 #include "reference/closed_form.hpp"
-#include "reference/critical.hpp"
+#include "sweep/critical.hpp"
 #include "reference/reference_solver.hpp"
 #include "src/case_io.hpp"
 #include "src/collision_model.hpp"
-#include "src/dem.hpp"
+#include "dem/dem.hpp"
 #include "src/errors.hpp"
 #include "src/presets.hpp"
 

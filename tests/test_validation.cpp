@@ -87,7 +87,7 @@ TEST(MeasuredData, OptionalBridgeColumnsReadOrDefault) {
                                  "s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,0.4,,500\n"));
     ADD_FAILURE() << "bridge_volume = 500 was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bridge-volume = 500"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bridge_volume = 500"), std::string::npos) << e.what();
   }
 }
 

@@ -19,5 +19,5 @@ add_library(pendular_validation
 add_library(pendular::validation ALIAS pendular_validation)
 target_include_directories(pendular_validation SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})
 target_link_libraries(pendular_validation
-  PUBLIC pendular_reference Eigen3::Eigen ${OPENCV_IMGCODECS_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY}
+  PUBLIC pendular_sweep Eigen3::Eigen ${OPENCV_IMGCODECS_LIBRARY} ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY}
   PRIVATE pendular_warnings)

@@ -9,6 +9,8 @@
 
 #include "reference/closed_form.hpp"
 #include "reference/reference_solver.hpp"
+#include "src/capabilities.hpp"
+#include "src/effects.hpp"
 #include "src/errors.hpp"
 #include "src/kernels/effects.hpp"
 
@@ -23,32 +25,16 @@ Baseline parse_baseline(const std::string& name) {
 std::string to_string(Baseline b) { return b == Baseline::glass_transition ? "glass-transition" : "constant"; }
 
 const std::vector<Candidate>& catalogue() {
-  // Plausible ranges: where the fitted strength means the named physics (discrepancy.md 4.4);
-  // a value outside says the term absorbs something else. Factors on a measured quantity
-  // (c_R, lambda, c_e) within 0.3-3 of it, and so c_b on the Pitois drag (a lubrication result
-  // for the bridge that Pitois et al.'s measurements follow; with c_b up to 10 the drag at c_V = 1
-  // mimicked a shear-thinning film, an effect outside the catalogue); the O(1) coefficient of a
-  // phenomenological term (c_m on the cap's film mass) within a decade; alpha of oils 3-100 GPa^-1;
-  // p_c from 10 kPa (degassed, below ambient) to 10 MPa (a liquid under tension, Joseph 1998).
-  // Scan ranges: the screening's grid.
-  static const std::vector<Candidate> list = {
-      {"roughness", "c_R", "-", 0.3, 3.0, 0.1, 3.0,
-       "h_min = max(c_R Ra, h_gt): contact on asperities, St_c independent of mu v at fixed Ra"},
-      {"capillary", "lambda", "-", 0.3, 3.0, 0.1, 10.0,
-       "bridge attraction x lambda gamma cos(theta): e^2 lowered by ~1/v0^2, steep onset at St_c"},
-      {"barus", "alpha", "1/Pa", 3e-9, 1e-7, 1e-9, 1e-6,
-       "mu = mu0 exp(alpha p): the film locks at h_B ~ (alpha mu v)^(1/2), like the glass transition"},
-      {"ehd", "c_e", "-", 0.3, 3.0, 0.1, 30.0,
-       "h_min = max(h_min, c_e h_e), h_e ~ (mu v / Y*)^(2/5): a mu v and modulus dependent gap"},
-      {"edry-velocity", "c_g", "(s/m)^(1/5)", 0.02, 1.0, 0.01, 1.0,
-       "e_dry falls as v^(1/5): e lowered at high St, the plateau slopes"},
-      {"cavitation", "1/p_c", "1/Pa", 1e-7, 1e-4, 1e-8, 1e-3,
-       "film tension limited to p_c on separation: e raised, more at high mu v"},
-      {"bridge-stretch", "c_b", "-", 0.3, 3.0, 0.1, 30.0,
-       "viscous drag of the bridge stretched past h0: e lowered by ~1/St on separation"},
-      {"liquid-inertia", "c_m", "-", 0.1, 10.0, 0.1, 30.0,
-       "speed lost to the film's mass on entry: a plateau below e_dry growing with h0^2/(r m*)"},
-  };
+  static const std::vector<Candidate> list = [] {
+    std::vector<Candidate> rows;
+    for (const EffectSpec& spec : effect_specs) {
+      const CandidateSpec& c = spec.candidate;
+      if (!c.listed) continue;
+      rows.push_back({std::string(spec.id), std::string(c.strength), std::string(c.unit), c.plausible_lo,
+                      c.plausible_hi, c.scan_lo, c.scan_hi, std::string(c.signature), &spec});
+    }
+    return rows;
+  }();
   return list;
 }
 
@@ -150,26 +136,15 @@ constexpr double kBeyondScan = 3.0;
 constexpr double kSettle = 0.05;  ///< [s] after film contact, for the approach and contact
 constexpr long kStepBudget = 400000;      ///< CVODE steps per phase; a collision takes < 2000
 
-/// Puts strength x of candidate c into the case of row m.
+/// Puts strength x of candidate c into the case of row m, held within the row's allowed range
+/// (a roughness factor scales the row's own roughness, kept below 0.95 h0).
 void apply_effect(Case& c, const Candidate& candidate, double x, const Measurement& m) {
-  Effects& fx = c.model.effects;
-  const std::string& id = candidate.id;
-  if (id == "roughness") {
-    fx.roughness = std::min(x * m.collision.model.roughness, 0.95 * c.liquid.film_thickness);
-  } else if (id == "capillary") {
-    fx.capillary = std::min(x, 100.0);
-  } else if (id == "barus") {
-    fx.barus = std::min(x, 1e-5);
-  } else if (id == "ehd") {
-    fx.ehd = std::min(x, 1e3);
-  } else if (id == "edry-velocity") {
-    fx.edry_velocity = std::min(x, 10.0);
-  } else if (id == "cavitation") {
-    fx.cavitation = std::min(x, 1e-2);
-  } else if (id == "bridge-stretch") {
-    fx.bridge_stretch = std::min(x, 100.0);
-  } else if (id == "liquid-inertia") {
-    fx.liquid_inertia = std::min(x, 100.0);
+  const EffectSpec& spec = *candidate.spec;
+  double& value = c.model.effects.*spec.value;
+  if (spec.candidate.scales_roughness) {
+    value = std::min(x * m.collision.model.roughness, 0.95 * c.liquid.film_thickness);
+  } else {
+    value = std::min(x, spec.upper);
   }
 }
 
@@ -219,8 +194,8 @@ double camera_reading(double e) {
 }
 
 double restitution(const Case& c, double v0) {
-  // the closed form where it applies (no effects, no time limit), else the reference solver
-  const bool closed_form = !c.model.effects.any() && !c.model.time_limit;
+  // the closed form where it applies, else the reference solver
+  const bool closed_form = !unsupported(c, SolverKind::closed_form);
   return camera_reading(closed_form ? solve_closed_form(c, v0).e : solve_reference(c, v0).e);
 }
 

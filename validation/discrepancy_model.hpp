@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "src/effects.hpp"
 #include "validation/measured_data.hpp"
 
 namespace pendular::validation {
@@ -26,9 +27,10 @@ struct Candidate {
   double plausible_lo, plausible_hi;
   double scan_lo, scan_hi;
   std::string signature;     ///< one line: what it does to e(St)
+  const EffectSpec* spec;    ///< its row in effect_specs
 };
 
-/// The eight candidates of issue 6, in a fixed order.
+/// The candidates: the rows of effect_specs listed in the catalogue, in their order.
 const std::vector<Candidate>& catalogue();
 /// The candidate with this id; throws InputError naming the id and the allowed ones.
 const Candidate& find_candidate(const std::string& id);

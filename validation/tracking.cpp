@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "src/dem.hpp"
+#include "dem/dem.hpp"
 #include "src/errors.hpp"
 #include "src/io/parse.hpp"
 

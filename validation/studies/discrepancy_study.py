@@ -3,7 +3,7 @@
 validation/designs, synthesize a data set per seed, analyse it with `pendular discrepancy --json`
 and tabulate the decisions, how often the hidden effect is named, the confusions, and the gaps.
 
-    python3 validation/studies/discrepancy_study.py --pendular build/src/cli/pendular \
+    python3 validation/studies/discrepancy_study.py --pendular build/app/pendular \
         --seeds 101:110 [--designs clean,capillary,...] [--jobs 2] [--strength-scale 1] [--out study.json]
 
 --strength-scale F multiplies every hidden effect's strength in the designs (the [truth.effects]

@@ -12,7 +12,7 @@ and pendular's reference (washino, and the seed's model: Davis, glass transition
 Exit status 1 if any |e_LIGGGHTS - e_DEM| exceeds --tolerance (default 1e-5). LIGGGHTS' loop
 time per step is printed beside pendular's DEM time per step, both measured in this run.
 
-Usage: run_peer.py --pendular build/src/cli/pendular [--workdir DIR] [--tolerance 1e-5]
+Usage: run_peer.py --pendular build/app/pendular [--workdir DIR] [--tolerance 1e-5]
 """
 import argparse
 import json

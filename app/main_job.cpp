@@ -1,4 +1,4 @@
-#include "src/cli/main_job.hpp"
+#include "app/main_job.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -8,11 +8,11 @@
 
 #include "src/io/atomic_file.hpp"
 
-#include "reference/critical.hpp"
-#include "reference/sweep.hpp"
-#include "src/cli/plot.hpp"
-#include "src/cli/progress.hpp"
-#include "src/cli/validation_report.hpp"
+#include "sweep/critical.hpp"
+#include "sweep/sweep.hpp"
+#include "app/plot.hpp"
+#include "app/progress.hpp"
+#include "app/validation_report.hpp"
 #include "src/io/metadata.hpp"
 #include "src/presets.hpp"
 

@@ -1,8 +1,9 @@
-#include "src/dem.hpp"
+#include "dem/dem.hpp"
 
 #include <cmath>
 #include <limits>
 
+#include "src/capabilities.hpp"
 #include "src/collision_model.hpp"
 #include "src/errors.hpp"
 
@@ -68,22 +69,23 @@ void finish(Outcome& out, const CollisionModel& model, const Pair& p, double t, 
 struct StateForce {
   const CollisionModel& model;
   double h0;
-  Lubrication law;
+  bool dry;             ///< the law has no force
+  bool acts_below_min;  ///< the law acts below h_min too (washino), with h_min for the gap
   bool hertz;
 
   struct Parts {
     double contact = 0.0;  ///< solid contact force
     double viscous = 0.0;  ///< film force
-    bool above_min = false;  ///< h > h_min(v): washino's force uses h itself there, h_min below
+    bool above_min = false;  ///< h > h_min(v): a law acting below h_min uses h itself there, h_min below
     [[nodiscard]] double total() const noexcept { return contact + viscous; }
   };
 
   [[nodiscard, gnu::always_inline]] Parts operator()(double h, double v) const noexcept {
     Parts f;
     if (hertz && h < 0.0) f.contact = model.contact_force(-h, v);
-    if (law == Lubrication::none || h >= h0) return f;
+    if (dry || h >= h0) return f;
     f.above_min = h > model.criterion_gap(v);  // the DEM refuses [model.effects]: the seed's model
-    if (law == Lubrication::washino || f.above_min) f.viscous = model.law_force(h, v);
+    if (acts_below_min || f.above_min) f.viscous = model.law_force(h, v);
     return f;
   }
 };
@@ -98,7 +100,8 @@ struct StateForce {
   const double dt = s.dt;
   const double v0 = model.v0();
   const double arrest = std::max(model.arrest_speed(), dem_arrest_fraction * v0);
-  const StateForce force{model, h0, c.model.lubrication, c.model.contact == ContactLaw::hertz};
+  const LubricationTraits& law = traits(c.model.lubrication);
+  const StateForce force{model, h0, !law.has_force, law.acts_below_min_separation, c.model.contact == ContactLaw::hertz};
   const State y0 = model.initial_state();
   Pair p{y0[0], y0[1], y0[2], y0[3]};
   const double t0 = model.initial_time();
@@ -138,7 +141,7 @@ struct StateForce {
     double v = p.vi - p.vj;
     if (h < 0.0) out.max_overlap = std::max(out.max_overlap, -h);
     if (!switched && !output && s.readout == DemReadout::paper) continue;
-    // the film's switch: the h_min crossing (for washino the force stays on, with h_min)
+    // the film's switch: the h_min crossing (a law acting below h_min stays on, with h_min)
     const bool viscous_on = parts.above_min;
     const double t = t0 + static_cast<double>(n) * dt;  // computed here, off the hot path
     if (!touched && h < 0.0 && c.model.contact == ContactLaw::instantaneous && v > 0.0) {
@@ -183,9 +186,9 @@ struct StateForce {
         finish(out, model, p, t, true, -v / v0, false);
         return out;
       }
-      // washino can overdamp the rebound: in contact the overlap only creeps back to zero
+      // a law acting below h_min can overdamp the rebound: in contact the overlap only creeps back
       if (in_contact) peak_recede = std::max(peak_recede, -v);
-      const bool stalled_in_contact = in_contact && c.model.lubrication == Lubrication::washino &&
+      const bool stalled_in_contact = in_contact && law.acts_below_min_separation &&
                                       peak_recede > 10.0 * arrest && -v < arrest;
       const bool arrested = stalled_in_contact || (h < h0 && in_film && !in_contact && (!touched || released) &&
                                                    (touched ? -v : v) < arrest);
@@ -275,7 +278,8 @@ ContactExit contact_in_smooth_coordinates(const CollisionModel& model, double dt
   State k1{}, k2{}, mid{}, next{};
   steps = 0;
   bool compressing = true;
-  const bool washino = model.collision_case().model.lubrication == Lubrication::washino;
+  // a law acting in contact (washino) can overdamp the rebound
+  const bool washino = traits(model.collision_case().model.lubrication).acts_below_min_separation;
   double peak_recede = 0.0;  // largest separating speed so far
   auto pair_of = [&](const State& s) {
     State copy = s;
@@ -438,7 +442,7 @@ Outcome solve_event_aware(const Case& c, const CollisionModel& model, Outcome ou
     force_seen = force_seen || f != 0.0;
     if (s.readout == DemReadout::film_exit) {
       const bool in_film = phase == Phase::film_approach || phase == Phase::film_recede ||
-                           (c.model.lubrication == Lubrication::washino && phase != Phase::free_approach);
+                           (traits(c.model.lubrication).acts_below_min_separation && phase != Phase::free_approach);
       if (in_film && (is_receding(phase) ? -v : v) < arrest) {
         rec.event(EventKind::arrest, t, pair(y));
         return finished_by_separation(false, 0.0);
@@ -480,20 +484,8 @@ Outcome start_outcome(const Case& c, double v0) {
 
 }  // namespace
 
-namespace {
-
-/// [model.effects] are terms of the reference solver (issue 6); the DEM keeps the seed's model.
-void require_no_effects(const Case& c) {
-  if (c.model.effects.any()) {
-    throw InputError("--solver dem: [model.effects] are model terms of the reference solver only; "
-                     "use --solver reference");
-  }
-}
-
-}  // namespace
-
 Outcome solve_dem(const Case& c, double v0) {
-  require_no_effects(c);
+  require_supported(c, SolverKind::dem);
   Outcome out = start_outcome(c, v0);
   const CollisionModel model(c, v0, dem_start_gap(c, v0));
   if (c.solver.dem.scheme == DemScheme::plain) return solve_plain(c, model, out);
@@ -501,7 +493,7 @@ Outcome solve_dem(const Case& c, double v0) {
 }
 
 Outcome solve_dem_observed(const Case& c, double v0, const StepObserver& observe) {
-  require_no_effects(c);
+  require_supported(c, SolverKind::dem);
   Outcome out = start_outcome(c, v0);
   const CollisionModel model(c, v0, dem_start_gap(c, v0));
   observe(model.initial_time(), model.initial_state());

@@ -1,4 +1,4 @@
-#include "reference/sweep.hpp"
+#include "sweep/sweep.hpp"
 
 #include <cmath>
 #include <sstream>

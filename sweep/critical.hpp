@@ -1,7 +1,7 @@
 #pragma once
 /// The critical Stokes number St_c, the boundary between e = 0 and e > 0, by GSL Brent root
 /// finding on the signed outcome (e above St_c, minus the missing distance to h0 below it).
-#include "reference/solve.hpp"
+#include "sweep/solve.hpp"
 
 namespace pendular {
 

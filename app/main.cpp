@@ -8,7 +8,7 @@
 #include <hdf5.h>
 
 #include "pendular/version.hpp"
-#include "src/cli/commands.hpp"
+#include "app/commands.hpp"
 #include "src/errors.hpp"
 
 int main(int argc, char** argv) {

@@ -1,4 +1,4 @@
-#include "src/cli/discrepancy_command.hpp"
+#include "app/discrepancy_command.hpp"
 
 #include <algorithm>
 #include <functional>

@@ -1,4 +1,4 @@
-#include "src/cli/progress.hpp"
+#include "app/progress.hpp"
 
 #include <cstdio>
 #include <unistd.h>

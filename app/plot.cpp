@@ -1,4 +1,4 @@
-#include "src/cli/plot.hpp"
+#include "app/plot.hpp"
 
 #include <cstdlib>
 #include <filesystem>

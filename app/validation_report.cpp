@@ -1,5 +1,5 @@
-#include "src/cli/validation_report.hpp"
-#include "src/cli/validation_commands.hpp"
+#include "app/validation_report.hpp"
+#include "app/validation_commands.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "reference/closed_form.hpp"
-#include "reference/critical.hpp"
+#include "sweep/critical.hpp"
 #include "reference/reference_solver.hpp"
 #include "src/errors.hpp"
 #include "src/gsl_raii.hpp"

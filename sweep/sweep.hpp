@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "reference/solve.hpp"
+#include "sweep/solve.hpp"
 #include "src/io/table.hpp"
 
 namespace pendular {

@@ -1,4 +1,4 @@
-#include "src/cli/verify.hpp"
+#include "app/verify.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,10 +10,10 @@
 
 #include "src/io/atomic_file.hpp"
 
-#include "reference/critical.hpp"
+#include "sweep/critical.hpp"
 #include "reference/reference_solver.hpp"
-#include "src/cli/progress.hpp"
-#include "src/dem.hpp"
+#include "app/progress.hpp"
+#include "dem/dem.hpp"
 #include "src/io/metadata.hpp"
 #include "src/io/table.hpp"
 #include "src/case_io.hpp"

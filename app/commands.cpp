@@ -1,4 +1,4 @@
-#include "src/cli/commands.hpp"
+#include "app/commands.hpp"
 
 #include <iostream>
 #include <memory>
@@ -6,14 +6,14 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "reference/critical.hpp"
-#include "reference/sweep.hpp"
-#include "src/cli/main_job.hpp"
-#include "src/cli/progress.hpp"
-#include "src/cli/sph_command.hpp"
-#include "src/cli/validation_commands.hpp"
-#include "src/cli/verify.hpp"
-#include "src/dem.hpp"
+#include "sweep/critical.hpp"
+#include "sweep/sweep.hpp"
+#include "app/main_job.hpp"
+#include "app/progress.hpp"
+#include "app/sph_command.hpp"
+#include "app/validation_commands.hpp"
+#include "app/verify.hpp"
+#include "dem/dem.hpp"
 #include "src/errors.hpp"
 #include "src/io/metadata.hpp"
 #include "src/presets.hpp"

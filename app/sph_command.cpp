@@ -1,4 +1,4 @@
-#include "src/cli/sph_command.hpp"
+#include "app/sph_command.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -17,7 +17,7 @@
 #include "sph/setups.hpp"
 #include "sph/vtk_output.hpp"
 #include "src/case_io.hpp"
-#include "src/cli/progress.hpp"
+#include "app/progress.hpp"
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"

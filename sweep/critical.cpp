@@ -1,4 +1,4 @@
-#include "reference/critical.hpp"
+#include "sweep/critical.hpp"
 
 #include <fmt/format.h>
 

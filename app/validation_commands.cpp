@@ -1,4 +1,4 @@
-#include "src/cli/validation_commands.hpp"
+#include "app/validation_commands.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -15,8 +15,8 @@
 
 #include "reference/closed_form.hpp"
 #include "src/case_io.hpp"
-#include "src/cli/discrepancy_command.hpp"
-#include "src/cli/validation_report.hpp"
+#include "app/discrepancy_command.hpp"
+#include "app/validation_report.hpp"
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"
