@@ -4,8 +4,6 @@ add_executable(pendular
   main_job.cpp
   verify.cpp
   validation_commands.cpp
-  validation_report.cpp
-  plot.cpp
   progress.cpp
   sph_command.cpp
   discrepancy_command.cpp

@@ -36,7 +36,7 @@ struct CaseOptions {
     cmd.add_option("--stride", stride, "DEM output stride in steps (default 1000)");
     cmd.add_option("--readout", readout, "DEM read-out: paper | film-exit (default paper)");
     cmd.add_option("--scheme", scheme, "DEM scheme: plain | event-aware (default plain)");
-    cmd.add_option("--case", file, "TOML case file (DESIGN.md §4)");
+    cmd.add_option("--case", file, "TOML case file (docs/case-file.md)");
     cmd.add_option("--preset", preset, "built-in preset (see `pendular presets`)");
     cmd.add_option("--set", sets, "override a case key, table.key=value (repeatable)");
     cmd.add_option("--solver", solver, "reference | closed-form | dem");

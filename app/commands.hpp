@@ -1,5 +1,5 @@
 #pragma once
-/// The `pendular` subcommands (DESIGN.md §4; issue 2's command-line contract).
+/// The `pendular` subcommands (the command-line contract of docs/commands.md).
 #include <optional>
 #include <string>
 

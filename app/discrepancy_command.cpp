@@ -1,322 +1,21 @@
 #include "app/discrepancy_command.hpp"
 
-#include <algorithm>
-#include <functional>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "src/errors.hpp"
-#include "src/io/atomic_file.hpp"
-#include "src/io/file_hash.hpp"
-#include "src/io/metadata.hpp"
 #include "validation/discrepancy.hpp"
+#include "validation/discrepancy_report.hpp"
 
 namespace pendular::cli {
-namespace {
 
-using validation::Candidate;
 using validation::DataSet;
 using validation::DiscrepancyResult;
 using validation::DiscrepancySettings;
-using validation::ModelSummary;
-
-nlohmann::json optional_number(const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(); }
-
-/// Parameters in natural units: exp of the ln parameter, its standard error by the delta method.
-nlohmann::json parameters_json(const ModelSummary& m) {
-  nlohmann::json p = nlohmann::json::object();
-  for (std::size_t k = 0; k < m.theta.size(); ++k) {
-    std::string name = m.parameter_names[k];
-    const bool offset = name.find("offset") != std::string::npos;
-    if (!offset && name.rfind("ln ", 0) == 0) name = name.substr(3);
-    if (offset) {
-      p[name] = {{"value", m.theta[k]}, {"stderr", m.theta_se[k]}, {"unit", "ln ratio to nominal"}};
-    } else {
-      const double v = std::exp(m.theta[k]);
-      p[name] = {{"value", v}, {"stderr", v * m.theta_se[k]}};
-    }
-  }
-  return p;
-}
-
-nlohmann::json model_json(const ModelSummary& m) {
-  return {{"model", m.name}, {"parameters", parameters_json(m)}, {"chi2", m.chi2}, {"dof", m.dof}, {"gof_p", m.gof_p}};
-}
-
-nlohmann::json result_json(const DataSet& data, const DiscrepancyResult& r, const DiscrepancySettings& s,
-                           const std::string& data_path) {
-  nlohmann::json candidates = nlohmann::json::array();
-  std::vector<std::string> ids;
-  for (const auto& c : r.candidates) {
-    const Candidate& cat = validation::find_candidate(c.id);
-    ids.push_back(c.id);
-    nlohmann::json j = {{"id", c.id},
-                        {"strength_symbol", cat.strength},
-                        {"unit", cat.unit},
-                        {"signature", cat.signature},
-                        {"plausible_range", {cat.plausible_lo, cat.plausible_hi}},
-                        {"screen_statistic", c.screen_statistic},
-                        {"screen_strength", c.screen_strength},
-                        {"noncentrality", c.noncentrality},
-                        {"identifiability", c.identifiability},
-                        {"passes", c.passes},
-                        {"cv_gap_linearised", c.cv_gap_linear},
-                        {"refitted", c.refitted}};
-    if (!c.refit_error.empty()) j["refit_error"] = c.refit_error;
-    if (c.refitted) {
-      j["strength"] = c.strength;
-      j["strength_stderr"] = c.strength_se;
-      j["delta_chi2"] = c.delta_chi2;
-      j["chi2"] = c.chi2;
-      j["aic"] = c.aic;
-      j["bic"] = c.bic;
-      j["gof_p"] = c.gof_p;
-      j["plausible"] = c.plausible;
-      j["viable"] = c.viable;
-    }
-    candidates.push_back(j);
-  }
-  nlohmann::json separating;
-  if (r.separating) {
-    const auto& m = *r.separating;
-    separating = {{"series", m.series}, {"v0", m.v0}, {"viscosity", m.viscosity}, {"film_thickness", m.film_thickness},
-                  {"e", {{m.first, m.e_first}, {m.second, m.e_second}}}, {"separation_sigma", m.separation}};
-  }
-  nlohmann::json per_series = nlohmann::json::object();
-  for (std::size_t k = 0; k < data.series.size(); ++k) {
-    per_series[data.series[k]] = {{"before", r.gap_before_series[k]},
-                                  {"after", r.gap_after_series.empty() ? nlohmann::json() : nlohmann::json(r.gap_after_series[k])}};
-  }
-  nlohmann::json points = nlohmann::json::array();
-  for (std::size_t i = 0; i < data.points.size(); ++i) {
-    const auto& m = data.points[i];
-    points.push_back({{"series", m.series}, {"v0", m.v0}, {"St", r.St[i]}, {"e", m.e}, {"sigma", r.sigma[i]},
-                      {"e_baseline", r.baseline.e_model[i]},
-                      {"e_final", r.final_model ? nlohmann::json(r.final_model->e_model[i]) : nlohmann::json()}});
-  }
-  std::optional<double> closure;
-  if (r.gap_after && r.gap_floor && r.gap_before - *r.gap_floor > 0.0) {
-    closure = (r.gap_before - *r.gap_after) / (r.gap_before - *r.gap_floor);
-  }
-  std::vector<std::string> effect_ids;
-  for (const Candidate* c : s.candidates) effect_ids.push_back(c->id);
-  return {{"decision", r.decision},
-          {"effect", r.effect ? nlohmann::json(*r.effect) : nlohmann::json()},
-          {"ambiguous", r.ambiguous_set},
-          {"reasons", r.reasons},
-          {"notes", r.notes},
-          {"discrepancy", r.discrepancy},
-          {"threshold", r.threshold},
-          {"max_statistic", r.max_statistic},
-          {"alpha", s.alpha},
-          {"alpha_screen", r.alpha_screen},
-          {"alpha_gof", r.alpha_gof},
-          {"baseline", model_json(r.baseline)},
-          {"fitted", model_json(r.final_model ? *r.final_model : r.baseline)},
-          {"candidates", candidates},
-          {"confusion", {{"ids", ids}, {"matrix", r.confusion}}},
-          {"separating_measurement", separating},
-          {"gap_before", r.gap_before},
-          {"gap_after", optional_number(r.gap_after)},
-          {"gap_floor", optional_number(r.gap_floor)},
-          {"gap_before_linearised", r.gap_before_linear},
-          {"closure", optional_number(closure)},
-          {"gap_per_series", per_series},
-          {"points", points},
-          {"provenance",
-           {{"data", std::filesystem::path(data_path).filename().string()},
-            {"data_sha256", io::sha256_of_file(data_path)},
-            {"points", data.points.size()},
-            {"series", data.series},
-            {"settings",
-             {{"baseline", validation::to_string(s.baseline)},
-              {"effects", effect_ids},
-              {"viscosity_offset", s.noise.viscosity_offset},
-              {"film_offset", s.noise.film_offset},
-              {"alpha", s.alpha},
-              {"gof_share", s.gof_share},
-              {"gof_level", s.gof_level},
-              {"margin", s.margin},
-              {"grid", s.grid},
-              {"draws", s.draws},
-              {"rtol", s.rtol},
-              {"floor", s.floor}}},
-            {"seeds", {{"threshold_monte_carlo", s.seed}}},
-            {"build", io::build_metadata()}}}};
-}
-
-void write_atomically(const std::string& path, const std::string& text) {
-  io::AtomicFile file(path);
-  {
-    std::ofstream out(file.temp());
-    out << text;
-    if (!out) throw InputError("--report: cannot write " + path);
-  }
-  file.commit();
-}
-
-/// e(St) per series: measured points, the baseline and the final model on a dense speed grid.
-/// A text inside gnuplot's single quotes ('' is its escaped quote).
-std::string gnuplot_quoted(std::string text) {
-  for (std::size_t at = text.find('\''); at != std::string::npos; at = text.find('\'', at + 2)) text.insert(at, 1, '\'');
-  return text;
-}
-
-std::string write_plot(const std::string& dir, const DataSet& data, const DiscrepancyResult& r,
-                       const DiscrepancySettings& s) {
-  const validation::ModelSpec base = validation::baseline_spec(s.baseline, data);
-  std::optional<validation::ModelSpec> named;
-  if (r.effect) named = validation::with_effect(base, validation::find_candidate(*r.effect));
-  std::string points = "# measured points: series index, St, e, sigma, e_baseline and e_final at the point (fitted)\n",
-              curves = "# model curves: series index, St, e_baseline, e_final\n";
-  for (std::size_t i = 0; i < data.points.size(); ++i) {
-    points += fmt::format("{},{:.8g},{:.8g},{:.6g},{:.8g},{}\n", data.series_of[i], r.St[i], data.points[i].e, r.sigma[i],
-                          r.baseline.e_model[i],
-                          named ? fmt::format("{:.8g}", r.final_model->e_model[i]) : std::string("NaN"));
-  }
-  for (std::size_t k = 0; k < data.series.size(); ++k) {
-    const validation::SeriesSpan sp = validation::series_span(data, k);
-    const std::size_t first = sp.first;
-    const double vlo = sp.v0_min, vhi = sp.v0_max;
-    const Case cb = validation::point_case(data, first, base, r.baseline.theta);
-    const Case cn = named ? validation::point_case(data, first, *named, r.final_model->theta) : cb;
-    for (int g = 0; g < 40; ++g) {
-      const double v0 = 0.8 * vlo * std::pow(1.25 * vhi / (0.8 * vlo), g / 39.0);
-      curves += fmt::format("{},{:.8g},{:.8g},{}\n", k, stokes_number(data.points[first].collision, v0),
-                            validation::restitution(cb, v0),
-                            named ? fmt::format("{:.8g}", validation::restitution(cn, v0)) : std::string("NaN"));
-    }
-  }
-  write_atomically(dir + "/points.csv", points);
-  write_atomically(dir + "/curves.csv", curves);
-  const std::size_t S = data.series.size();
-  const std::size_t cols = std::min<std::size_t>(S, 3), rows = (S + cols - 1) / cols;
-  const std::string models = r.baseline.name + (named ? " and " + named->name() : std::string());
-  // one multiplot page: per series its axes, then the plot command `layers(k)` gives
-  auto page = [&](const std::string& output, const std::string& title, const std::string& axes,
-                  const std::function<std::string(std::size_t)>& layers) {
-    std::string text = fmt::format("set output '{}'\nset multiplot layout {},{} title '{}'\n", output, rows, cols, title);
-    for (std::size_t k = 0; k < S; ++k) {
-      text += fmt::format("set title '{}' noenhanced\nset xlabel 'St'\nset grid\n{}plot {}\n", gnuplot_quoted(data.series[k]),
-                          axes, layers(k));
-    }
-    return text + "unset multiplot\n";
-  };
-  auto named_layer = [&](std::size_t k, const std::string& file, const std::string& columns, const std::string& style) {
-    return named ? fmt::format(", '{}' using ($1=={}?$2:1/0):{} {} lc rgb '#d62728' title '+ {}'", file, k, columns, style,
-                               *r.effect)
-                 : std::string();
-  };
-  std::string gp = fmt::format("set terminal pngcairo size {},{} font ',9'\nset datafile separator ','\n", 380 * cols,
-                               300 * rows);
-  gp += page("e_st.png", "e(St) per series: " + models, "set ylabel 'e'\nset key bottom right\n", [&](std::size_t k) {
-    return fmt::format("'points.csv' using ($1=={0}?$2:1/0):3:4 with yerrorbars pt 7 ps 0.6 lc rgb 'black' title "
-                       "'measured', 'curves.csv' using ($1=={0}?$2:1/0):3 with lines lw 2 lc rgb '#1f77b4' title "
-                       "'baseline'",
-                       k) +
-           named_layer(k, "curves.csv", "4", "with lines lw 2 dt 2");
-  });
-  // the residuals in sigma of each point: where the small effects show
-  gp += page("residuals.png", "(e - model) / sigma per series: " + models, "set ylabel '(e - model) / sigma'\nset key below\n",
-             [&](std::size_t k) {
-               return fmt::format("'points.csv' using ($1=={}?$2:1/0):(($3-$5)/$4) with points pt 7 ps 0.8 lc rgb "
-                                  "'#1f77b4' title 'baseline'",
-                                  k) +
-                      named_layer(k, "points.csv", "(($3-$6)/$4)", "with points pt 9 ps 0.9") +
-                      ", 2 with lines dt 3 lc rgb 'gray' notitle, -2 with lines dt 3 lc rgb 'gray' notitle";
-             });
-  write_atomically(dir + "/e_st.gp", gp);
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) return "(gnuplot is not installed: run e_st.gp later)";
-  const std::string cmd = fmt::format("cd '{}' && gnuplot e_st.gp >/dev/null 2>&1", dir);
-  if (std::system(cmd.c_str()) != 0) return "(gnuplot failed on e_st.gp)";
-  return "![e(St) per series, before and after](e_st.png)\n\n![residuals in sigma per series, before and after](residuals.png)";
-}
-
-std::string markdown(const DataSet& data, const DiscrepancyResult& r, const nlohmann::json& j, const std::string& plot) {
-  std::string md = "# Discrepancy report (pendular discrepancy)\n\n";
-  md += fmt::format("**Decision: {}**{}\n\n", r.decision, r.effect ? fmt::format(" — `{}`", *r.effect) : "");
-  for (const auto& line : r.reasons) md += "- " + line + "\n";
-  for (const auto& line : r.notes) md += "- note: " + line + "\n";
-  md += fmt::format("\n## 1. Data and noise model\n\n{} points in {} series from `{}` (SHA-256 `{}`).\n"
-                    "Point errors: e_sigma and v0_sigma with the covariance of e = v_f / v0; per-series offsets of ln mu "
-                    "(prior sd {}) and ln h0 (prior sd {}) fitted with the rest.\n",
-                    data.points.size(), data.series.size(), j["provenance"]["data"].get<std::string>(),
-                    j["provenance"]["data_sha256"].get<std::string>(),
-                    j["provenance"]["settings"]["viscosity_offset"].dump(), j["provenance"]["settings"]["film_offset"].dump());
-  md += fmt::format("\n## 2. Baseline fit: {}\n\nchi2 = {:.2f} on {} dof (p = {:.3g}).\n\n| parameter | value | stderr |\n|---|---|---|\n",
-                    r.baseline.name, r.baseline.chi2, r.baseline.dof, r.baseline.gof_p);
-  for (const auto& [name, v] : j["baseline"]["parameters"].items()) {
-    md += fmt::format("| {} | {:.5g} | {:.2g} |\n", name, v["value"].get<double>(), v["stderr"].get<double>());
-  }
-  md += fmt::format("\n## 3. Detection\n\nFamily-wise threshold on the screen statistic (linearised chi2 gain, max over "
-                    "strengths and candidates) at alpha = {:.3g}: **{:.2f}**; largest: {:.2f}. Baseline goodness of fit "
-                    "tested at {:.3g}. Discrepancy: **{}**.\n\n",
-                    r.alpha_screen, r.threshold, r.max_statistic, r.alpha_gof, r.discrepancy ? "yes" : "no");
-  md += "| candidate | screen stat | at strength | noncentrality | identifiability | passes | LOSO gap (lin.) |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& c : r.candidates) {
-    md += fmt::format("| {} | {:.2f} | {:.3g} | {:.2f} | {:.2f} | {} | {:.3f} |\n", c.id, c.screen_statistic,
-                      c.screen_strength, c.noncentrality, c.identifiability, c.passes ? "yes" : "no", c.cv_gap_linear);
-  }
-  md += "\nWhat each candidate does to e(St):\n\n";
-  for (const auto& c : r.candidates) {
-    const Candidate& cat = validation::find_candidate(c.id);
-    md += fmt::format("- `{}` ({} [{}], plausible {:g}-{:g}): {}\n", c.id, cat.strength, cat.unit, cat.plausible_lo,
-                      cat.plausible_hi, cat.signature);
-  }
-  md += "\n## 4. Refits (every candidate once a discrepancy exists; those that pass decide)\n\n"
-        "| candidate | passes | strength | stderr | chi2 gain | AIC | BIC | GOF p | plausible | viable |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& c : r.candidates) {
-    if (!c.refitted) continue;
-    md += fmt::format("| {} | {} | {:.4g} | {:.2g} | {:.2f} | {:.2f} | {:.2f} | {:.3g} | {} | {} |\n", c.id,
-                      c.passes ? "yes" : "no", c.strength,
-                      c.strength_se, c.delta_chi2, c.aic, c.bic, c.gof_p, c.plausible ? "yes" : "no", c.viable ? "yes" : "no");
-  }
-  md += fmt::format("\nConfusion (cosine of the projected signatures where |P d| ~ 4, a 4-sigma effect; |C| > {}: this "
-                    "design tells them apart only when the effect is strong):\n\n|   |",
-                    validation::kConfusable);
-  for (const auto& c : r.candidates) md += " " + c.id + " |";
-  md += "\n|---|";
-  for (std::size_t k = 0; k < r.candidates.size(); ++k) md += "---|";
-  md += "\n";
-  for (std::size_t a = 0; a < r.candidates.size(); ++a) {
-    md += "| " + r.candidates[a].id + " |";
-    for (std::size_t b = 0; b < r.candidates.size(); ++b) md += fmt::format(" {:.2f} |", r.confusion[a][b]);
-    md += "\n";
-  }
-  if (r.separating) {
-    const auto& m = *r.separating;
-    md += fmt::format("\n**Separating measurement**: series {} spheres with nominal mu = {:.4g} Pa s, h0 = {:.4g} m (each model adds its own offsets for the series) at v0 = {:.4g} m/s: "
-                      "e = {:.4f} under {} against {:.4f} under {}, {:.1f} sigma of one collision apart.\n",
-                      m.series, m.viscosity, m.film_thickness, m.v0, m.e_first, m.first, m.e_second, m.second, m.separation);
-  }
-  md += fmt::format("\n## 5. Gap on held-out series (leave-one-series-out refits; 1 = the noise)\n\n"
-                    "- before (baseline): **{:.3f}**\n- after (+ named effect): **{}**\n- floor (baseline + Gaussian-process "
-                    "discrepancy): {}\n- closure (before - after) / (before - floor): {}\n\n| series | before | after |\n|---|---|---|\n",
-                    r.gap_before, r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "—",
-                    r.gap_floor ? fmt::format("{:.3f}", *r.gap_floor) : "—",
-                    j["closure"].is_null() ? "—" : fmt::format("{:.2f}", j["closure"].get<double>()));
-  for (std::size_t k = 0; k < data.series.size(); ++k) {
-    md += fmt::format("| {} | {:.3f} | {} |\n", data.series[k], r.gap_before_series[k],
-                      r.gap_after_series.empty() ? "—" : fmt::format("{:.3f}", r.gap_after_series[k]));
-  }
-  if (r.final_model) {
-    md += fmt::format("\nFinal model {}: chi2 = {:.2f} on {} dof (p = {:.3g}).\n", r.final_model->name, r.final_model->chi2,
-                      r.final_model->dof, r.final_model->gof_p);
-  }
-  md += "\n" + plot + "\n\n## 6. How it was made\n\n```json\n" + j["provenance"].dump(2) + "\n```\n";
-  return md;
-}
-
-}  // namespace
 
 void add_discrepancy(CLI::App& app) {
   struct Options {
@@ -326,7 +25,7 @@ void add_discrepancy(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("discrepancy", "find where model and measurement disagree, name the missing "
-                                                    "effect, add it and show the gap shrink (issue 6)");
+                                                    "effect, add it and show the gap shrink");
   cmd->add_option("--data", o->data, "measured-data CSV")->required();
   cmd->add_option("--baseline", o->baseline, "glass-transition | constant (default glass-transition)");
   cmd->add_option("--effects", o->effects, "candidate ids, comma-separated, or all (default)");
@@ -352,24 +51,15 @@ void add_discrepancy(CLI::App& app) {
     check(s.noise.film_offset > 0 && s.noise.film_offset < 1, "--film-offset", s.noise.film_offset, "0 < x < 1");
     check(s.alpha > 0 && s.alpha < 0.5, "--alpha", s.alpha, "0 < alpha < 0.5");
     check(s.margin >= 0 && std::isfinite(s.margin), "--margin", s.margin, "margin >= 0");
-    if (o->report.find('\'') != std::string::npos) {
-      throw InputError("--report " + o->report + ": a folder name with a single quote is not allowed (the plot runs "
-                       "gnuplot in it through the shell)");
-    }
     if (!o->quiet) s.progress = [](const std::string& line) { fmt::print(stderr, "discrepancy: {}\n", line); };
     const DataSet data = validation::make_data_set(validation::read_measurements(o->data));
     const DiscrepancyResult r = validation::analyse(data, s);
-    const nlohmann::json j = result_json(data, r, s, o->data);
-    if (!o->report.empty()) {
-      std::filesystem::create_directories(o->report);
-      const std::string plot = write_plot(o->report, data, r, s);
-      write_atomically(o->report + "/report.json", j.dump(2) + "\n");
-      write_atomically(o->report + "/report.md", markdown(data, r, j, plot));
-    }
+    const nlohmann::json j = validation::discrepancy_json(data, r, s, o->data);
+    if (!o->report.empty()) validation::write_discrepancy_report(o->report, data, r, s, j);
     if (o->json) {
       std::cout << j.dump(2) << '\n';
     } else {
-      fmt::print("decision: {}{}\n", r.decision, r.effect ? " (" + *r.effect + ")" : std::string());
+      fmt::print("decision: {}{}\n", to_string(r.decision), r.effect ? " (" + *r.effect + ")" : std::string());
       for (const auto& line : r.reasons) fmt::print("  {}\n", line);
       fmt::print("gap before {:.3f}, after {}, floor {}\n", r.gap_before,
                  r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "-", r.gap_floor ? fmt::format("{:.3f}", *r.gap_floor) : "-");

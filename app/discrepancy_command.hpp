@@ -4,7 +4,7 @@
 namespace pendular::cli {
 
 /// `pendular discrepancy --data FILE.csv --baseline glass-transition|constant [--effects LIST]
-/// [--report DIR] [--json]` (issue 6; validation/discrepancy.hpp).
+/// [--report DIR] [--json]` (validation/discrepancy.hpp).
 void add_discrepancy(CLI::App& app);
 
 }  // namespace pendular::cli

@@ -16,15 +16,17 @@
 #include "reference/closed_form.hpp"
 #include "src/case_io.hpp"
 #include "app/discrepancy_command.hpp"
-#include "app/validation_report.hpp"
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"
 #include "src/io/table.hpp"
+#include "validation/drainage.hpp"
 #include "validation/film.hpp"
+#include "validation/fit_plot.hpp"
 #include "validation/fitting.hpp"
 #include "validation/synthesize.hpp"
 #include "validation/tracking.hpp"
+#include "validation/validation_report.hpp"
 
 namespace pendular::cli {
 namespace {
@@ -165,7 +167,7 @@ void add_fit(CLI::App& app) {
     } else {
       fits.push_back(validation::fit_parameter(points, param));
     }
-    if (!o->plot_dir.empty()) write_fit_plot(o->plot_dir, points, fits);
+    if (!o->plot_dir.empty()) validation::write_fit_plot(o->plot_dir, points, fits);
     if (o->json) {
       nlohmann::json j = fit_json(fits.front());
       if (o->per_series) {  // the joint fit at the top, each series' own fit under per_series
@@ -231,34 +233,7 @@ void add_film(CLI::App& app) {
                    {"thickness_sigma", r.thickness_sigma}, {"outer_radius", r.outer_radius},
                    {"centre_px", {r.centre_x, r.centre_y}}, {"otsu_threshold", r.otsu_threshold}});
     }
-    if (!o->out.empty()) {
-      io::make_output_folder(o->out);
-      io::Table t;
-      std::vector<double> th, sg;
-      for (const auto& r : results) {
-        th.push_back(r.thickness);
-        sg.push_back(r.thickness_sigma);
-      }
-      t.columns = {{"time", "s", "time of the image", times},
-                   {"thickness", "m", "film thickness h0 (Eq. 19 offset applied)", th},
-                   {"thickness_sigma", "m", "half a pixel", sg},
-                   {"image", "-", "image file", o->images}};
-      t.metadata = io::build_metadata();
-      t.metadata["pixel_size"] = o->settings.pixel_size;
-      t.metadata["radius"] = o->settings.radius;
-      t.metadata["microsphere_radius"] = o->settings.microsphere_radius;
-      t.metadata["method"] = "Otsu threshold, maximum of the Euclidean distance transform (OpenCV), minus R and R_m + 2R_m/3";
-      io::write_table((std::filesystem::path(o->out) / "drainage.csv").string(), t);
-      std::ofstream gp((std::filesystem::path(o->out) / "drainage.gp").string());
-      gp << "set terminal pngcairo size 700,480 font ',10'\nset output 'drainage.png'\nset datafile separator ','\n"
-         << "set xlabel 't [s]'\nset ylabel 'h_0 [µm]'\nset grid\nset title 'film drainage (seed Fig. 7)'\n"
-         << "plot 'drainage.csv' every ::1 using 1:($2*1e6):($3*1e6) with yerrorlines pt 7 title 'h_0'\n";
-      gp.close();
-      if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-        const std::string run = fmt::format("cd '{}' && gnuplot drainage.gp >/dev/null 2>&1", o->out);
-        if (std::system(run.c_str()) != 0) fmt::print(stderr, "warning: gnuplot failed on drainage.gp\n");
-      }
-    }
+    if (!o->out.empty()) validation::write_drainage(o->out, o->images, times, results, o->settings);
     if (o->json) {
       std::cout << j.dump(2) << '\n';
     } else {
@@ -275,60 +250,10 @@ void add_validate(CLI::App& app) {
   auto folder = std::make_shared<std::string>("validation-report");
   CLI::App* cmd = app.add_subcommand("validate", "the validation report: the seed's measurements against the model");
   cmd->add_option("--out", *folder, "report folder (default: validation-report)");
-  cmd->callback([folder] { write_validation_report(*folder); });
+  cmd->callback([folder] { run_validation_report(*folder); });
 }
 
 }  // namespace
-
-void write_fit_plot(const std::string& folder, const std::vector<validation::Measurement>& points,
-                    const std::vector<validation::FitResult>& fits) {
-  io::make_output_folder(folder);
-  const auto path = [&](const std::string& f) { return (std::filesystem::path(folder) / f).string(); };
-  {
-    std::ofstream pts(path("fit_points.csv"));
-    pts << "# measured points: St, e, e error bar (one sigma, e_sigma and v0_sigma through the slope), series\n";
-    for (const auto& f : fits) {
-      for (std::size_t i = 0; i < f.St.size(); ++i) {
-        pts << fmt::format("{:.10g},{:.10g},{:.10g},{}\n", f.St[i], f.e_measured[i], f.sigma[i], f.point_series[i]);
-      }
-    }
-    std::ofstream curves(path("fit_curves.csv"));
-    curves << "# model e(St) per series at the fitted value; blank lines separate the series\n";
-    std::map<std::string, const validation::Measurement*> first_row;
-    for (const auto& m : points) first_row.emplace(m.series, &m);
-    for (const auto& [series, m] : first_row) {
-      double value = fits.front().value;
-      for (const auto& f : fits) {
-        if (f.series == series) value = f.value;
-      }
-      curves << "# " << series << "\n";
-      for (int k = 0; k <= 200; ++k) {
-        const double St = 0.5 + 19.5 * k / 200.0;
-        validation::Measurement probe = *m;
-        probe.v0 = impact_speed(m->collision, St);
-        curves << fmt::format("{:.8g},{:.10g}\n", St, validation::model_restitution(probe, fits.front().param, value));
-      }
-      curves << "\n\n";
-    }
-  }
-  std::map<std::string, int> names;
-  for (const auto& m : points) names.emplace(m.series, 0);
-  std::string series_names;
-  for (const auto& [name, unused] : names) series_names += (series_names.empty() ? "" : " ") + name;
-  std::map<std::string, int> first = names;
-  std::ofstream gp(path("fit.gp"));
-  gp << "set terminal pngcairo size 800,560 font ',10'\nset output 'fit.png'\nset datafile separator ','\n"
-     << "set xlabel 'St'\nset ylabel 'e'\nset xrange [0:20]\nset yrange [0:1]\nset key bottom right\nset grid\n"
-     << "set title 'measured e(St) and the fitted model (" << validation::to_string(fits.front().param) << ")' noenhanced\n"
-     << "titles = \"" << series_names << "\"\n"
-     << "plot for [i=0:" << first.size() - 1 << "] 'fit_curves.csv' index i using 1:2 with lines lw 2 title word(titles, i + 1), "
-     << "'fit_points.csv' using 1:2:3 with yerrorbars pt 7 lc rgb 'black' title 'measured'\n";
-  gp.close();
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-    const std::string cmd = fmt::format("cd '{}' && gnuplot fit.gp >/dev/null 2>&1", folder);
-    if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: gnuplot failed on {}/fit.gp\n", folder);
-  }
-}
 
 void add_synthesize(CLI::App& app) {
   struct Options {
@@ -358,6 +283,11 @@ void add_synthesize(CLI::App& app) {
     if (o->json) std::cout << j.dump(2) << '\n';
     else fmt::print("wrote {} rows in {} series to {} (seed {})\n", rows.size(), design.series.size(), o->out, design.seed);
   });
+}
+
+void run_validation_report(const std::string& folder) {
+  validation::write_validation_report(folder, std::string(PENDULAR_DATA_DIR) + "/seed_measurements.csv");
+  fmt::print("wrote {} (report.md, report.json, fig3_hgt.png)\n", folder);
 }
 
 void register_validation_commands(CLI::App& app) {

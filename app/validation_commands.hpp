@@ -3,16 +3,13 @@ namespace CLI {
 class App;
 }
 #include <string>
-#include <vector>
-
-#include "validation/fitting.hpp"
 
 namespace pendular::cli {
-/// e(St) of the fitted model per series with the measured points and their error bars (the
-/// seed's Fig. 12 layout): fit_points.csv, fit_curves.csv, fit.gp and fit.png in `folder`.
-void write_fit_plot(const std::string& folder, const std::vector<validation::Measurement>& points,
-                    const std::vector<validation::FitResult>& fits);
+/// `pendular validate`'s work, also run by the main job: the validation report
+/// (validation/validation_report.hpp) from the seed's measurements into `folder`, and a line
+/// saying so.
+void run_validation_report(const std::string& folder);
 
-/// `track`, `synthesize-track`, `fit` and `validate` (issue 5).
+/// `track`, `synthesize-track`, `fit`, `film`, `synthesize`, `validate` and `discrepancy`.
 void register_validation_commands(CLI::App& app);
 }  // namespace pendular::cli

@@ -1,4 +1,4 @@
-// Speed of the fixed-step DEM (issue 3): ns per step of the plain scheme for two spheres, and
+// Speed of the fixed-step DEM: ns per step of the plain scheme for two spheres, and
 // the wall time of one collision run to 0.2 s at dt = 1e-8 s (2e7 steps, an agglomerate, so
 // that it runs the whole time), beside the event-aware scheme as the baseline measured in the
 // same run. LIGGGHTS' own loop time per step is printed by validation/peers/liggghts/run_peer.py.

@@ -1,4 +1,4 @@
-// Speed of the reference solver (issue 2): one collision at the default tolerance, a
+// Speed of the reference solver: one collision at the default tolerance, a
 // 1000-point e(St) table and one critical-St search, single thread; the closed form beside
 // them as the baseline measured in the same run. Timings belong here, never in tests.
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// SPH throughput (issue 4): particle-steps per second (fluid + boundary particles, as PySPH
+// SPH throughput: particle-steps per second (fluid + boundary particles, as PySPH
 // counts them) on one and two threads, planar 2D, r-z and 3D, and at growing particle counts
 // (O(N): the rate must stay flat). Each case runs from a settled flow; one "iteration" is a step.
 #include <omp.h>

@@ -1,4 +1,4 @@
-// Accuracy study of the CVODE reference against the closed form (issue 2): the largest |de|
+// Accuracy study of the CVODE reference against the closed form: the largest |de|
 // over St 0.3-100 (24 log-spaced points) for each model combination, per CVODE tolerance, and
 // the mean steps per collision. Prints a Markdown table. Usage: reference_accuracy
 #include <cmath>

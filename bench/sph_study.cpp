@@ -1,4 +1,4 @@
-// The resolution studies of the SPH verification ladder (issue 4), printed as Markdown tables:
+// The resolution studies of the SPH verification ladder, printed as Markdown tables:
 //   sph_study [rest|couette|poiseuille|pipe|stefan|plates|sphere|free|all] [resolution ...]
 // Each rung runs at the resolutions given (particles across / gap in spacings), or its defaults.
 // The tests (tests/test_sph_flows.cpp) run the coarse end of each.
@@ -130,14 +130,20 @@ void free_sphere(const std::vector<int>& res) {
     const FreeSphereCase c = free_sphere_case(n);
     Solver<2> s(sphere_gap(c.spec));
     const pendular::Case ref = reference_case(c);
-    double worst = 0.0;
-    FreeSphereState a{}, b{};
+    // the SPH states at 20 instants, then the reference at the same instants from one solve
+    std::vector<double> times;
+    std::vector<FreeSphereState> sph_states;
     for (int i = 1; i <= 20; ++i) {
       s.advance_to(i / 20.0 * c.end_time);
-      a = free_sphere_state(c, s);
-      b = reference_state(ref, c, s.time());
-      worst = std::max(worst, std::abs(a.approach_speed - b.approach_speed) / c.approach_speed);
+      times.push_back(s.time());
+      sph_states.push_back(free_sphere_state(c, s));
     }
+    const std::vector<FreeSphereState> refs = reference_states(ref, c, times);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      worst = std::max(worst, std::abs(sph_states[k].approach_speed - refs[k].approach_speed) / c.approach_speed);
+    }
+    const FreeSphereState a = sph_states.back(), b = refs.back();
     std::printf("| %d | %.4f | %.4f, %.4f | %.2f, %.2f |\n", n, worst, a.approach_speed / c.approach_speed,
                 b.approach_speed / c.approach_speed, a.gap * 1e6, b.gap * 1e6);
   }

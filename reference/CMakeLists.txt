@@ -1,5 +1,6 @@
 add_library(pendular_reference
   reference_solver.cpp
+  cvode_integrator.cpp
   closed_form.cpp
 )
 add_library(pendular::reference ALIAS pendular_reference)

@@ -1,5 +1,5 @@
 #pragma once
-/// The closed-form solution of DESIGN.md §2: through a viscous phase v(h)/v0 = 1 - I(h/h0)/St,
+/// The closed-form solution (docs/model.md): through a viscous phase v(h)/v0 = 1 - I(h/h0)/St,
 /// so with switch-off at h_in, rebound at e_dry v(h_in) and switch-on at h_out,
 ///   e = e_dry (1 - I(h_in/h0)/St) - I(h_out/h0)/St,
 /// e = 0 where this is <= 0 or v reaches zero first. For the glass-transition and max criteria

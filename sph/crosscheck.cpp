@@ -1,5 +1,8 @@
 #include "sph/crosscheck.hpp"
 
+#include <algorithm>
+#include <numeric>
+
 #include "reference/reference_solver.hpp"
 
 namespace pendular::sph {
@@ -20,11 +23,29 @@ pendular::Case reference_case(const FreeSphereCase& c) {
   return ref;
 }
 
-FreeSphereState reference_state(const pendular::Case& ref, const FreeSphereCase& c, double t) {
+std::vector<FreeSphereState> reference_states(const pendular::Case& ref, const FreeSphereCase& c,
+                                              std::span<const double> times) {
+  std::vector<FreeSphereState> states(times.size());
+  if (times.empty()) return states;
+  // the observer takes its times in ascending order; the answers go back in the caller's
+  std::vector<std::size_t> order(times.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+  ReferenceObserver observer;
+  for (std::size_t i : order) observer.times.push_back(times[i]);
+  std::size_t next = 0;
+  observer.observe = [&](const ReferenceSample& s) {
+    states[order[next++]] = {s.gap, s.y[state::v_striker] - s.y[state::v_target]};
+  };
+  // the solve ends at the last time, as a solve to that time alone does
   pendular::Case at = ref;
-  at.model.time_limit = t;
-  const Outcome o = solve_reference(at, c.approach_speed);
-  return {o.gap_final, o.v_striker_final - o.v_target_final};
+  at.model.time_limit = observer.times.back();
+  solve_reference(at, c.approach_speed, &observer);
+  return states;
+}
+
+FreeSphereState reference_state(const pendular::Case& ref, const FreeSphereCase& c, double t) {
+  return reference_states(ref, c, std::span<const double>(&t, 1)).front();
 }
 
 }  // namespace pendular::sph

@@ -1,5 +1,5 @@
 #pragma once
-/// Smoothing kernels of the SPH module (issue 4). The Wendland C2 kernel (Wendland 1995;
+/// Smoothing kernels of the SPH module. The Wendland C2 kernel (Wendland 1995;
 /// Dehnen & Aly 2012, Table 1) with support radius 2h:
 ///   W(q) = alpha_D (1 - q/2)^4 (2q + 1),  q = r/h in [0, 2],
 ///   alpha_2 = 7/(4 pi h^2) (planar and r-z), alpha_3 = 21/(16 pi h^3),

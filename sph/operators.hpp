@@ -1,5 +1,5 @@
 #pragma once
-/// Discrete SPH operators on a particle set (issue 4, rung 0 of the verification ladder).
+/// Discrete SPH operators on a particle set (rung 0 of the verification ladder).
 ///  - Kernel gradient correction (Bonet & Lok 1999, Comput. Methods Appl. Mech. Eng. 180, 97):
 ///    L_a = (sum_b V_b (x_b - x_a) (grad_a W_ab)^T)^{-1}, corrected grad~W_ab = L_a grad_a W_ab,
 ///    so that sum_b V_b (f_b - f_a) grad~W_ab is exact for every linear f, also where the

@@ -1,5 +1,5 @@
 #pragma once
-/// The set-ups of the SPH verification ladder (issue 4) and of the collision film. Each fills a
+/// The set-ups of the SPH verification ladder and of the collision film. Each fills a
 /// System with fluid on a lattice of spacing dx and boundary particles in layers that cover the
 /// kernel support (ceil(2h/dx) layers), the first half a spacing behind the wall surface.
 #include "sph/system.hpp"

@@ -1,6 +1,6 @@
 #pragma once
-/// Weakly compressible SPH of a viscous liquid between rigid bodies (issue 4; the scheme of the
-/// seed's section II.C with the choices argued in shared/research/sph.md).
+/// Weakly compressible SPH of a viscous liquid between rigid bodies (the scheme of the
+/// seed's section II.C with the choices argued in docs/sph.md).
 ///
 /// Per fluid particle a, with x_ab = x_a - x_b, grad W_ab = F(r) x_ab (Wendland C2), V the
 /// particle's volume (r-z: meridian area), w the ring weight (r-z: the signed r, else 1):

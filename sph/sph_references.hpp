@@ -1,5 +1,5 @@
 #pragma once
-/// Analytic answers of the SPH verification ladder (issue 4) and the cases the tests, the
+/// Analytic answers of the SPH verification ladder and the cases the tests, the
 /// resolution study (bench/sph_study) and the PySPH peer share.
 #include <algorithm>
 #include <cmath>

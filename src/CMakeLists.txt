@@ -8,10 +8,13 @@ add_library(pendular_core
   damping_calibration.cpp
   collision_model.cpp
   outcome.cpp
+  outcome_builder.cpp
   io/table.cpp
   io/metadata.cpp
   io/atomic_file.cpp
   io/file_hash.cpp
+  io/gnuplot.cpp
+  io/restitution_plot.cpp
 )
 add_library(pendular::core ALIAS pendular_core)
 target_include_directories(pendular_core PUBLIC

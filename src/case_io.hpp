@@ -1,5 +1,5 @@
 #pragma once
-/// Reading a case: a preset or the built-in default, overlaid by a TOML case file (DESIGN.md §4)
+/// Reading a case: a preset or the built-in default, overlaid by a TOML case file (docs/case-file.md)
 /// and then by `--set table.key=value` overrides; and writing a case out as JSON for metadata.
 #include <optional>
 #include <string>

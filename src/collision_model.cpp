@@ -294,7 +294,7 @@ Phase CollisionModel::next_phase(Phase p, EventKind k, std::span<double> y) cons
       const Effects& e = case_.model.effects;
       if (e.liquid_inertia > 0.0) {
         // the liquid of the wetted cap takes its momentum: the relative speed drops, the
-        // centre of mass of the spheres keeps its share (discrepancy.md 3(e))
+        // centre of mass of the spheres keeps its share
         const double keep = 1.0 - kernels::film_entry_loss(e.liquid_inertia, case_.liquid.density, r_star_,
                                                             case_.liquid.film_thickness, hertz_.reduced_mass);
         const double m_total = m_striker_ + m_target_;

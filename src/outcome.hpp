@@ -1,5 +1,5 @@
 #pragma once
-/// What one collision solve reports (issue 2: St, Ca, v0, e, outcome, final velocities, events,
+/// What one collision solve reports (St, Ca, v0, e, outcome, final velocities, events,
 /// contact duration, maximum overlap, closest gap, solver statistics, energy account).
 #include <string>
 #include <vector>

@@ -6,6 +6,7 @@ add_executable(unit_tests
   test_kernels.cpp
   test_damping.cpp
   test_table_io.cpp
+  test_descriptors.cpp
 )
 target_link_libraries(unit_tests PRIVATE pendular_sweep GTest::gtest_main pendular_warnings)
 target_compile_definitions(unit_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -25,7 +26,7 @@ target_link_libraries(validation_tests PRIVATE pendular_validation GTest::gtest_
 target_compile_definitions(validation_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(validation_tests PROPERTIES LABELS validation)
 
-# The discrepancy workflow on synthetic data (issue 6): each test analyses a few data sets.
+# The discrepancy workflow on synthetic data: each test analyses a few data sets.
 add_executable(discrepancy_tests test_discrepancy.cpp)
 target_link_libraries(discrepancy_tests PRIVATE pendular_validation GTest::gtest_main pendular_warnings)
 target_compile_definitions(discrepancy_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -49,14 +50,14 @@ target_compile_definitions(cli_tests PRIVATE PENDULAR_BIN="$<TARGET_FILE:pendula
 add_dependencies(cli_tests pendular)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
-# LIGGGHTS as a peer of the DEM (issue 3): ten collisions, dry and wet (washino), at dt = 1e-8 s.
+# LIGGGHTS as a peer of the DEM: ten collisions, dry and wet (washino), at dt = 1e-8 s.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME liggghts_peer
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/validation/peers/liggghts/run_peer.py
                  --pendular $<TARGET_FILE:pendular> --workdir ${CMAKE_CURRENT_BINARY_DIR}/liggghts_peer)
 set_tests_properties(liggghts_peer PROPERTIES LABELS peer TIMEOUT 600)
 
-# PySPH as a peer of the SPH module (issue 4): Couette, Poiseuille and a planar squeeze film at the
+# PySPH as a peer of the SPH module: Couette, Poiseuille and a planar squeeze film at the
 # coarse resolution in Debian's python3-pysph, against pendular's study of the same cases.
 if(PENDULAR_BUILD_BENCH)  # sph_study is built with the bench programs
   add_test(NAME pysph_peer

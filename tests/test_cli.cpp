@@ -1,4 +1,4 @@
-// The command-line contract of issue 2 and DESIGN.md §4, run against the built `pendular`:
+// The command-line contract (docs/commands.md), run against the built `pendular`:
 // JSON keys, exit status 0/2, messages that name the field, and no output file on bad input.
 #include <array>
 #include <cmath>
@@ -54,7 +54,7 @@ TEST(Cli, CollideJsonHasTheContractKeys) {
   EXPECT_EQ(j["events"].back()["name"], "separation");
   EXPECT_GT(j["stats"]["steps"].get<long>(), 0);
   const auto closed = json_of("collide --v0 0.205 --solver closed-form");
-  EXPECT_NEAR(closed["e"].get<double>(), j["e"].get<double>(), 1e-9);  // issue 2's accuracy
+  EXPECT_NEAR(closed["e"].get<double>(), j["e"].get<double>(), 1e-9);  // the reference's claimed accuracy
 }
 
 TEST(Cli, CollideByStokesNumber) {

@@ -1,4 +1,4 @@
-// Issue 2's accuracy requirement: the CVODE reference agrees with the closed form to
+// The reference's accuracy claim: the CVODE reference agrees with the closed form to
 // |de| <= 1e-9 for St 0.3-100, Davis and Reynolds, every h_min criterion, instantaneous and
 // Hertz contact (both damping modes), on steel and alumina presets.
 #include <cctype>
@@ -40,7 +40,7 @@ TEST_P(ReferenceAgainstClosedForm, SweepOverStokesNumber) {
     const Outcome ref = solve_reference(c, v0);
     const Outcome exact = solve_closed_form(c, v0);
     EXPECT_EQ(ref.rebound, exact.rebound) << "St " << St;
-    EXPECT_NEAR(ref.e, exact.e, 1e-9) << "St " << St;  // issue 2's bound
+    EXPECT_NEAR(ref.e, exact.e, 1e-9) << "St " << St;  // the reference's claimed accuracy
     worst = std::max(worst, std::abs(ref.e - exact.e));
   }
   RecordProperty("worst_abs_de", std::to_string(worst));
@@ -99,7 +99,7 @@ TEST(ClosedForm, VeryLargeStokesNumbersAndTimeLimit) {
   c.liquid.viscosity = 1e-3;  // water: St ~ 1e4 per m/s
   c.model.min_separation = MinSeparation::constant;
   const double v0 = impact_speed(c, 5e4);
-  EXPECT_NEAR(solve_closed_form(c, v0).e, solve_reference(c, v0).e, 1e-9);  // issue 2's bound
+  EXPECT_NEAR(solve_closed_form(c, v0).e, solve_reference(c, v0).e, 1e-9);  // the reference's claimed accuracy
   c.model.time_limit = 0.2;
   EXPECT_THROW(solve_closed_form(c, v0), InputError);  // the closed form has no time
 }

@@ -1,5 +1,5 @@
 // Critical Stokes number: the reference solver's St_c agrees with the closed form's to 1e-9
-// relative (issue 2), and with the Ennis-Tardos-Pfeffer formula in its limit.
+// relative (the reference's claim), and with the Ennis-Tardos-Pfeffer formula in its limit.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -16,7 +16,7 @@ TEST(Critical, ReferenceAgreesWithClosedForm) {
       c.model.min_separation = crit;
       const CriticalResult ref = find_critical(c, SolverKind::reference);
       const CriticalResult exact = find_critical(c, SolverKind::closed_form);
-      EXPECT_NEAR(ref.St_c, exact.St_c, 1e-9 * exact.St_c) << name << " " << to_string(crit);  // issue 2
+      EXPECT_NEAR(ref.St_c, exact.St_c, 1e-9 * exact.St_c) << name << " " << to_string(crit);  // the reference's claimed accuracy
       EXPECT_GT(ref.solves, 3);
     }
   }

@@ -1,4 +1,4 @@
-// The discrepancy workflow (issue 6) on synthetic data whose truth it does not share (the
+// The discrepancy workflow on synthetic data whose truth it does not share (the
 // reference at rtol 1e-12 against fits at 1e-9, hidden per-series offsets, tracking noise):
 // clean data name nothing, each hidden catalogue effect is named on a design that can reveal
 // it, the gap on held-out series shrinks to about the noise, an effect outside the catalogue is
@@ -48,7 +48,7 @@ double confusion(const DiscrepancyResult& r, const std::string& a, const std::st
 }
 
 /// Hides `effect` in the design's data for three seeds: named correctly in at least two; any
-/// other name only for an effect the workflow reports as confusable with it (|C| > kConfusable) or in
+/// other name only for an effect the workflow reports as confusable with it (|C| > confusable_correlation) or in
 /// an ambiguous set that holds it; the gap after below the gap before and near the noise.
 void expect_named(const std::string& effect, const std::string& design, Baseline baseline) {
   int correct = 0;
@@ -63,7 +63,7 @@ void expect_named(const std::string& effect, const std::string& design, Baseline
       // held-out chi2 per point of 30 points from 3 series: 1 at the noise, +-0.4 by chance
       EXPECT_LT(*r.gap_after, 1.6);
     } else if (r.effect) {
-      EXPECT_GT(std::abs(confusion(r, effect, *r.effect)), kConfusable) << "confident wrong name " << *r.effect;
+      EXPECT_GT(std::abs(confusion(r, effect, *r.effect)), confusable_correlation) << "confident wrong name " << *r.effect;
     } else if (r.decision == "ambiguous") {
       EXPECT_NE(std::find(r.ambiguous_set.begin(), r.ambiguous_set.end(), effect), r.ambiguous_set.end());
     }

@@ -1,4 +1,4 @@
-// The catalogue of candidate effects (issue 6), as model terms of the reference solver: each is
+// The catalogue of candidate effects, as model terms of the reference solver: each is
 // the baseline at strength 0, tends to it continuously, has the limits its equation states, and
 // changes the outcome the way its physics says; bad strengths and unknown ids are refused.
 #include <cmath>

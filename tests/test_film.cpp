@@ -1,4 +1,4 @@
-// Film thickness from images (issue 5): rendered silhouettes of a disk of known radius with a
+// Film thickness from images: rendered silhouettes of a disk of known radius with a
 // film ring, blurred and noisy; the thickness must come back within one pixel.
 #include <cmath>
 #include <filesystem>
@@ -61,7 +61,7 @@ TEST(Film, ThicknessWithinOnePixel) {
     s.pixel_size = pixel;
     s.radius = (k.outer_px - k.film_px) * pixel;
     const FilmResult r = measure_film(path, s);
-    EXPECT_NEAR(r.thickness, k.film_px * pixel, pixel) << path;  // issue 5: within one pixel
+    EXPECT_NEAR(r.thickness, k.film_px * pixel, pixel) << path;  // within one pixel
     EXPECT_NEAR(r.centre_x, k.cx, 1.5);
     EXPECT_NEAR(r.centre_y, k.cy, 1.5);
     EXPECT_EQ(r.thickness_sigma, 0.5 * pixel);

@@ -122,6 +122,6 @@ TEST(Reference, UnequalSpheres) {
   Case c = preset("stainless-steel-smooth");
   c.target.radius = 2 * c.striker.radius;
   const Outcome o = solve_reference(c, 0.4);
-  EXPECT_NEAR(o.e, solve_closed_form(c, 0.4).e, 1e-9);  // issue 2's accuracy
+  EXPECT_NEAR(o.e, solve_closed_form(c, 0.4).e, 1e-9);  // the reference's claimed accuracy
   EXPECT_NEAR(o.v_target_final, solve_closed_form(c, 0.4).v_target_final, 1e-9);
 }

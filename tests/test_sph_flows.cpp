@@ -1,4 +1,4 @@
-// SPH rungs 1-7 of the verification ladder (issue 4), each at a small size against its analytic
+// SPH rungs 1-7 of the verification ladder, each at a small size against its analytic
 // (or reference-solver) answer. The resolution studies behind the tolerances are in the README.
 #include <algorithm>
 #include <cstdio>
@@ -265,4 +265,21 @@ TEST(SphParallel, TwoThreadsReproduceOne) {
   for (std::size_t i = 0; i < one.particle_count(); ++i) dx = std::max(dx, (one.position(i) - two.position(i)).norm());
   EXPECT_LT(dx, 1e-12 * c.spec.numerics.spacing);  // reduction rounding, amplified over 300 steps
   EXPECT_NEAR(one.body(0).fluid_force[1], two.body(0).fluid_force[1], 1e-9 * std::abs(one.body(0).fluid_force[1]));
+}
+
+// The cross-check's reference side: one solve sampled at many instants (CVODE's dense output)
+// gives what a solve ended at each instant gives, within the reference's claimed accuracy.
+TEST(SphCrossCheck, OneObservedReferenceSolveMatchesASolvePerInstant) {
+  const FreeSphereCase c = free_sphere_case(8);
+  const pendular::Case ref = reference_case(c);
+  std::vector<double> times;
+  for (int i = 1; i <= 8; ++i) times.push_back(i / 8.0 * c.end_time);
+  const std::vector<FreeSphereState> all = reference_states(ref, c, times);
+  ASSERT_EQ(all.size(), times.size());
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const FreeSphereState one = reference_state(ref, c, times[k]);
+    // 1e-10: the reference's claimed accuracy (the interpolant is within CVODE's local error at rtol 1e-12)
+    EXPECT_NEAR(all[k].gap, one.gap, 1e-10 * c.spec.gap) << "t = " << times[k];
+    EXPECT_NEAR(all[k].approach_speed, one.approach_speed, 1e-10 * c.approach_speed) << "t = " << times[k];
+  }
 }

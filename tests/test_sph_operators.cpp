@@ -1,4 +1,4 @@
-// SPH rung 0 (issue 4): kernel normalisation, the neighbour search, and the operators — the
+// SPH rung 0: kernel normalisation, the neighbour search, and the operators — the
 // corrected gradient of a linear field exact to round-off in the interior and at the edges, the
 // Morris Laplacian of a quadratic to the percent level, and the r-z divergence of (r, -2z).
 #include <cmath>

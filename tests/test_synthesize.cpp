@@ -1,4 +1,4 @@
-// Synthetic measured data (issue 6): reproducible from its seed, noise as the tracking error model
+// Synthetic measured data: reproducible from its seed, noise as the tracking error model
 // says, the truth model's effects in the data, the file readable as measured data, bad designs
 // refused by name.
 #include <cmath>

@@ -1,4 +1,4 @@
-// Validation pieces (issue 5): the measured-data format, the Holoborodko differentiator, the
+// Validation pieces: the measured-data format, the Holoborodko differentiator, the
 // tracking chain on synthetic tracks from the reference solver, and the parameter fit.
 #include <cmath>
 #include <filesystem>
@@ -113,7 +113,7 @@ TEST(Tracking, NoiseFreeTrackGivesTheReferenceOutcome) {
 }
 
 TEST(Tracking, UncertaintyMatchesTheScatterAt5000FpsAnd50Microns) {
-  // Issue 5: the recovered e and St fall within their reported uncertainty in the expected
+  // The recovered e and St fall within their reported uncertainty in the expected
   // fraction of trials, and the uncertainty matches the scatter.
   const Case& c = preset("stainless-steel-smooth");
   const double v0 = 0.3;

@@ -15,6 +15,12 @@ add_library(pendular_validation
   model_fit.cpp
   gp_floor.cpp
   discrepancy.cpp
+  discrepancy_report.cpp
+  dem_convergence.cpp
+  fit_plot.cpp
+  drainage.cpp
+  validation_report.cpp
+  main_job.cpp
 )
 add_library(pendular::validation ALIAS pendular_validation)
 target_include_directories(pendular_validation SYSTEM PUBLIC ${OPENCV_INCLUDE_DIR})

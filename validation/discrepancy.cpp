@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <ostream>
 #include <random>
 
 #include <fmt/format.h>
@@ -250,7 +251,294 @@ SeparatingMeasurement separate(const DataSet& data, const CandidateScore& a, con
   return best;
 }
 
+/// Step 1: the baseline fit; sigmas re-evaluated once at its optimum, then fixed for every
+/// model (out.sigma, out.baseline).
+Fit fit_baseline(const DataSet& data, const ModelSpec& spec, const DiscrepancySettings& settings,
+                 DiscrepancyResult& out) {
+  say(settings, "fitting the " + spec.name() + " baseline");
+  std::vector<double> sigma = effective_sigmas(data, spec, std::vector<double>(spec.size(), 0.0));
+  std::vector<double> start = baseline_start(data, spec, sigma);
+  sigma = effective_sigmas(data, spec, start);
+  Fit base = fit_model(data, spec, settings.noise, sigma, start);
+  sigma = effective_sigmas(data, spec, base.theta);
+  base = fit_model(data, spec, settings.noise, sigma, base.theta);
+  out.sigma = sigma;
+  out.baseline = summarise(base, data);
+  return base;
+}
+
+/// The signatures of the screening per candidate, raw and projected, one per strength that
+/// solved (a candidate whose every strength failed has none).
+struct Screening {
+  std::vector<std::vector<VectorXd>> projected, raw;
+};
+
+/// Step 2: every candidate at the grid of strengths, its statistic, the family-wise threshold,
+/// which pass, and whether a discrepancy exists (out.candidates, threshold, max_statistic,
+/// discrepancy).
+Screening screen(const DataSet& data, const Fit& base, const std::vector<const Candidate*>& candidates,
+                 const DiscrepancySettings& settings, DiscrepancyResult& out) {
+  say(settings, fmt::format("screening {} candidates at {} strengths each", candidates.size(), settings.grid));
+  const Projector P(base.jacobian);
+  const VectorXd r = P(base.residual);
+  std::vector<VectorXd> all_projected;
+  Screening sc{std::vector<std::vector<VectorXd>>(candidates.size()), std::vector<std::vector<VectorXd>>(candidates.size())};
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const Candidate& c = *candidates[k];
+    CandidateScore score;
+    score.id = c.id;
+    for (int g = 0; g < settings.grid; ++g) {
+      const double x = c.scan_lo * std::pow(c.scan_hi / c.scan_lo, settings.grid > 1 ? g / (settings.grid - 1.0) : 0.0);
+      VectorXd d;
+      try {
+        d = signature(data, base, c, x, out.sigma);
+        if (!d.allFinite()) throw NumericalError("the model's e is not finite there");
+      } catch (const NumericalError& e) {
+        // an extreme of the scan the solver cannot finish (a bridge creeping apart for
+        // seconds): left out of the screen and of its threshold alike
+        out.notes.push_back(fmt::format("screening {} at {:g} left out: {}", c.id, x, e.what()));
+        continue;
+      }
+      const VectorXd u = P(d);
+      sc.raw[k].push_back(d);
+      sc.projected[k].push_back(u);
+      all_projected.push_back(u);
+      const double t = gain(r, u);
+      if (t > score.screen_statistic || sc.projected[k].size() == 1) {
+        score.screen_statistic = std::max(0.0, t);
+        score.screen_strength = x;
+        score.noncentrality = u.norm();
+        score.identifiability = d.norm() > 0.0 ? u.norm() / d.norm() : 0.0;
+      }
+    }
+    out.candidates.push_back(score);
+  }
+  out.threshold = screen_threshold(all_projected, out.alpha_screen, settings.draws, settings.seed);
+  for (CandidateScore& c : out.candidates) {
+    c.passes = c.screen_statistic > out.threshold;
+    out.max_statistic = std::max(out.max_statistic, c.screen_statistic);
+  }
+  out.discrepancy = out.max_statistic > out.threshold || out.baseline.gof_p < out.alpha_gof;
+  return sc;
+}
+
+/// Step 3, the linear part: the confusion matrix, cosines between projected signatures where
+/// |P d| is near 4 (a 4-sigma effect: the design's view), and the linearised leave-one-series-out
+/// gaps of each candidate and of the baseline (out.confusion, cv_gap_linear, gap_before_linear).
+void confusion(const DataSet& data, const Fit& base, const Screening& sc, const DiscrepancySettings& settings,
+               DiscrepancyResult& out) {
+  const std::size_t K = sc.projected.size();
+  std::vector<VectorXd> reference(K);
+  for (std::size_t k = 0; k < K; ++k) {
+    const std::vector<VectorXd>& projected = sc.projected[k];
+    std::size_t pick = 0;
+    for (std::size_t g = 0; g < projected.size(); ++g) {
+      if (std::abs(std::log(projected[g].norm() / 4.0)) < std::abs(std::log(projected[pick].norm() / 4.0))) pick = g;
+    }
+    reference[k] = projected.empty() ? VectorXd::Zero(base.residual.size()) : projected[pick];
+  }
+  out.confusion.assign(K, std::vector<double>(K, 0.0));
+  for (std::size_t j = 0; j < K; ++j) {
+    for (std::size_t k = 0; k < K; ++k) {
+      const double den = reference[j].norm() * reference[k].norm();
+      out.confusion[j][k] = den > 0.0 ? reference[j].dot(reference[k]) / den : 0.0;
+    }
+  }
+  for (std::size_t k = 0; k < K; ++k) out.candidates[k].cv_gap_linear = linear_cv_gap(data, base, settings.noise, sc.raw[k]);
+  out.gap_before_linear = linear_cv_gap(data, base, settings.noise, {});
+}
+
+/// Step 3, the refits: every candidate once a discrepancy exists (its scores are reported), none
+/// on data that show none; only those that pass the threshold take part in the decision. The
+/// fits by candidate (empty where none was made or it failed).
+std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& spec, const Fit& base,
+                                          const std::vector<const Candidate*>& candidates, const Screening& sc,
+                                          const DiscrepancySettings& settings, DiscrepancyResult& out) {
+  const std::size_t K = candidates.size();
+  std::vector<std::optional<Fit>> refits(K);
+  for (std::size_t k = 0; k < K; ++k) {
+    CandidateScore& c = out.candidates[k];
+    if (!out.discrepancy) break;
+    say(settings, "refitting " + spec.name() + " + " + c.id);
+    const ModelSpec ks = with_effect(spec, *candidates[k]);
+    if (sc.projected[k].empty()) continue;  // every strength of its scan failed: nothing to start from
+    std::vector<double> s0 = base.theta;
+    s0.insert(s0.begin() + static_cast<std::ptrdiff_t>(ks.strength_index()), std::log(c.screen_strength));
+    Fit f;
+    try {
+      f = fit_model(data, ks, settings.noise, out.sigma, s0);
+    } catch (const NumericalError& e) {
+      c.refit_error = e.what();
+      out.notes.push_back("refit of " + c.id + " failed: " + c.refit_error);
+      continue;
+    }
+    c.refitted = true;
+    refits[k] = f;
+    if (f.failed_trials > 0) {
+      out.notes.push_back(fmt::format("refit of {}: {} trial step(s) rejected because the solve failed (last: {})",
+                                      c.id, f.failed_trials, f.last_failure));
+    }
+    if (f.stop == FitStop::iteration_limit || f.stop == FitStop::boxed_in) {
+      out.notes.push_back(fmt::format("refit of {} stopped: {} ({} iterations)", c.id, to_string(f.stop), f.iterations));
+    }
+    c.theta = f.theta;
+    c.strength = std::exp(f.theta[ks.strength_index()]);
+    c.strength_se = c.strength * f.theta_se[ks.strength_index()];
+    c.chi2 = f.chi2;
+    c.delta_chi2 = base.chi2 - f.chi2;
+    const double npts = static_cast<double>(f.points);
+    c.aic = f.chi2 + 2.0 * static_cast<double>(ks.global_count());
+    c.bic = f.chi2 + static_cast<double>(ks.global_count()) * std::log(npts);
+    c.gof_p = chi2_q(f.chi2, f.dof);
+    c.plausible = c.strength >= candidates[k]->plausible_lo && c.strength <= candidates[k]->plausible_hi;
+    // the refit must confirm the screen: its own chi2 gain past the threshold
+    c.viable = c.plausible && c.gof_p >= settings.gof_level && c.delta_chi2 > out.threshold;
+    c.e_model = f.e_model;
+  }
+  return refits;
+}
+
+/// Step 4: the decision among the candidates that pass, with its reasons (out.decision, effect,
+/// ambiguous_set, reasons, separating). Returns the index of the named candidate, if any.
+std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, const Fit& base,
+                                  const DiscrepancySettings& settings, DiscrepancyResult& out) {
+  const double gof_p = out.baseline.gof_p;
+  const CandidateScore* best = nullptr;   // best refitted
+  const CandidateScore* chosen = nullptr; // best viable
+  for (const CandidateScore& c : out.candidates) {
+    if (!c.refitted || !c.passes) continue;
+    if (!best || c.delta_chi2 > best->delta_chi2) best = &c;
+    if (c.viable && (!chosen || c.delta_chi2 > chosen->delta_chi2)) chosen = &c;
+  }
+  auto describe = [&](const CandidateScore& c) {
+    return fmt::format("{}: chi2 gain {:.2f}{}, strength {:.3g} +- {:.2g}{}, goodness-of-fit p = {:.3g}", c.id,
+                       c.delta_chi2, c.delta_chi2 > out.threshold ? "" : " (below the threshold)", c.strength,
+                       c.strength_se, c.plausible ? "" : " (implausible)", c.gof_p);
+  };
+  auto index_of = [&](const CandidateScore* c) { return static_cast<std::size_t>(c - out.candidates.data()); };
+  if (!out.discrepancy) {
+    out.decision = Decision::none;
+    out.reasons.push_back(fmt::format("no candidate's screen statistic exceeds the family-wise threshold {:.2f} "
+                                      "(largest {:.2f}) and the baseline fits (chi2 = {:.1f} on {} dof, p = {:.3g})",
+                                      out.threshold, out.max_statistic, base.chi2, base.dof, gof_p));
+  } else if (!chosen) {
+    out.decision = Decision::unexplained;
+    if (!best) {
+      out.reasons.push_back(fmt::format("the baseline fails its goodness of fit (chi2 = {:.1f} on {} dof, p = {:.3g} < "
+                                        "{:.3g}) but no candidate's signature passes the threshold {:.2f}",
+                                        base.chi2, base.dof, gof_p, out.alpha_gof, out.threshold));
+    } else {
+      for (const CandidateScore& c : out.candidates) {
+        if (c.refitted && c.passes) out.reasons.push_back("not viable: " + describe(c));
+      }
+    }
+  } else if (best != chosen && best->delta_chi2 - chosen->delta_chi2 > settings.margin) {
+    out.decision = Decision::unexplained;
+    out.reasons.push_back("the data prefer a candidate that is not viable: " + describe(*best));
+    out.reasons.push_back("the best viable one explains less: " + describe(*chosen));
+  } else {
+    std::vector<const CandidateScore*> rivals;
+    for (const CandidateScore& c : out.candidates) {
+      if (&c != chosen && c.passes && c.viable && chosen->delta_chi2 - c.delta_chi2 <= settings.margin) rivals.push_back(&c);
+    }
+    if (rivals.empty()) {
+      out.decision = Decision::named;
+      out.effect = chosen->id;
+      out.reasons.push_back("named: " + describe(*chosen));
+      for (const CandidateScore& c : out.candidates) {
+        if (c.refitted && c.passes && &c != chosen) {
+          // how alike the two signatures are on this design: a lead over a close look-alike is the
+          // weakest kind of evidence (the study: |C| ~ 0.88 gave 2 wrong names in 20 data sets)
+          const double C = std::abs(out.confusion[index_of(chosen)][index_of(&c)]);
+          out.reasons.push_back(fmt::format("behind by {:.2f} (margin {:.1f}; |C| = {:.2f}{}): ",
+                                            chosen->delta_chi2 - c.delta_chi2, settings.margin, C,
+                                            C > confusable_correlation ? ", confusable on this design" : "") +
+                                describe(c));
+        }
+      }
+      return index_of(chosen);
+    }
+    out.decision = Decision::ambiguous;
+    out.ambiguous_set.push_back(chosen->id);
+    out.reasons.push_back("viable: " + describe(*chosen));
+    for (const CandidateScore* c : rivals) {
+      out.ambiguous_set.push_back(c->id);
+      out.reasons.push_back(fmt::format("within {:.1f} of it: ", settings.margin) + describe(*c));
+    }
+    say(settings, "searching the measurement that separates " + chosen->id + " from " + rivals.front()->id);
+    out.separating = separate(data, *chosen, *rivals.front(), spec);
+  }
+  return std::nullopt;
+}
+
+/// Step 5: the gaps on held-out series, before (the baseline) and after (the named model), and
+/// the floor of a Gaussian-process discrepancy (out.gap_*, final_model).
+void held_out_gaps(const DataSet& data, const Fit& base, const std::optional<Fit>& named,
+                   const DiscrepancySettings& settings, DiscrepancyResult& out) {
+  const std::size_t n = data.points.size();
+  say(settings, "leave-one-series-out refits of the baseline");
+  const CrossValidation before = cross_validate(data, base, settings.noise, out.sigma);
+  out.gap_before = before.gap;
+  out.gap_before_series = before.per_series;
+  if (!out.discrepancy) {
+    // the held-out chi2 is a predictive check the detection does not use; where it fails, say so
+    const int points = static_cast<int>(n);
+    const double predictive_p = chi2_q(before.gap * points, points);
+    if (predictive_p < 0.01) {
+      out.notes.push_back(fmt::format("no discrepancy at the family-wise level, yet the baseline predicts held-out "
+                                      "series worse than its noise: gap {:.2f} on {} points (p = {:.2g} for a model "
+                                      "at the noise); an effect too weak for the screen, or one its library lacks",
+                                      before.gap, points, predictive_p));
+    }
+  }
+  if (named) {
+    say(settings, "leave-one-series-out refits of " + named->spec.name());
+    out.final_model = summarise(*named, data);
+    try {
+      const CrossValidation after = cross_validate(data, *named, settings.noise, out.sigma);
+      out.gap_after = after.gap;
+      out.gap_after_series = after.per_series;
+    } catch (const NumericalError& e) {
+      out.notes.push_back("the held-out refits of " + named->spec.name() + " failed (no gap after): " + e.what());
+    }
+  }
+  if (settings.floor) {
+    say(settings, "Gaussian-process floor");
+    std::vector<GpFold> folds;
+    for (std::size_t s = 0; s < data.series.size(); ++s) {
+      GpFold f;
+      f.held = before.held[s];
+      for (std::size_t i = 0; i < n; ++i) {
+        if (data.series_of[i] != s) {
+          f.train_points.push_back(i);
+          f.train_residual.push_back(before.folds[s].residual(idx(i)));
+        }
+      }
+      folds.push_back(std::move(f));
+    }
+    std::vector<double> full_residual(n);
+    for (std::size_t i = 0; i < n; ++i) full_residual[i] = base.residual(idx(i));
+    out.gap_floor = gp_floor(data, full_residual, folds);
+  }
+}
+
 }  // namespace
+
+std::string to_string(Decision d) {
+  switch (d) {
+    case Decision::none: return "none";
+    case Decision::named: return "named";
+    case Decision::ambiguous: return "ambiguous";
+    case Decision::unexplained: return "unexplained";
+  }
+  return "unknown";
+}
+
+bool operator==(Decision d, std::string_view word) { return to_string(d) == word; }
+
+std::string operator+(std::string text, Decision d) { return text += to_string(d); }
+
+std::ostream& operator<<(std::ostream& out, Decision d) { return out << to_string(d); }
 
 double screen_threshold(const std::vector<Eigen::VectorXd>& u, double a, int draws, std::uint64_t seed) {
   if (u.empty()) return 0.0;  // no signature: no statistic can exceed 0
@@ -286,240 +574,14 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   DiscrepancyResult out;
   out.alpha_gof = settings.alpha * settings.gof_share;
   out.alpha_screen = settings.alpha - out.alpha_gof;
-  const std::size_t n = data.points.size();
   for (const Measurement& m : data.points) out.St.push_back(stokes_number(m.collision, m.v0));
 
-  // 1. baseline fit; sigmas re-evaluated once at its optimum, then fixed for every model
-  say(settings, "fitting the " + spec.name() + " baseline");
-  std::vector<double> sigma = effective_sigmas(data, spec, std::vector<double>(spec.size(), 0.0));
-  std::vector<double> start = baseline_start(data, spec, sigma);
-  sigma = effective_sigmas(data, spec, start);
-  Fit base = fit_model(data, spec, settings.noise, sigma, start);
-  sigma = effective_sigmas(data, spec, base.theta);
-  base = fit_model(data, spec, settings.noise, sigma, base.theta);
-  out.sigma = sigma;
-  out.baseline = summarise(base, data);
-
-  // 2. screening and the family-wise threshold
-  say(settings, fmt::format("screening {} candidates at {} strengths each", candidates.size(), settings.grid));
-  const Projector P(base.jacobian);
-  const VectorXd r = P(base.residual);
-  std::vector<VectorXd> all_projected;
-  std::vector<std::vector<VectorXd>> projected(candidates.size()), raw(candidates.size());
-  for (std::size_t k = 0; k < candidates.size(); ++k) {
-    const Candidate& c = *candidates[k];
-    CandidateScore score;
-    score.id = c.id;
-    for (int g = 0; g < settings.grid; ++g) {
-      const double x = c.scan_lo * std::pow(c.scan_hi / c.scan_lo, settings.grid > 1 ? g / (settings.grid - 1.0) : 0.0);
-      VectorXd d;
-      try {
-        d = signature(data, base, c, x, sigma);
-        if (!d.allFinite()) throw NumericalError("the model's e is not finite there");
-      } catch (const NumericalError& e) {
-        // an extreme of the scan the solver cannot finish (a bridge creeping apart for
-        // seconds): left out of the screen and of its threshold alike
-        out.notes.push_back(fmt::format("screening {} at {:g} left out: {}", c.id, x, e.what()));
-        continue;
-      }
-      const VectorXd u = P(d);
-      raw[k].push_back(d);
-      projected[k].push_back(u);
-      all_projected.push_back(u);
-      const double t = gain(r, u);
-      if (t > score.screen_statistic || projected[k].size() == 1) {
-        score.screen_statistic = std::max(0.0, t);
-        score.screen_strength = x;
-        score.noncentrality = u.norm();
-        score.identifiability = d.norm() > 0.0 ? u.norm() / d.norm() : 0.0;
-      }
-    }
-    out.candidates.push_back(score);
-  }
-  out.threshold = screen_threshold(all_projected, out.alpha_screen, settings.draws, settings.seed);
-  const double gof_p = out.baseline.gof_p;
-  for (CandidateScore& c : out.candidates) {
-    c.passes = c.screen_statistic > out.threshold;
-    out.max_statistic = std::max(out.max_statistic, c.screen_statistic);
-  }
-  out.discrepancy = out.max_statistic > out.threshold || gof_p < out.alpha_gof;
-
-  // confusion: cosines between projected signatures where |P d| is near 4 (a 4-sigma effect: the design's view)
-  const std::size_t K = candidates.size();
-  std::vector<VectorXd> reference(K);
-  for (std::size_t k = 0; k < K; ++k) {
-    std::size_t pick = 0;
-    for (std::size_t g = 0; g < projected[k].size(); ++g) {
-      if (std::abs(std::log(projected[k][g].norm() / 4.0)) < std::abs(std::log(projected[k][pick].norm() / 4.0))) pick = g;
-    }
-    reference[k] = projected[k].empty() ? VectorXd::Zero(base.residual.size()) : projected[k][pick];
-  }
-  out.confusion.assign(K, std::vector<double>(K, 0.0));
-  for (std::size_t j = 0; j < K; ++j) {
-    for (std::size_t k = 0; k < K; ++k) {
-      const double den = reference[j].norm() * reference[k].norm();
-      out.confusion[j][k] = den > 0.0 ? reference[j].dot(reference[k]) / den : 0.0;
-    }
-  }
-  for (std::size_t k = 0; k < K; ++k) out.candidates[k].cv_gap_linear = linear_cv_gap(data, base, settings.noise, raw[k]);
-  out.gap_before_linear = linear_cv_gap(data, base, settings.noise, {});
-
-  std::vector<std::optional<Fit>> refits(K);
-  // 3. refits: every candidate once a discrepancy exists (its scores are reported), none on data
-  // that show none; only those that pass the threshold take part in the decision
-  for (std::size_t k = 0; k < K; ++k) {
-    CandidateScore& c = out.candidates[k];
-    if (!out.discrepancy) break;
-    say(settings, "refitting " + spec.name() + " + " + c.id);
-    const ModelSpec ks = with_effect(spec, *candidates[k]);
-    if (projected[k].empty()) continue;  // every strength of its scan failed: nothing to start from
-    std::vector<double> s0 = base.theta;
-    s0.insert(s0.begin() + static_cast<std::ptrdiff_t>(ks.strength_index()), std::log(c.screen_strength));
-    Fit f;
-    try {
-      f = fit_model(data, ks, settings.noise, sigma, s0);
-    } catch (const NumericalError& e) {
-      c.refit_error = e.what();
-      out.notes.push_back("refit of " + c.id + " failed: " + c.refit_error);
-      continue;
-    }
-    c.refitted = true;
-    refits[k] = f;
-    if (f.failed_trials > 0) {
-      out.notes.push_back(fmt::format("refit of {}: {} trial step(s) rejected because the solve failed (last: {})",
-                                      c.id, f.failed_trials, f.last_failure));
-    }
-    if (f.stop == FitStop::iteration_limit || f.stop == FitStop::boxed_in) {
-      out.notes.push_back(fmt::format("refit of {} stopped: {} ({} iterations)", c.id, to_string(f.stop), f.iterations));
-    }
-    c.theta = f.theta;
-    c.strength = std::exp(f.theta[ks.strength_index()]);
-    c.strength_se = c.strength * f.theta_se[ks.strength_index()];
-    c.chi2 = f.chi2;
-    c.delta_chi2 = base.chi2 - f.chi2;
-    const double npts = static_cast<double>(f.points);
-    c.aic = f.chi2 + 2.0 * static_cast<double>(ks.global_count());
-    c.bic = f.chi2 + static_cast<double>(ks.global_count()) * std::log(npts);
-    c.gof_p = chi2_q(f.chi2, f.dof);
-    c.plausible = c.strength >= candidates[k]->plausible_lo && c.strength <= candidates[k]->plausible_hi;
-    // the refit must confirm the screen: its own chi2 gain past the threshold
-    c.viable = c.plausible && c.gof_p >= settings.gof_level && c.delta_chi2 > out.threshold;
-    c.e_model = f.e_model;
-  }
-
-  // 4. decision
-  const CandidateScore* best = nullptr;   // best refitted
-  const CandidateScore* chosen = nullptr; // best viable
-  for (const CandidateScore& c : out.candidates) {
-    if (!c.refitted || !c.passes) continue;
-    if (!best || c.delta_chi2 > best->delta_chi2) best = &c;
-    if (c.viable && (!chosen || c.delta_chi2 > chosen->delta_chi2)) chosen = &c;
-  }
-  auto describe = [&](const CandidateScore& c) {
-    return fmt::format("{}: chi2 gain {:.2f}{}, strength {:.3g} +- {:.2g}{}, goodness-of-fit p = {:.3g}", c.id,
-                       c.delta_chi2, c.delta_chi2 > out.threshold ? "" : " (below the threshold)", c.strength,
-                       c.strength_se, c.plausible ? "" : " (implausible)", c.gof_p);
-  };
-  if (!out.discrepancy) {
-    out.decision = "none";
-    out.reasons.push_back(fmt::format("no candidate's screen statistic exceeds the family-wise threshold {:.2f} "
-                                      "(largest {:.2f}) and the baseline fits (chi2 = {:.1f} on {} dof, p = {:.3g})",
-                                      out.threshold, out.max_statistic, base.chi2, base.dof, gof_p));
-  } else if (!chosen) {
-    out.decision = "unexplained";
-    if (!best) {
-      out.reasons.push_back(fmt::format("the baseline fails its goodness of fit (chi2 = {:.1f} on {} dof, p = {:.3g} < "
-                                        "{:.3g}) but no candidate's signature passes the threshold {:.2f}",
-                                        base.chi2, base.dof, gof_p, out.alpha_gof, out.threshold));
-    } else {
-      for (const CandidateScore& c : out.candidates) {
-        if (c.refitted && c.passes) out.reasons.push_back("not viable: " + describe(c));
-      }
-    }
-  } else if (best != chosen && best->delta_chi2 - chosen->delta_chi2 > settings.margin) {
-    out.decision = "unexplained";
-    out.reasons.push_back("the data prefer a candidate that is not viable: " + describe(*best));
-    out.reasons.push_back("the best viable one explains less: " + describe(*chosen));
-  } else {
-    std::vector<const CandidateScore*> rivals;
-    for (const CandidateScore& c : out.candidates) {
-      if (&c != chosen && c.passes && c.viable && chosen->delta_chi2 - c.delta_chi2 <= settings.margin) rivals.push_back(&c);
-    }
-    if (rivals.empty()) {
-      out.decision = "named";
-      out.effect = chosen->id;
-      out.reasons.push_back("named: " + describe(*chosen));
-      for (const CandidateScore& c : out.candidates) {
-        if (c.refitted && c.passes && &c != chosen) {
-          // how alike the two signatures are on this design: a lead over a close look-alike is the
-          // weakest kind of evidence (the study: |C| ~ 0.88 gave 2 wrong names in 20 data sets)
-          const double C = std::abs(out.confusion[static_cast<std::size_t>(chosen - out.candidates.data())]
-                                                 [static_cast<std::size_t>(&c - out.candidates.data())]);
-          out.reasons.push_back(fmt::format("behind by {:.2f} (margin {:.1f}; |C| = {:.2f}{}): ",
-                                            chosen->delta_chi2 - c.delta_chi2, settings.margin, C,
-                                            C > kConfusable ? ", confusable on this design" : "") +
-                                describe(c));
-        }
-      }
-    } else {
-      out.decision = "ambiguous";
-      out.ambiguous_set.push_back(chosen->id);
-      out.reasons.push_back("viable: " + describe(*chosen));
-      for (const CandidateScore* c : rivals) {
-        out.ambiguous_set.push_back(c->id);
-        out.reasons.push_back(fmt::format("within {:.1f} of it: ", settings.margin) + describe(*c));
-      }
-      say(settings, "searching the measurement that separates " + chosen->id + " from " + rivals.front()->id);
-      out.separating = separate(data, *chosen, *rivals.front(), spec);
-    }
-  }
-
-  // 5. gaps on held-out series
-  say(settings, "leave-one-series-out refits of the baseline");
-  const CrossValidation before = cross_validate(data, base, settings.noise, sigma);
-  out.gap_before = before.gap;
-  out.gap_before_series = before.per_series;
-  if (!out.discrepancy) {
-    // the held-out chi2 is a predictive check the detection does not use; where it fails, say so
-    const int points = static_cast<int>(n);
-    const double predictive_p = chi2_q(before.gap * points, points);
-    if (predictive_p < 0.01) {
-      out.notes.push_back(fmt::format("no discrepancy at the family-wise level, yet the baseline predicts held-out "
-                                      "series worse than its noise: gap {:.2f} on {} points (p = {:.2g} for a model "
-                                      "at the noise); an effect too weak for the screen, or one its library lacks",
-                                      before.gap, points, predictive_p));
-    }
-  }
-  if (out.effect) {
-    const Fit& named = *refits[static_cast<std::size_t>(chosen - out.candidates.data())];
-    say(settings, "leave-one-series-out refits of " + named.spec.name());
-    out.final_model = summarise(named, data);
-    try {
-      const CrossValidation after = cross_validate(data, named, settings.noise, sigma);
-      out.gap_after = after.gap;
-      out.gap_after_series = after.per_series;
-    } catch (const NumericalError& e) {
-      out.notes.push_back("the held-out refits of " + named.spec.name() + " failed (no gap after): " + e.what());
-    }
-  }
-  if (settings.floor) {
-    say(settings, "Gaussian-process floor");
-    std::vector<GpFold> folds;
-    for (std::size_t s = 0; s < data.series.size(); ++s) {
-      GpFold f;
-      f.held = before.held[s];
-      for (std::size_t i = 0; i < n; ++i) {
-        if (data.series_of[i] != s) {
-          f.train_points.push_back(i);
-          f.train_residual.push_back(before.folds[s].residual(idx(i)));
-        }
-      }
-      folds.push_back(std::move(f));
-    }
-    std::vector<double> full_residual(n);
-    for (std::size_t i = 0; i < n; ++i) full_residual[i] = base.residual(idx(i));
-    out.gap_floor = gp_floor(data, full_residual, folds);
-  }
+  const Fit base = fit_baseline(data, spec, settings, out);
+  const Screening sc = screen(data, base, candidates, settings, out);
+  confusion(data, base, sc, settings, out);
+  std::vector<std::optional<Fit>> refits = refit_all(data, spec, base, candidates, sc, settings, out);
+  const std::optional<std::size_t> named = decide(data, spec, base, settings, out);
+  held_out_gaps(data, base, named ? refits[*named] : std::optional<Fit>(), settings, out);
   return out;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
-/// The discrepancy workflow (issue 6; shared/research/discrepancy.md, section 4): on measured
-/// (v0, e) points, fit a baseline minimum-separation model with per-series offsets, decide whether
-/// model and data disagree, score every candidate effect of the catalogue, name one only when the
-/// data single it out, add it and report the held-out gap before and after.
+/// The discrepancy workflow (docs/discrepancy.md): on measured (v0, e) points, fit a baseline
+/// minimum-separation model with per-series offsets, decide whether model and data disagree, score
+/// every candidate effect of the catalogue, name one only when the data single it out, add it and
+/// report the held-out gap before and after.
 ///
 /// Method, in order:
 ///  1. baseline fit (validation/model_fit.hpp), sigmas fixed from it for every later model, so
@@ -32,8 +32,10 @@
 ///     the floor a Gaussian-process discrepancy on the baseline's residuals reaches.
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "validation/model_fit.hpp"
@@ -41,7 +43,18 @@
 namespace pendular::validation {
 /// |C| above this: two candidates this design tells apart only when the effect is strong (the
 /// larger study named roughness for hidden cavitation in 2 of 20 data sets at |C| = 0.88).
-inline constexpr double kConfusable = 0.8;
+inline constexpr double confusable_correlation = 0.8;
+
+/// What the workflow concludes (step 4 above).
+enum class Decision { none, named, ambiguous, unexplained };
+/// "none", "named", "ambiguous", "unexplained": the words of the report and its JSON.
+std::string to_string(Decision d);
+/// A decision against its word, so that code and tests may compare it with the report's text.
+bool operator==(Decision d, std::string_view word);
+/// The word appended to a text (messages such as "seed 3: named").
+std::string operator+(std::string text, Decision d);
+/// Writes the word (test failures print it).
+std::ostream& operator<<(std::ostream& out, Decision d);
 
 struct DiscrepancySettings {
   Baseline baseline = Baseline::glass_transition;
@@ -98,7 +111,7 @@ struct ModelSummary {
 };
 
 struct DiscrepancyResult {
-  std::string decision;                   ///< named | ambiguous | unexplained | none
+  Decision decision = Decision::none;
   std::optional<std::string> effect;      ///< when named
   std::vector<std::string> ambiguous_set; ///< when ambiguous
   std::vector<std::string> reasons;       ///< why, one line each
@@ -125,9 +138,10 @@ struct DiscrepancyResult {
 /// projected), by `draws` Monte-Carlo draws from `seed`: the family-wise threshold of step 2.
 double screen_threshold(const std::vector<Eigen::VectorXd>& u, double a, int draws, std::uint64_t seed);
 
-/// Runs the workflow. Throws InputError for data it cannot analyse (too few points for the
-/// parameters, a series whose speeds or e do not vary, no uncertainties), NumericalError when
-/// a solver fails.
+/// Runs the workflow, one function per step above (fit_baseline, screen, confusion and refit_all
+/// for step 3, decide, held_out_gaps). Throws InputError for data it cannot analyse (too few
+/// points for the parameters, a series whose speeds or e do not vary, no uncertainties),
+/// NumericalError when a solver fails.
 DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settings);
 
 }  // namespace pendular::validation

@@ -132,9 +132,9 @@ ModelSpec with_effect(ModelSpec spec, const Candidate& c) {
 
 namespace {
 
-constexpr double kBeyondScan = 3.0;
-constexpr double kSettle = 0.05;  ///< [s] after film contact, for the approach and contact
-constexpr long kStepBudget = 400000;      ///< CVODE steps per phase; a collision takes < 2000
+constexpr double beyond_scan_factor = 3.0;
+constexpr double settle_time = 0.05;  ///< [s] after film contact, for the approach and contact
+constexpr long step_budget = 400000;      ///< CVODE steps per phase; a collision takes < 2000
 
 /// Puts strength x of candidate c into the case of row m, held within the row's allowed range
 /// (a roughness factor scales the row's own roughness, kept below 0.95 h0).
@@ -167,30 +167,30 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
   if (spec.effect) {
     // a fit may not wander past three times the scanned range (where the solver meets
     // pathological extremes, e.g. a film with no tension at all); there the strength is flat
-    const double x = std::min(std::exp(theta.at(spec.strength_index())), kBeyondScan * spec.effect->scan_hi);
+    const double x = std::min(std::exp(theta.at(spec.strength_index())), beyond_scan_factor * spec.effect->scan_hi);
     apply_effect(c, *spec.effect, x, m);
     // Near St_c a pair can creep through the last of the film (where the Davis factor
     // vanishes), or through a stretched bridge, for seconds of model time and millions of
     // steps. It is given the time to settle and to cross the film (or stretch the bridge to
-    // rupture) at kReadable v0; one still inside then would leave with e < kReadable, which
+    // rupture) at readable_restitution v0; one still inside then would leave with e < readable_restitution, which
     // restitution() reads as 0 for every model alike.
     const Effects& fx = c.model.effects;
     const double reach = fx.bridge() ? kernels::rupture_distance(fx.contact_angle,
                                                                  kernels::bridge_volume(fx.bridge_volume, reduced_radius(c),
                                                                                         c.liquid.film_thickness))
                                      : c.liquid.film_thickness;
-    c.model.time_limit = kSettle + reach / (kReadable * m.v0);
+    c.model.time_limit = settle_time + reach / (readable_restitution * m.v0);
     // a solve that chatters in some corner of a scan fails fast instead of after 1e6 steps
-    c.solver.max_steps = kStepBudget;
+    c.solver.max_steps = step_budget;
   }
   return c;
 }
 
 double camera_reading(double e) {
-  // 0 below kReadable, a linear ramp to 2 kReadable, e above: continuous, so that a
+  // 0 below readable_restitution, a linear ramp to 2 readable_restitution, e above: continuous, so that a
   // finite-difference Jacobian sees no step where a pair starts to rebound
-  if (e <= kReadable) return 0.0;
-  return e < 2.0 * kReadable ? 2.0 * (e - kReadable) : e;
+  if (e <= readable_restitution) return 0.0;
+  return e < 2.0 * readable_restitution ? 2.0 * (e - readable_restitution) : e;
 }
 
 double restitution(const Case& c, double v0) {

@@ -1,5 +1,5 @@
 #pragma once
-/// The models the discrepancy workflow fits (issue 6): a baseline minimum-separation criterion
+/// The models the discrepancy workflow fits: a baseline minimum-separation criterion
 /// with its free parameters, optionally one candidate effect of the catalogue with its strength,
 /// and per-series nuisance offsets of viscosity and film thickness. Every parameter is a
 /// logarithm, so strengths stay positive and "off" is the model without the effect.
@@ -82,10 +82,10 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
 
 /// e below this is read as 0 (a pair leaving at under 1 % of its impact speed: below the noise
 /// of every tracking design here), with a linear ramp from it to twice it.
-inline constexpr double kReadable = 0.01;
+inline constexpr double readable_restitution = 0.01;
 
-/// How the workflow reads a model's e: camera_reading(e) = 0 for e <= kReadable, 2 (e - kReadable)
-/// up to 2 kReadable, e above. The same for every model, so that a time limit a candidate needs
+/// How the workflow reads a model's e: camera_reading(e) = 0 for e <= readable_restitution, 2 (e - readable_restitution)
+/// up to 2 readable_restitution, e above. The same for every model, so that a time limit a candidate needs
 /// (near St_c) puts nothing of its own into the candidate's signature.
 double camera_reading(double e);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// Fitting the minimum-separation parameter to measured (St, e) by GSL nonlinear least squares
-/// (gsl_multifit_nlinear, trust region with Levenberg-Marquardt steps), issue 5.
+/// (gsl_multifit_nlinear, trust region with Levenberg-Marquardt steps).
 #include <string>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
-/// The floor a flexible discrepancy term reaches (issue 6, step 5; Kennedy & O'Hagan 2001, JRSS-B
-/// 63, 425, used only as a detector and a floor, as discrepancy.md 2.1 advises): a Gaussian
+/// The floor a flexible discrepancy term reaches (step 5 of the workflow; Kennedy & O'Hagan 2001, JRSS-B
+/// 63, 425, used only as a detector and a floor): a Gaussian
 /// process on the baseline's whitened residuals over the standardised covariates of each point
 /// (ln St, ln v0, ln mu, ln h0, ln Ra, e_dry, ln r, ln E, ln rho), squared-exponential kernel,
 /// unit white noise, its amplitude and length chosen on a grid by the log marginal likelihood of

@@ -42,10 +42,109 @@ const std::vector<std::string>& optional_measurement_columns() {
   return names;
 }
 
+namespace {
+
+using ColumnIndex = std::map<std::string, std::size_t>;
+
+/// The header line: every column once, the required ones present, no unknown ones.
+ColumnIndex read_header(const std::vector<std::string>& cells, const std::string& path, int number) {
+  ColumnIndex index;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (!index.emplace(cells[i], i).second) {
+      throw InputError(fmt::format("--data {}: column '{}' appears twice in the header (line {})", path, cells[i], number));
+    }
+  }
+  for (const std::string& name : measurement_columns()) {
+    if (!index.count(name)) {
+      throw InputError(fmt::format("--data {}: column '{}' is missing from the header (line {}); required: {}",
+                                   path, name, number, fmt::join(measurement_columns(), ", ")));
+    }
+  }
+  const auto& required = measurement_columns();
+  const auto& optional = optional_measurement_columns();
+  for (const auto& [name, i] : index) {
+    if (std::find(required.begin(), required.end(), name) == required.end() &&
+        std::find(optional.begin(), optional.end(), name) == optional.end()) {
+      throw InputError(fmt::format("--data {}: column '{}' (line {}) is not a known column; known: {}, and "
+                                   "optionally {}",
+                                   path, name, number, fmt::join(required, ", "), fmt::join(optional, ", ")));
+    }
+  }
+  return index;
+}
+
+/// One data line: the spheres and the film as a validated case, and the measured v0 and e.
+Measurement read_row(const std::vector<std::string>& cells, const ColumnIndex& index, const std::string& path,
+                     int number) {
+  if (cells.size() > index.size()) {
+    throw InputError(fmt::format("--data {} line {}: {} values for {} columns", path, number, cells.size(), index.size()));
+  }
+  auto cell = [&](const std::string& name) -> std::string {
+    const auto it = index.find(name);
+    return it != index.end() && it->second < cells.size() ? cells[it->second] : "";
+  };
+  auto number_of = [&](const std::string& name, bool optional) {
+    const std::string text = cell(name);
+    if (text.empty()) {
+      if (optional) return std::nan("");
+      throw InputError(fmt::format("--data {} line {}: {} is empty", path, number, name));
+    }
+    const auto x = io::parse_double(text);
+    if (!x || std::isnan(*x)) {
+      throw InputError(fmt::format("--data {} line {}: {} = \"{}\" is not a number", path, number, name, text));
+    }
+    return *x;
+  };
+  Measurement m;
+  m.line = number;
+  m.series = cell("series");
+  if (m.series.empty()) throw InputError(fmt::format("--data {} line {}: series is empty", path, number));
+  Case c = default_case();
+  c.name = m.series;
+  c.striker.radius = number_of("radius", false);
+  c.striker.density = number_of("density", false);
+  c.striker.youngs_modulus = number_of("youngs_modulus", false);
+  c.striker.poisson_ratio = number_of("poisson_ratio", false);
+  c.target = c.striker;
+  c.restitution_dry = number_of("restitution_dry", false);
+  c.liquid.viscosity = number_of("viscosity", false);
+  c.liquid.film_thickness = number_of("film_thickness", false);
+  c.model.roughness = number_of("roughness", false);
+  auto optional_number = [&](const std::string& name, double& target) {
+    if (const double x = number_of(name, true); !std::isnan(x)) target = x;
+  };
+  optional_number("surface_tension", c.liquid.surface_tension);
+  optional_number("liquid_density", c.liquid.density);
+  optional_number("contact_angle", c.model.effects.contact_angle);
+  optional_number("bridge_volume", c.model.effects.bridge_volume);
+  try {
+    validate(c);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--data {} line {}: {}", path, number, e.what()));
+  }
+  m.collision = c;
+  m.v0 = number_of("v0", false);
+  m.v0_sigma = number_of("v0_sigma", true);
+  m.e = number_of("e", false);
+  m.e_sigma = number_of("e_sigma", true);
+  auto check = [&](bool ok, const char* name, double value, const char* range) {
+    if (!ok) throw InputError(fmt::format("--data {} line {}: {} = {} is out of range; allowed: {}", path, number,
+                                          name, value, range));
+  };
+  check(std::isfinite(m.v0) && m.v0 > 0.0, "v0", m.v0, "v0 > 0 m/s");
+  check(cell("v0_sigma").empty() || (std::isfinite(m.v0_sigma) && m.v0_sigma > 0.0), "v0_sigma", m.v0_sigma,
+        "empty or > 0 m/s");
+  check(std::isfinite(m.e) && m.e >= 0.0 && m.e <= 1.0, "e", m.e, "0 <= e <= 1");
+  check(cell("e_sigma").empty() || (std::isfinite(m.e_sigma) && m.e_sigma > 0.0), "e_sigma", m.e_sigma, "empty or > 0");
+  return m;
+}
+
+}  // namespace
+
 std::vector<Measurement> read_measurements(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("--data {}: cannot read the file", path));
-  std::map<std::string, std::size_t> index;
+  ColumnIndex index;
   std::vector<Measurement> rows;
   std::string line;
   int number = 0;
@@ -54,90 +153,10 @@ std::vector<Measurement> read_measurements(const std::string& path) {
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
     const auto cells = split(line);
     if (index.empty()) {
-      for (std::size_t i = 0; i < cells.size(); ++i) {
-        if (!index.emplace(cells[i], i).second) {
-          throw InputError(fmt::format("--data {}: column '{}' appears twice in the header (line {})", path, cells[i], number));
-        }
-      }
-      for (const std::string& name : measurement_columns()) {
-        if (!index.count(name)) {
-          throw InputError(fmt::format("--data {}: column '{}' is missing from the header (line {}); required: {}",
-                                       path, name, number, fmt::join(measurement_columns(), ", ")));
-        }
-      }
-      const auto& required = measurement_columns();
-      const auto& optional = optional_measurement_columns();
-      for (const auto& [name, i] : index) {
-        if (std::find(required.begin(), required.end(), name) == required.end() &&
-            std::find(optional.begin(), optional.end(), name) == optional.end()) {
-          throw InputError(fmt::format("--data {}: column '{}' (line {}) is not a known column; known: {}, and "
-                                       "optionally {}",
-                                       path, name, number, fmt::join(required, ", "), fmt::join(optional, ", ")));
-        }
-      }
-      continue;
+      index = read_header(cells, path, number);
+    } else {
+      rows.push_back(read_row(cells, index, path, number));
     }
-    if (cells.size() > index.size()) {
-      throw InputError(fmt::format("--data {} line {}: {} values for {} columns", path, number, cells.size(), index.size()));
-    }
-    auto cell = [&](const std::string& name) -> std::string {
-      const auto it = index.find(name);
-      return it != index.end() && it->second < cells.size() ? cells[it->second] : "";
-    };
-    auto number_of = [&](const std::string& name, bool optional) {
-      const std::string text = cell(name);
-      if (text.empty()) {
-        if (optional) return std::nan("");
-        throw InputError(fmt::format("--data {} line {}: {} is empty", path, number, name));
-      }
-      const auto x = io::parse_double(text);
-      if (!x || std::isnan(*x)) {
-        throw InputError(fmt::format("--data {} line {}: {} = \"{}\" is not a number", path, number, name, text));
-      }
-      return *x;
-    };
-    Measurement m;
-    m.line = number;
-    m.series = cell("series");
-    if (m.series.empty()) throw InputError(fmt::format("--data {} line {}: series is empty", path, number));
-    Case c = default_case();
-    c.name = m.series;
-    c.striker.radius = number_of("radius", false);
-    c.striker.density = number_of("density", false);
-    c.striker.youngs_modulus = number_of("youngs_modulus", false);
-    c.striker.poisson_ratio = number_of("poisson_ratio", false);
-    c.target = c.striker;
-    c.restitution_dry = number_of("restitution_dry", false);
-    c.liquid.viscosity = number_of("viscosity", false);
-    c.liquid.film_thickness = number_of("film_thickness", false);
-    c.model.roughness = number_of("roughness", false);
-    auto optional_number = [&](const std::string& name, double& target) {
-      if (const double x = number_of(name, true); !std::isnan(x)) target = x;
-    };
-    optional_number("surface_tension", c.liquid.surface_tension);
-    optional_number("liquid_density", c.liquid.density);
-    optional_number("contact_angle", c.model.effects.contact_angle);
-    optional_number("bridge_volume", c.model.effects.bridge_volume);
-    try {
-      validate(c);
-    } catch (const InputError& e) {
-      throw InputError(fmt::format("--data {} line {}: {}", path, number, e.what()));
-    }
-    m.collision = c;
-    m.v0 = number_of("v0", false);
-    m.v0_sigma = number_of("v0_sigma", true);
-    m.e = number_of("e", false);
-    m.e_sigma = number_of("e_sigma", true);
-    auto check = [&](bool ok, const char* name, double value, const char* range) {
-      if (!ok) throw InputError(fmt::format("--data {} line {}: {} = {} is out of range; allowed: {}", path, number,
-                                            name, value, range));
-    };
-    check(std::isfinite(m.v0) && m.v0 > 0.0, "v0", m.v0, "v0 > 0 m/s");
-    check(cell("v0_sigma").empty() || (std::isfinite(m.v0_sigma) && m.v0_sigma > 0.0), "v0_sigma", m.v0_sigma,
-          "empty or > 0 m/s");
-    check(std::isfinite(m.e) && m.e >= 0.0 && m.e <= 1.0, "e", m.e, "0 <= e <= 1");
-    check(cell("e_sigma").empty() || (std::isfinite(m.e_sigma) && m.e_sigma > 0.0), "e_sigma", m.e_sigma, "empty or > 0");
-    rows.push_back(std::move(m));
   }
   if (index.empty()) throw InputError(fmt::format("--data {}: no header line", path));
   if (rows.empty()) throw InputError(fmt::format("--data {}: no data rows", path));

@@ -1,10 +1,10 @@
 #pragma once
-/// Measured collisions in long-form CSV (issue 5): one row per collision, SI units, with the
+/// Measured collisions in long-form CSV: one row per collision, SI units, with the
 /// header names exactly
 ///   series, radius, density, youngs_modulus, poisson_ratio, restitution_dry, viscosity,
 ///   film_thickness, roughness, v0, v0_sigma, e, e_sigma
 /// (any order; `#` lines are comments; the two sigma columns are standard errors and may be
-/// empty), and optionally the liquid bridge's data (issue 6: the capillary, bridge-stretch and
+/// empty), and optionally the liquid bridge's data (the capillary, bridge-stretch and
 /// liquid-inertia effects use them)
 ///   surface_tension [N/m], liquid_density [kg/m^3], contact_angle [rad],
 ///   bridge_volume [-] (c_V: the bridge's volume in units of pi r* h0^2, the film in the wetted cap),

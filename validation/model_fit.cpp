@@ -18,7 +18,7 @@ namespace {
 
 /// Forward-difference step in a ln parameter: large against the solver's 1e-9 noise in e,
 /// small against the curvature of e in any parameter.
-constexpr double kStep = 1e-4;
+constexpr double jacobian_step = 1e-4;
 
 std::vector<double> predict_all(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta,
                                 const std::vector<bool>& used) {
@@ -66,7 +66,7 @@ void fill_residual(const Problem& p, const std::vector<double>& theta, const std
 /// solved |f|: larger than the current cost, so the trust region rejects the step and shrinks its
 /// radius (GSL's driver would otherwise stop the fit). Finite: GSL's norm of inf is NaN, and a
 /// NaN comparison would accept the step.
-constexpr double kRejectedResidual = 1e8;
+constexpr double rejected_residual = 1e8;
 
 int residual_callback(const gsl_vector* x, void* params, gsl_vector* f) {
   auto* p = static_cast<Problem*>(params);
@@ -80,7 +80,7 @@ int residual_callback(const gsl_vector* x, void* params, gsl_vector* f) {
       ++p->failed_trials;
       ++p->failed_in_a_row;
       p->last_failure = err.what();
-      gsl_vector_set_all(f, std::max(kRejectedResidual, 1e3 * p->last_norm));
+      gsl_vector_set_all(f, std::max(rejected_residual, 1e3 * p->last_norm));
       return GSL_SUCCESS;
     }
     fill_residual(*p, theta, e, f);
@@ -166,18 +166,18 @@ Eigen::MatrixXd whitened_jacobian(const DataSet& data, const ModelSpec& spec, co
     for (std::size_t i = 0; i < n; ++i) {
       if (!used[i]) continue;
       const double de = predict(data, i, spec, shifted) - e_at_theta[i];
-      J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column_of_point(i))) = de / kStep / sigma[i];
+      J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column_of_point(i))) = de / jacobian_step / sigma[i];
     }
   };
   for (std::size_t k = 0; k < spec.global_count(); ++k) {
     auto shifted = theta;
-    shifted[k] += kStep;
+    shifted[k] += jacobian_step;
     column(shifted, [k](std::size_t) { return k; });
   }
   // every series' viscosity offset at once (each moves only its own points), then the films
   for (int which = 0; which < 2; ++which) {
     auto shifted = theta;
-    for (std::size_t s = 0; s < S; ++s) shifted[which == 0 ? spec.viscosity_index(s) : spec.film_index(s)] += kStep;
+    for (std::size_t s = 0; s < S; ++s) shifted[which == 0 ? spec.viscosity_index(s) : spec.film_index(s)] += jacobian_step;
     column(shifted, [&](std::size_t i) {
       const std::size_t s = data.series_of[i];
       return which == 0 ? spec.viscosity_index(s) : spec.film_index(s);

@@ -1,5 +1,5 @@
 #pragma once
-/// Weighted nonlinear least squares of a ModelSpec to a DataSet (issue 6, step 1): GSL's trust
+/// Weighted nonlinear least squares of a ModelSpec to a DataSet (step 1 of the workflow): GSL's trust
 /// region (gsl_multifit_nlinear, Levenberg-Marquardt) on the whitened residuals of the points and
 /// the prior rows of the per-series offsets, with a Jacobian that knows each offset moves only
 /// its own series (so a Jacobian costs (global parameters + 2) solves per point, not one per

@@ -26,9 +26,11 @@ double number(const toml::node* node, const std::string& field, double fallback)
   throw InputError(fmt::format("design: {} = {} is not a number", field, toml_text(*node)));
 }
 
-}  // namespace
+void require(bool ok, const char* field, double value, const char* range) {
+  if (!ok) throw InputError(fmt::format("design: {} = {} is out of range; allowed: {}", field, value, range));
+}
 
-Design read_design(const std::string& path, const std::vector<std::string>& sets) {
+toml::table parse_design_file(const std::string& path) {
   toml::table file;
   try {
     file = toml::parse_file(path);
@@ -41,41 +43,47 @@ Design read_design(const std::string& path, const std::vector<std::string>& sets
       throw InputError(fmt::format("design {}: {} is not a known key; allowed: seed, noise, truth, series", path, k));
     }
   }
-  Design d;
-  d.source = path;
+  return file;
+}
+
+std::uint64_t read_seed(const toml::table& file) {
   const double seed = number(file.get("seed"), "seed", 1.0);
   if (!(seed >= 0.0 && seed < 1.8e19 && seed == std::floor(seed))) {
     throw InputError(fmt::format("design: seed = {} is out of range; allowed: integers >= 0", seed));
   }
-  d.seed = static_cast<std::uint64_t>(seed);
-  if (const toml::table* n = file["noise"].as_table()) {
-    for (const auto& [key, node] : *n) {
+  return static_cast<std::uint64_t>(seed);
+}
+
+NoiseDesign read_noise(const toml::table& file) {
+  NoiseDesign n;
+  if (const toml::table* t = file["noise"].as_table()) {
+    for (const auto& [key, node] : *t) {
       const std::string k(key.str());
-      if (k == "fps") d.noise.fps = number(&node, "noise.fps", 0.0);
-      else if (k == "sigma_x") d.noise.sigma_x = number(&node, "noise.sigma_x", 0.0);
-      else if (k == "window") d.noise.window = static_cast<int>(number(&node, "noise.window", 0.0));
-      else if (k == "viscosity_offset") d.noise.viscosity_offset = number(&node, "noise.viscosity_offset", 0.0);
-      else if (k == "film_offset") d.noise.film_offset = number(&node, "noise.film_offset", 0.0);
+      if (k == "fps") n.fps = number(&node, "noise.fps", 0.0);
+      else if (k == "sigma_x") n.sigma_x = number(&node, "noise.sigma_x", 0.0);
+      else if (k == "window") n.window = static_cast<int>(number(&node, "noise.window", 0.0));
+      else if (k == "viscosity_offset") n.viscosity_offset = number(&node, "noise.viscosity_offset", 0.0);
+      else if (k == "film_offset") n.film_offset = number(&node, "noise.film_offset", 0.0);
       else {
         throw InputError(fmt::format("design: noise.{} is not a known key; allowed: fps, sigma_x, window, "
                                      "viscosity_offset, film_offset", k));
       }
     }
   }
-  const NoiseDesign& n = d.noise;
-  auto require = [](bool ok, const char* field, double value, const char* range) {
-    if (!ok) throw InputError(fmt::format("design: {} = {} is out of range; allowed: {}", field, value, range));
-  };
   require(std::isfinite(n.fps) && n.fps > 0.0, "noise.fps", n.fps, "> 0 frames/s");
   require(std::isfinite(n.sigma_x) && n.sigma_x >= 0.0, "noise.sigma_x", n.sigma_x, ">= 0 m");
   require(n.window >= 5, "noise.window", n.window, ">= 5 frames");
   require(n.viscosity_offset >= 0.0 && n.viscosity_offset < 0.3, "noise.viscosity_offset", n.viscosity_offset,
           "0 <= offset < 0.3 (relative)");
   require(n.film_offset >= 0.0 && n.film_offset < 0.3, "noise.film_offset", n.film_offset, "0 <= offset < 0.3");
-  // the truth model, as --set overrides of each series' case; its capillary bridge, where one is
-  // switched on, takes the fuller Rabinovich form unless the design names the form (the fit's is
-  // Willett's: the data are not the fit's own model)
-  std::vector<std::string> truth = {"model.effects.capillary-form=\"rabinovich\""};
+  return n;
+}
+
+/// The truth model, as --set overrides of each series' case; its capillary bridge, where one is
+/// switched on, takes the fuller Rabinovich form unless the design names the form (the fit's is
+/// Willett's: the data are not the fit's own model).
+std::vector<std::string> read_truth(const toml::table& file) {
+  std::vector<std::string> truth = {"model.effects.capillary_form=\"rabinovich\""};
   if (const toml::table* t = file["truth"].as_table()) {
     for (const auto& [key, node] : *t) {
       const std::string k(key.str());
@@ -88,48 +96,63 @@ Design read_design(const std::string& path, const std::vector<std::string>& sets
       }
     }
   }
+  return truth;
+}
 
+/// One [[series]]: its case is the preset under the design's truth, then the series' own
+/// overrides, then the command line's.
+SeriesDesign read_series(const toml::node& node, const std::vector<std::string>& truth,
+                         const std::vector<std::string>& sets) {
+  const toml::table* s = node.as_table();
+  if (!s) throw InputError("design: each [[series]] must be a table");
+  SeriesDesign sd;
+  const auto name = (*s)["name"].value<std::string>();
+  if (!name || name->empty()) throw InputError("design: a [[series]] has no name");
+  sd.name = *name;
+  std::optional<std::string> preset_name = (*s)["preset"].value<std::string>();
+  std::vector<std::string> case_sets;
+  if (const toml::array* extra = (*s)["set"].as_array()) {
+    for (const toml::node& e : *extra) {
+      if (auto text = e.value<std::string>()) case_sets.push_back(*text);
+      else throw InputError(fmt::format("design: series {}: set entries must be strings table.key=value", sd.name));
+    }
+  }
+  case_sets.insert(case_sets.begin(), truth.begin(), truth.end());
+  case_sets.insert(case_sets.end(), sets.begin(), sets.end());
+  sd.collision = load_case({std::nullopt, preset_name, case_sets});
+  const toml::array* v0 = (*s)["v0"].as_array();
+  if (!v0 || v0->size() != 2) {
+    throw InputError(fmt::format("design: series {}: v0 must be [lowest, highest] in m/s", sd.name));
+  }
+  sd.v0_min = number(v0->get(0), "v0", 0.0);
+  sd.v0_max = number(v0->get(1), "v0", 0.0);
+  require(std::isfinite(sd.v0_min) && sd.v0_min > 0.0 && sd.v0_max >= sd.v0_min && sd.v0_max < 100.0, "v0[0]",
+          sd.v0_min, "0 < lowest <= highest < 100 m/s");
+  sd.points = static_cast<int>(number((*s).get("points"), "points", 10.0));
+  require(sd.points >= 1 && sd.points <= 10000, "points", sd.points, "1..10000");
+  for (const auto& [key, unused] : *s) {
+    const std::string k(key.str());
+    if (k != "name" && k != "preset" && k != "set" && k != "v0" && k != "points") {
+      throw InputError(fmt::format("design: series {}: {} is not a known key; allowed: name, preset, set, v0, "
+                                   "points",
+                                   sd.name, k));
+    }
+  }
+  return sd;
+}
+
+}  // namespace
+
+Design read_design(const std::string& path, const std::vector<std::string>& sets) {
+  const toml::table file = parse_design_file(path);
+  Design d;
+  d.source = path;
+  d.seed = read_seed(file);
+  d.noise = read_noise(file);
+  const std::vector<std::string> truth = read_truth(file);
   const toml::array* series = file["series"].as_array();
   if (!series || series->empty()) throw InputError("design: no [[series]]; give at least one");
-  for (const toml::node& node : *series) {
-    const toml::table* s = node.as_table();
-    if (!s) throw InputError("design: each [[series]] must be a table");
-    SeriesDesign sd;
-    const auto name = (*s)["name"].value<std::string>();
-    if (!name || name->empty()) throw InputError("design: a [[series]] has no name");
-    sd.name = *name;
-    std::optional<std::string> preset_name = (*s)["preset"].value<std::string>();
-    std::vector<std::string> case_sets;
-    if (const toml::array* extra = (*s)["set"].as_array()) {
-      for (const toml::node& e : *extra) {
-        if (auto text = e.value<std::string>()) case_sets.push_back(*text);
-        else throw InputError(fmt::format("design: series {}: set entries must be strings table.key=value", sd.name));
-      }
-    }
-    // the design's truth model, then the series' own overrides, then the command line's
-    case_sets.insert(case_sets.begin(), truth.begin(), truth.end());
-    case_sets.insert(case_sets.end(), sets.begin(), sets.end());
-    sd.collision = load_case({std::nullopt, preset_name, case_sets});
-    const toml::array* v0 = (*s)["v0"].as_array();
-    if (!v0 || v0->size() != 2) {
-      throw InputError(fmt::format("design: series {}: v0 must be [lowest, highest] in m/s", sd.name));
-    }
-    sd.v0_min = number(v0->get(0), "v0", 0.0);
-    sd.v0_max = number(v0->get(1), "v0", 0.0);
-    require(std::isfinite(sd.v0_min) && sd.v0_min > 0.0 && sd.v0_max >= sd.v0_min && sd.v0_max < 100.0, "v0[0]",
-            sd.v0_min, "0 < lowest <= highest < 100 m/s");
-    sd.points = static_cast<int>(number((*s).get("points"), "points", 10.0));
-    require(sd.points >= 1 && sd.points <= 10000, "points", sd.points, "1..10000");
-    for (const auto& [key, unused] : *s) {
-      const std::string k(key.str());
-      if (k != "name" && k != "preset" && k != "set" && k != "v0" && k != "points") {
-        throw InputError(fmt::format("design: series {}: {} is not a known key; allowed: name, preset, set, v0, "
-                                     "points",
-                                     sd.name, k));
-      }
-    }
-    d.series.push_back(std::move(sd));
-  }
+  for (const toml::node& node : *series) d.series.push_back(read_series(node, truth, sets));
   return d;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Synthetic measured data for the discrepancy workflow (issue 6): collisions of a design (series
+/// Synthetic measured data for the discrepancy workflow: collisions of a design (series
 /// of cases, impact-speed ranges, points per series) solved by the reference solver under a
 /// "truth" model (any [model] switch and [model.effects] on, at rtol 1e-12, tighter than any fit
 /// uses, and a capillary bridge in Rabinovich's fuller form rather than the fits' Willett form,

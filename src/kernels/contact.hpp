@@ -1,5 +1,5 @@
 #pragma once
-/// Solid-contact force kernels (DESIGN.md §2, seed Eq. 5). Pure functions of the parameters and
+/// Solid-contact force kernels (docs/model.md, seed Eq. 5). Pure functions of the parameters and
 /// the overlap; no solver types. Sign convention: a positive force pushes the spheres apart.
 #include <algorithm>
 #include <cmath>
@@ -45,7 +45,7 @@ struct HertzParams {
 }
 
 /// Instantaneous hard-sphere contact: the approach speed v turns into -e_dry v at h = 0
-/// (Davis, Serayssol & Hinch 1986; DESIGN.md §2). Returns the new approach speed.
+/// (Davis, Serayssol & Hinch 1986). Returns the new approach speed.
 [[nodiscard]] inline double instantaneous_rebound(double e_dry, double approach_speed) noexcept {
   return -e_dry * approach_speed;
 }

@@ -1,6 +1,6 @@
 #pragma once
-/// Kernels of the candidate effects of the discrepancy workflow (issue 6;
-/// shared/research/discrepancy.md section 3). Each is off at strength 0, where the model is the
+/// Kernels of the candidate effects of the discrepancy workflow (docs/model.md,
+/// "Effects"). Each is off at strength 0, where the model is the
 /// baseline exactly (the collision model does not call them then).
 #include <algorithm>
 #include <cmath>
@@ -26,8 +26,7 @@ namespace pendular::kernels {
   return std::sqrt(3.0 * alpha * viscosity * reduced_radius * std::abs(speed));
 }
 
-/// `barus`: the rigid-sphere Reynolds force of the Barus film (derived in discrepancy.md 3(c) and
-/// here; both checked against the numerical integral of the pressure over the gap H = h + r^2/(2 r*)
+/// `barus`: the rigid-sphere Reynolds force of the Barus film (derived here; both checked against the numerical integral of the pressure over the gap H = h + r^2/(2 r*)
 /// in tests/test_effects.cpp). With the reduced pressure q = +-3 mu0 r* |v| / H^2:
 ///  - approach (v > 0, p > 0, mu grows): p = -ln(1 - h_B^2 / H^2) / alpha and, for h > h_B,
 ///      F = (2 pi r* / alpha) [h ln(1 - h_B^2 / h^2) + h_B ln((h + h_B) / (h - h_B))],
@@ -57,7 +56,7 @@ namespace pendular::kernels {
 
 /// `cavitation`: the factor on the separating film's force when its tension is limited to p_c.
 /// The Reynolds pressure -3 mu r* |v| / H^2, clipped at -p_c where H < h_c = sqrt(3 mu r* |v| / p_c),
-/// integrates to F = 2 pi r* p_c (2 h_c - h) (discrepancy.md section 3(f)), i.e. the unclipped
+/// integrates to F = 2 pi r* p_c (2 h_c - h), i.e. the unclipped
 /// force times 1 - (1 - h / h_c)^2 for h < h_c, and 1 above.
 [[nodiscard]] inline double cavitation_factor(double viscosity, double reduced_radius, double speed,
                                               double tension_limit, double gap) noexcept {
@@ -83,8 +82,7 @@ namespace pendular::kernels {
 }
 
 /// `liquid-inertia`: the fraction of the relative speed lost when the sphere enters the film and
-/// sets the liquid of the wetted cap in motion, c_m rho_l pi r* h0^2 / m* (discrepancy.md 3(e),
-/// a phenomenological momentum balance; c_m = O(1)). Clipped to [0, 1].
+/// sets the liquid of the wetted cap in motion, c_m rho_l pi r* h0^2 / m* (a phenomenological momentum balance; c_m = O(1)). Clipped to [0, 1].
 [[nodiscard]] inline double film_entry_loss(double coefficient, double liquid_density, double reduced_radius,
                                             double film_thickness, double reduced_mass) noexcept {
   const double loss = coefficient * liquid_density * std::numbers::pi * reduced_radius * film_thickness *
@@ -103,7 +101,7 @@ namespace pendular::kernels {
 }
 
 /// `capillary`, `bridge-stretch`: the volume of the liquid bridge, the film inside the wetted cap
-/// of a sphere pressed into a film of thickness h0, V = c_V pi r* h0^2 (discrepancy.md 3(b)).
+/// of a sphere pressed into a film of thickness h0, V = c_V pi r* h0^2.
 [[nodiscard]] inline double bridge_volume(double factor, double reduced_radius, double film_thickness) noexcept {
   return factor * std::numbers::pi * reduced_radius * film_thickness * film_thickness;
 }
@@ -115,7 +113,7 @@ namespace pendular::kernels {
 }
 
 /// `capillary`: the bridge's attraction between spheres at surface separation S >= 0, Willett,
-/// Adams, Johnson & Seville (2000, Langmuir 16, 9396), eq. 12 as quoted in discrepancy.md 3(b)
+/// Adams, Johnson & Seville (2000, Langmuir 16, 9396), eq. 12 as quoted in a secondary source
 /// (not checked against the paper here): F = 2 pi R gamma cos theta / (1 + 2.1 S+ + 10 S+^2),
 /// S+ = (S / 2) sqrt(R / V), with R = 2 r* for unequal spheres (the convention of YADE's
 /// capillary law). `strength` scales gamma cos theta (1: the liquid's own).
@@ -128,7 +126,7 @@ namespace pendular::kernels {
 }
 
 /// `capillary` with `capillary-form = "rabinovich"`: the bridge's attraction of Rabinovich,
-/// Esayanur & Moudgil (2005, Langmuir 21, 10992), as quoted in discrepancy.md 3(b):
+/// Esayanur & Moudgil (2005, Langmuir 21, 10992), as quoted in a secondary source:
 ///   F = 2 pi R gamma cos theta / (1 + H / (2 d_sp)) + 2 pi R gamma sin(alpha) sin(theta + alpha),
 ///   d_sp = (H / 2)(-1 + sqrt(1 + 2 V / (pi R H^2))),  alpha^2 = (H / R)(-1 + sqrt(1 + 2 V / (pi R H^2))),
 /// written with k^2 = 2 V / (pi R) so that it holds down to H = 0: 2 d_sp = sqrt(H^2 + k^2) - H,
@@ -160,7 +158,7 @@ namespace pendular::kernels {
 }
 
 /// `bridge-stretch`: the viscous force of the bridge stretched past the film, Pitois, Moucheront
-/// & Chateau (2000, J. Colloid Interface Sci. 231, 26), as quoted in discrepancy.md 3(f):
+/// & Chateau (2000, J. Colloid Interface Sci. 231, 26), as quoted in a secondary source:
 ///   F = c_b 6 pi mu r*^2 v / S (1 - 1 / sqrt(1 + 2 V / (pi R S^2)))^2,  R = 2 r*;
 /// v < 0 separating, so F < 0 (it holds back). The radius convention follows from Reynolds'
 /// film truncated at the bridge's wetted radius a: F = 6 pi mu r*^2 v / S (1 - S / H)^2 with

@@ -1,5 +1,5 @@
 #pragma once
-/// Lubrication force kernels (DESIGN.md §2) and their closed-form integrals.
+/// Lubrication force kernels (docs/model.md) and their closed-form integrals.
 /// A positive force pushes the spheres apart; v is the approach speed -dh/dt.
 #include <algorithm>
 #include <cmath>
@@ -43,7 +43,7 @@ namespace pendular::kernels {
 }
 
 /// LIGGGHTS' own wet model, `cohesion washino/capillary/viscous` of LIGGGHTS-PUBLIC 3.8.0
-/// (src/cohesion_model_washino_capillary_viscous.h; after Nase et al. as cited by Shi &
+/// (its cohesion model washino_capillary_viscous; after Nase et al. as cited by Shi &
 /// McCarthy, Powder Technol. 184 (2008) 65, Eqs. 40-41), normal viscous part, zero surface
 /// tension: F = 6 pi mu r*^2 v / max(h, h_min). LIGGGHTS writes it as 6 pi mu r* v /
 /// max(ratio, h/r*) with `minSeparationDistanceRatio` = h_min / r* (a ratio to the reduced
@@ -59,7 +59,7 @@ namespace pendular::kernels {
 /// SPH model of the squeezed film has it: for the paraboloidal gap h(r) = h + r^2/(2 r*),
 /// integrating p(r) = 3 mu V r* (1/h(r)^2 - 1/h_c^2) over the disk gives
 ///   F = 6 pi mu r*^2 v / h (1 - h/h_c)^2,   h_c = h + R_d^2/(2 r*)  (the gap at the domain edge),
-/// which tends to the Reynolds force as R_d -> infinity (issue 4, rung 6 and 7).
+/// which tends to the Reynolds force as R_d -> infinity (rungs 6 and 7 of the SPH ladder).
 [[nodiscard]] inline double truncated_force(double viscosity, double reduced_radius, double domain_radius,
                                             double gap, double approach_speed) noexcept {
   const double a = domain_radius * domain_radius / (2.0 * reduced_radius);  // h_c - h
@@ -74,13 +74,13 @@ namespace pendular::kernels {
 }
 
 /// I(u) = integral_u^1 f(w h0)/w dw for the Davis factor (u = h/h0, 0 < u <= 1):
-///   I(u) = 2 - ln u - 3 ln(2 - u) - 2/(2 - u)    (DESIGN.md §2).
+///   I(u) = 2 - ln u - 3 ln(2 - u) - 2/(2 - u)    (docs/model.md).
 /// With it, v(h)/v0 = 1 - I(h/h0)/St through a viscous phase.
 [[nodiscard]] inline double davis_integral(double u) noexcept {
   return 2.0 - std::log(u) - 3.0 * std::log(2.0 - u) - 2.0 / (2.0 - u);
 }
 
-/// I(u) = -ln u for the Reynolds law (DESIGN.md §2).
+/// I(u) = -ln u for the Reynolds law (docs/model.md).
 [[nodiscard]] inline double reynolds_integral(double u) noexcept { return -std::log(u); }
 
 }  // namespace pendular::kernels

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The discrepancy workflow over many seeds (issue 6's larger study): for each design in
+"""The discrepancy workflow over many seeds (the larger study): for each design in
 validation/designs, synthesize a data set per seed, analyse it with `pendular discrepancy --json`
 and tabulate the decisions, how often the hidden effect is named, the confusions, and the gaps.
 
@@ -80,15 +80,16 @@ def scaled_design(path, scale, work):
     if scale == 1:
         return path
     number = r'[-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?'
-    parameters = ('edry-reference-speed', 'contact-angle', 'bridge-volume', 'capillary-form')
+    parameters = ('edry-reference-speed', 'contact-angle', 'bridge-volume', 'capillary-form',
+                  'edry_reference_speed', 'contact_angle', 'bridge_volume', 'capillary_form')
     out, in_effects = [], False
     for line in open(path):
         if line.startswith('['):
             in_effects = line.strip() == '[truth.effects]'
-        m = re.match(rf'^([a-z-]+) = ({number})\s*$', line)
+        m = re.match(rf'^([a-z_-]+) = ({number})\s*$', line)
         if in_effects and m and m.group(1) not in parameters:
             line = f'{m.group(1)} = {float(m.group(2)) * scale!r}\n'
-        line = re.sub(rf'model\.effects\.([a-z-]+)=({number})',
+        line = re.sub(rf'model\.effects\.([a-z_-]+)=({number})',
                       lambda m: m.group(0) if m.group(1) in parameters
                       else f'model.effects.{m.group(1)}={float(m.group(2)) * scale!r}', line)
         out.append(line)

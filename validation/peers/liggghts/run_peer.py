@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""LIGGGHTS as a peer of pendular's DEM (issue 3).
+"""LIGGGHTS as a peer of pendular's DEM.
 
 For each case below, writes a LIGGGHTS-PUBLIC 3.8 input (Debian's `liggghts` package; installed
 here when missing): two spheres head-on, Hertz with the case's e_dry, and for wet cases

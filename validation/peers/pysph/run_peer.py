@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""PySPH as a peer of pendular's SPH module (issue 4): transient Couette flow (rung 2),
+"""PySPH as a peer of pendular's SPH module: transient Couette flow (rung 2),
 Poiseuille flow (rung 3) and a planar squeeze film, each at two resolutions, in Debian's
 python3-pysph (1.0b1) with the scheme pendular uses:
 
