@@ -49,14 +49,20 @@ struct CaseOptions {
     if (dt) d.dt = *dt;
     if (stride) d.stride = *stride;
     if (readout) {
-      if (*readout == "paper") d.readout = DemReadout::paper;
-      else if (*readout == "film-exit") d.readout = DemReadout::film_exit;
-      else throw InputError("--readout = \"" + *readout + "\" is not allowed; allowed: paper, film-exit");
+      if (*readout == "paper")
+        d.readout = DemReadout::paper;
+      else if (*readout == "film-exit")
+        d.readout = DemReadout::film_exit;
+      else
+        throw InputError("--readout = \"" + *readout + "\" is not allowed; allowed: paper, film-exit");
     }
     if (scheme) {
-      if (*scheme == "plain") d.scheme = DemScheme::plain;
-      else if (*scheme == "event-aware") d.scheme = DemScheme::event_aware;
-      else throw InputError("--scheme = \"" + *scheme + "\" is not allowed; allowed: plain, event-aware");
+      if (*scheme == "plain")
+        d.scheme = DemScheme::plain;
+      else if (*scheme == "event-aware")
+        d.scheme = DemScheme::event_aware;
+      else
+        throw InputError("--scheme = \"" + *scheme + "\" is not allowed; allowed: plain, event-aware");
     }
     if (c.model.time_limit) d.t_end = *c.model.time_limit;
     validate(c);
@@ -165,16 +171,20 @@ void add_critical(CLI::App& app) {
     }
     const CriticalResult r = find_critical(c, solver, *rel_tol);
     if (opts->json) {
-      std::cout << nlohmann::json{{"St_c", r.St_c},         {"v0_c", r.v0_c},
-                                  {"solves", r.solves},     {"iterations", r.iterations},
+      std::cout << nlohmann::json{{"St_c", r.St_c},
+                                  {"v0_c", r.v0_c},
+                                  {"solves", r.solves},
+                                  {"iterations", r.iterations},
                                   {"bracket", {r.bracket_lo, r.bracket_hi}},
-                                  {"rel_tol", r.rel_tol},   {"solver", to_string(solver)},
-                                  {"case", to_json(c)},     {"build", io::build_metadata()}}
+                                  {"rel_tol", r.rel_tol},
+                                  {"solver", to_string(solver)},
+                                  {"case", to_json(c)},
+                                  {"build", io::build_metadata()}}
                        .dump(2)
                 << '\n';
     } else {
-      fmt::print("case {}: St_c = {:.12g} (v0 = {:.10g} m/s), {} solves, solver {}\n", c.name, r.St_c, r.v0_c,
-                 r.solves, to_string(solver));
+      fmt::print("case {}: St_c = {:.12g} (v0 = {:.10g} m/s), {} solves, solver {}\n", c.name, r.St_c, r.v0_c, r.solves,
+                 to_string(solver));
     }
   });
 }
@@ -194,8 +204,8 @@ void add_presets(CLI::App& app) {
       std::cout << all.dump(2) << '\n';
       return;
     }
-    fmt::print("{:<28} {:>8} {:>6} {:>8} {:>6} {:>10} {:>6} {:>12}\n", "name", "rho", "E/GPa", "nu", "e_dry",
-               "h0/um", "mu", "roughness/um");
+    fmt::print("{:<28} {:>8} {:>6} {:>8} {:>6} {:>10} {:>6} {:>12}\n", "name", "rho", "E/GPa", "nu", "e_dry", "h0/um",
+               "mu", "roughness/um");
     for (const Preset& p : presets()) {
       const Case& c = p.value;
       fmt::print("{:<28} {:>8.0f} {:>6.0f} {:>8.3f} {:>6.2f} {:>10.0f} {:>6.1f} {:>12.1f}\n", p.name, c.striker.density,

@@ -24,15 +24,17 @@ void add_discrepancy(CLI::App& app) {
     bool json = false, quiet = false, no_floor = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("discrepancy", "find where model and measurement disagree, name the missing "
-                                                    "effect, add it and show the gap shrink");
+  CLI::App* cmd = app.add_subcommand("discrepancy",
+                                     "find where model and measurement disagree, name the missing "
+                                     "effect, add it and show the gap shrink");
   cmd->add_option("--data", o->data, "measured-data CSV")->required();
   cmd->add_option("--baseline", o->baseline, "glass-transition | constant (default glass-transition)");
   cmd->add_option("--effects", o->effects, "candidate ids, comma-separated, or all (default)");
   cmd->add_option("--report", o->report, "folder for report.md, report.json and the e(St) plot");
   cmd->add_option("--viscosity-offset", o->settings.noise.viscosity_offset,
                   "prior sd of a series' ln viscosity offset (default 0.03)");
-  cmd->add_option("--film-offset", o->settings.noise.film_offset, "prior sd of a series' ln film offset (default 0.05)");
+  cmd->add_option("--film-offset", o->settings.noise.film_offset,
+                  "prior sd of a series' ln film offset (default 0.05)");
   cmd->add_option("--alpha", o->settings.alpha, "family-wise false-alarm rate of the detection (default 0.05)");
   cmd->add_option("--margin", o->settings.margin, "chi2 lead the named effect needs over a rival (default 2)");
   cmd->add_option("--seed", o->settings.seed, "seed of the threshold's Monte Carlo draws (default 1)");
@@ -47,7 +49,8 @@ void add_discrepancy(CLI::App& app) {
     auto check = [](bool ok, const char* name, double v, const char* range) {
       if (!ok) throw InputError(fmt::format("{} = {} is out of range; allowed: {}", name, v, range));
     };
-    check(s.noise.viscosity_offset > 0 && s.noise.viscosity_offset < 1, "--viscosity-offset", s.noise.viscosity_offset, "0 < x < 1");
+    check(s.noise.viscosity_offset > 0 && s.noise.viscosity_offset < 1, "--viscosity-offset", s.noise.viscosity_offset,
+          "0 < x < 1");
     check(s.noise.film_offset > 0 && s.noise.film_offset < 1, "--film-offset", s.noise.film_offset, "0 < x < 1");
     check(s.alpha > 0 && s.alpha < 0.5, "--alpha", s.alpha, "0 < alpha < 0.5");
     check(s.margin >= 0 && std::isfinite(s.margin), "--margin", s.margin, "margin >= 0");
@@ -62,7 +65,8 @@ void add_discrepancy(CLI::App& app) {
       fmt::print("decision: {}{}\n", to_string(r.decision), r.effect ? " (" + *r.effect + ")" : std::string());
       for (const auto& line : r.reasons) fmt::print("  {}\n", line);
       fmt::print("gap before {:.3f}, after {}, floor {}\n", r.gap_before,
-                 r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "-", r.gap_floor ? fmt::format("{:.3f}", *r.gap_floor) : "-");
+                 r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "-",
+                 r.gap_floor ? fmt::format("{:.3f}", *r.gap_floor) : "-");
     }
   });
 }

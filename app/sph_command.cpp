@@ -56,8 +56,9 @@ void print_run(const sph::CollisionRunResult& r, const std::string& folder, bool
 
 void register_sph_command(CLI::App& app) {
   auto o = std::make_shared<SphOptions>();
-  CLI::App* cmd = app.add_subcommand("sph", "SPH of the squeezed film (r-z) for a case's [sph] table; "
-                                            "results, ParaView files and the reference cross-check in a folder");
+  CLI::App* cmd = app.add_subcommand("sph",
+                                     "SPH of the squeezed film (r-z) for a case's [sph] table; "
+                                     "results, ParaView files and the reference cross-check in a folder");
   cmd->add_option("case", o->file, "TOML case file with an optional [sph] table")->required();
   cmd->add_option("--v0", o->v0, "impact speed [m/s]");
   cmd->add_option("--St", o->St, "Stokes number (instead of --v0)");

@@ -52,16 +52,25 @@ void add_track(CLI::App& app) {
   cmd->add_option("--guard", o->settings.guard, "frames left out around the collision (default 25)");
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] {
-    if (!o->case_file && !o->preset) throw InputError("track: give --case or --preset (St needs the spheres and the liquid)");
+    if (!o->case_file && !o->preset)
+      throw InputError("track: give --case or --preset (St needs the spheres and the liquid)");
     const Case c = load_case({o->case_file, o->preset, o->sets});
     const auto track = validation::read_track(o->file, o->fps);
     const auto r = validation::analyze_track(track, c, o->settings);
     if (o->json) {
-      std::cout << nlohmann::json{{"v0", r.v0}, {"v0_sigma", r.v0_sigma}, {"St", r.St}, {"St_sigma", r.St_sigma},
-                                  {"e", r.e}, {"e_sigma", r.e_sigma}, {"v_separation", r.vf},
-                                  {"v_separation_sigma", r.vf_sigma}, {"t_collision", r.t_collision},
-                                  {"pre_frames", r.pre_frames}, {"post_frames", r.post_frames},
-                                  {"sigma_x", o->settings.sigma_x}, {"case", to_json(c)}}
+      std::cout << nlohmann::json{{"v0", r.v0},
+                                  {"v0_sigma", r.v0_sigma},
+                                  {"St", r.St},
+                                  {"St_sigma", r.St_sigma},
+                                  {"e", r.e},
+                                  {"e_sigma", r.e_sigma},
+                                  {"v_separation", r.vf},
+                                  {"v_separation_sigma", r.vf_sigma},
+                                  {"t_collision", r.t_collision},
+                                  {"pre_frames", r.pre_frames},
+                                  {"post_frames", r.post_frames},
+                                  {"sigma_x", o->settings.sigma_x},
+                                  {"case", to_json(c)}}
                        .dump(2)
                 << '\n';
     } else {
@@ -83,7 +92,8 @@ void add_synthesize_track(CLI::App& app) {
     std::string out;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("synthesize-track", "a tracked collision made by the reference solver, with noise");
+  CLI::App* cmd =
+      app.add_subcommand("synthesize-track", "a tracked collision made by the reference solver, with noise");
   cmd->add_option("--case", o->case_file, "case file");
   cmd->add_option("--preset", o->preset, "preset");
   cmd->add_option("--set", o->sets, "override a case key");
@@ -96,15 +106,18 @@ void add_synthesize_track(CLI::App& app) {
   cmd->add_option("--out", o->out, "output CSV")->required();
   cmd->callback([o] {
     const Case c = load_case({o->case_file, o->preset, o->sets});
-    if (!(o->v0 > 0 && std::isfinite(o->v0))) throw InputError(fmt::format("--v0 = {} is out of range; allowed: > 0", o->v0));
-    if (!(o->fps > 0 && std::isfinite(o->fps))) throw InputError(fmt::format("--fps = {} is out of range; allowed: > 0", o->fps));
+    if (!(o->v0 > 0 && std::isfinite(o->v0)))
+      throw InputError(fmt::format("--v0 = {} is out of range; allowed: > 0", o->v0));
+    if (!(o->fps > 0 && std::isfinite(o->fps)))
+      throw InputError(fmt::format("--fps = {} is out of range; allowed: > 0", o->fps));
     if (!(o->sigma_x >= 0)) throw InputError(fmt::format("--sigma-x = {} is out of range; allowed: >= 0", o->sigma_x));
     const auto t = validation::synthetic_track(c, o->v0, o->fps, o->sigma_x, o->before, o->after, o->seed);
     io::AtomicFile file(o->out);
     {
       std::ofstream out(file.temp());
-      out << fmt::format("# synthetic track: pendular reference, case {}, v0 = {} m/s, {} fps, sigma_x = {} m, seed {}\n",
-                         c.name, o->v0, o->fps, o->sigma_x, o->seed);
+      out << fmt::format(
+          "# synthetic track: pendular reference, case {}, v0 = {} m/s, {} fps, sigma_x = {} m, seed {}\n", c.name,
+          o->v0, o->fps, o->sigma_x, o->seed);
       out << "t,x_striker,x_target\n";
       for (std::size_t i = 0; i < t.t.size(); ++i) {
         out << fmt::format("{:.17g},{:.17g},{:.17g}\n", t.t[i], t.x_striker[i], t.x_target[i]);
@@ -117,8 +130,12 @@ void add_synthesize_track(CLI::App& app) {
 nlohmann::json fit_json(const validation::FitResult& f) {
   nlohmann::json points = nlohmann::json::array();
   for (std::size_t i = 0; i < f.St.size(); ++i) {
-    points.push_back({{"series", f.point_series[i]}, {"St", f.St[i]}, {"e", f.e_measured[i]},
-                      {"e_model", f.e_model[i]}, {"sigma", f.sigma[i]}, {"residual", f.residual[i]}});
+    points.push_back({{"series", f.point_series[i]},
+                      {"St", f.St[i]},
+                      {"e", f.e_measured[i]},
+                      {"e_model", f.e_model[i]},
+                      {"sigma", f.sigma[i]},
+                      {"residual", f.residual[i]}});
   }
   // residuals per series: chi2 and mean residual (in sigmas) of each series' points
   std::map<std::string, std::pair<double, int>> per_series;
@@ -131,13 +148,20 @@ nlohmann::json fit_json(const validation::FitResult& f) {
   }
   nlohmann::json series = nlohmann::json::object();
   for (const auto& [name, value] : per_series) {
-    series[name] = {{"points", value.second}, {"chi2", value.first},
-                    {"mean_residual", mean_residual[name] / value.second}};
+    series[name] = {
+        {"points", value.second}, {"chi2", value.first}, {"mean_residual", mean_residual[name] / value.second}};
   }
-  return {{"param", validation::to_string(f.param)}, {"series", f.series}, {"value", f.value},
+  return {{"param", validation::to_string(f.param)},
+          {"series", f.series},
+          {"value", f.value},
           {"residuals_per_series", series},
-          {"stderr", f.stderr_value}, {"chi2", f.chi2}, {"dof", f.dof}, {"chi2_dof", f.chi2_dof},
-          {"weighted", f.weighted}, {"iterations", f.iterations}, {"points", points}};
+          {"stderr", f.stderr_value},
+          {"chi2", f.chi2},
+          {"dof", f.dof},
+          {"chi2_dof", f.chi2_dof},
+          {"weighted", f.weighted},
+          {"iterations", f.iterations},
+          {"points", points}};
 }
 
 void add_fit(CLI::App& app) {
@@ -146,7 +170,8 @@ void add_fit(CLI::App& app) {
     bool per_series = false, json = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("fit", "fit P_gt or the constant h_min to measured (St, e) (GSL multifit_nlinear)");
+  CLI::App* cmd =
+      app.add_subcommand("fit", "fit P_gt or the constant h_min to measured (St, e) (GSL multifit_nlinear)");
   cmd->add_option("--data", o->data, "measured-data CSV")->required();
   cmd->add_option("--param", o->param, "glass_transition_pressure | roughness")->required();
   cmd->add_flag("--per-series", o->per_series, "fit each series on its own");
@@ -229,9 +254,13 @@ void add_film(CLI::App& app) {
     nlohmann::json j = nlohmann::json::array();
     for (std::size_t i = 0; i < results.size(); ++i) {
       const auto& r = results[i];
-      j.push_back({{"image", o->images[i]}, {"time", times[i]}, {"thickness", r.thickness},
-                   {"thickness_sigma", r.thickness_sigma}, {"outer_radius", r.outer_radius},
-                   {"centre_px", {r.centre_x, r.centre_y}}, {"otsu_threshold", r.otsu_threshold}});
+      j.push_back({{"image", o->images[i]},
+                   {"time", times[i]},
+                   {"thickness", r.thickness},
+                   {"thickness_sigma", r.thickness_sigma},
+                   {"outer_radius", r.outer_radius},
+                   {"centre_px", {r.centre_x, r.centre_y}},
+                   {"otsu_threshold", r.otsu_threshold}});
     }
     if (!o->out.empty()) validation::write_drainage(o->out, o->images, times, results, o->settings);
     if (o->json) {
@@ -263,8 +292,9 @@ void add_synthesize(CLI::App& app) {
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("synthesize", "synthetic measured data from a design: the reference solver under "
-                                                   "a truth model (effects on), tracking noise, per-series offsets");
+  CLI::App* cmd = app.add_subcommand("synthesize",
+                                     "synthetic measured data from a design: the reference solver under "
+                                     "a truth model (effects on), tracking noise, per-series offsets");
   cmd->add_option("--design", o->design, "design TOML (README, \"Synthetic data\")")->required();
   cmd->add_option("--out", o->out, "measured-data CSV to write")->required();
   cmd->add_option("--seed", o->seed, "random seed (overrides the design's)");
@@ -278,10 +308,16 @@ void add_synthesize(CLI::App& app) {
     if (o->seed) design.seed = *o->seed;
     const auto rows = validation::synthesize(design);
     validation::write_measurements(o->out, rows, design);
-    nlohmann::json j = {{"out", o->out}, {"rows", rows.size()}, {"series", design.series.size()},
-                        {"seed", design.seed}, {"speed_sigma", validation::speed_sigma(design.noise)}};
-    if (o->json) std::cout << j.dump(2) << '\n';
-    else fmt::print("wrote {} rows in {} series to {} (seed {})\n", rows.size(), design.series.size(), o->out, design.seed);
+    nlohmann::json j = {{"out", o->out},
+                        {"rows", rows.size()},
+                        {"series", design.series.size()},
+                        {"seed", design.seed},
+                        {"speed_sigma", validation::speed_sigma(design.noise)}};
+    if (o->json)
+      std::cout << j.dump(2) << '\n';
+    else
+      fmt::print("wrote {} rows in {} series to {} (seed {})\n", rows.size(), design.series.size(), o->out,
+                 design.seed);
   });
 }
 

@@ -44,9 +44,12 @@ void critical_search(benchmark::State& state, SolverKind solver) {
 
 }  // namespace
 
+// the second argument is the benchmark's name, spelled as tokens: kept as written
+// clang-format off
 BENCHMARK_CAPTURE(collision, reference_rtol_1e-12, SolverKind::reference, 1e-12)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(collision, reference_rtol_1e-10, SolverKind::reference, 1e-10)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(collision, reference_rtol_1e-8, SolverKind::reference, 1e-8)->Unit(benchmark::kMicrosecond);
+// clang-format on
 BENCHMARK_CAPTURE(collision, closed_form, SolverKind::closed_form, 1e-12)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(table_1000, reference, SolverKind::reference)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(table_1000, closed_form, SolverKind::closed_form)->Unit(benchmark::kMillisecond);

@@ -11,12 +11,20 @@
 using namespace pendular;
 
 int main() {
-  struct Combination { const char* preset; Lubrication law; MinSeparation crit; ContactLaw contact; Damping damping; };
+  struct Combination {
+    const char* preset;
+    Lubrication law;
+    MinSeparation crit;
+    ContactLaw contact;
+    Damping damping;
+  };
   const Combination combinations[] = {
-      {"stainless-steel-smooth", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::hertz, Damping::liggghts},
+      {"stainless-steel-smooth", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::hertz,
+       Damping::liggghts},
       {"stainless-steel-smooth", Lubrication::davis, MinSeparation::constant, ContactLaw::hertz, Damping::liggghts},
       {"stainless-steel-smooth", Lubrication::davis, MinSeparation::max, ContactLaw::hertz, Damping::liggghts},
-      {"stainless-steel-smooth", Lubrication::reynolds, MinSeparation::glass_transition, ContactLaw::hertz, Damping::liggghts},
+      {"stainless-steel-smooth", Lubrication::reynolds, MinSeparation::glass_transition, ContactLaw::hertz,
+       Damping::liggghts},
       {"stainless-steel-smooth", Lubrication::reynolds, MinSeparation::constant, ContactLaw::hertz, Damping::liggghts},
       {"stainless-steel-32.5um", Lubrication::davis, MinSeparation::max, ContactLaw::instantaneous, Damping::liggghts},
       {"chrome-steel-14um", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::hertz, Damping::limited},

@@ -18,7 +18,9 @@ namespace {
 using Flow = ChannelUnits;
 
 void rest(const std::vector<int>& res) {
-  std::printf("\n| rest (jittered 2 %%, density noise 0.1 %%), across | max speed / C0 after 2 L^2/nu, planar | r-z pipe |\n|---|---|---|\n");
+  std::printf(
+      "\n| rest (jittered 2 %%, density noise 0.1 %%), across | max speed / C0 after 2 L^2/nu, planar | r-z pipe "
+      "|\n|---|---|---|\n");
   for (int n : res) {
     const Flow f{n};
     auto noisy = [&](System<2> sys) {
@@ -51,7 +53,10 @@ void couette(const std::vector<int>& res) {
     std::printf("| %d |", n);
     for (double t : {0.02, 0.1, 0.5}) {
       s.advance_to(t * f.width * f.width / f.nu);
-      std::printf(" %.4f", max_velocity_error(s, 0, 1, [&](double y) { return couette_velocity(f.u_max(), f.nu, f.width, y, s.time()); }, f.u_max()));
+      std::printf(
+          " %.4f",
+          max_velocity_error(
+              s, 0, 1, [&](double y) { return couette_velocity(f.u_max(), f.nu, f.width, y, s.time()); }, f.u_max()));
     }
     std::printf(" |\n");
   }
@@ -67,12 +72,15 @@ void poiseuille(const std::vector<int>& res) {
     const double t = 1.5 * f.width * f.width / f.nu;
     s.advance_to(t);
     std::printf("| %d | %.4f |\n", n,
-                max_velocity_error(s, 0, 1, [&](double y) { return poiseuille_velocity(spec.body_acceleration, f.nu, f.width, y, t); }, f.u_max()));
+                max_velocity_error(
+                    s, 0, 1, [&](double y) { return poiseuille_velocity(spec.body_acceleration, f.nu, f.width, y, t); },
+                    f.u_max()));
   }
 }
 
 void pipe_flow(const std::vector<int>& res) {
-  std::printf("\n| Hagen-Poiseuille (r-z), across the radius | max error / u_max | next to the axis |\n|---|---|---|\n");
+  std::printf(
+      "\n| Hagen-Poiseuille (r-z), across the radius | max error / u_max | next to the axis |\n|---|---|---|\n");
   for (int n : res) {
     const Flow f{n};
     PipeSpec spec{{f.rho, f.nu * f.rho, f.c0()}, {}, n, 12, 4.0 * f.nu * f.u_max() / (f.width * f.width)};
@@ -83,7 +91,8 @@ void pipe_flow(const std::vector<int>& res) {
     auto exact = [&](double r) { return hagen_poiseuille_velocity(spec.body_acceleration, f.nu, f.width, r, t); };
     double axis = 0.0;
     for (std::size_t i = 0; i < s.fluid_count(); ++i) {
-      if (s.position(i)[0] < f.dx()) axis = std::max(axis, std::abs(s.velocity(i)[1] - exact(s.position(i)[0])) / f.u_max());
+      if (s.position(i)[0] < f.dx())
+        axis = std::max(axis, std::abs(s.velocity(i)[1] - exact(s.position(i)[0])) / f.u_max());
     }
     std::printf("| %d | %.4f | %.4f |\n", n, max_velocity_error(s, 1, 0, exact, f.u_max()), axis);
   }
@@ -96,8 +105,8 @@ void stefan(const std::vector<int>& res) {
     for (double ratio : {10.0, 20.0}) {
       const StefanCase c = stefan_case(n, ratio);
       Solver<2> s(disks(c.spec));
-      std::printf(" %.4f", mean_force_ratio(s, 1, c.settle_time, c.end_time,
-                                            [&](double t) { return stefan_force(c.spec, t); }));
+      std::printf(" %.4f",
+                  mean_force_ratio(s, 1, c.settle_time, c.end_time, [&](double t) { return stefan_force(c.spec, t); }));
     }
     std::printf(" |\n");
   }
@@ -114,7 +123,8 @@ void plates(const std::vector<int>& res) {
 }
 
 void sphere(const std::vector<int>& res) {
-  std::printf("\n| sphere-plane, h / dx | F / F_truncated (R = 100 h, R_d = 19 h) | particles | steps |\n|---|---|---|---|\n");
+  std::printf(
+      "\n| sphere-plane, h / dx | F / F_truncated (R = 100 h, R_d = 19 h) | particles | steps |\n|---|---|---|---|\n");
   for (int n : res) {
     const SphereGapCase c = sphere_plane_case(n);
     Solver<2> s(sphere_gap(c.spec));
@@ -125,7 +135,9 @@ void sphere(const std::vector<int>& res) {
 }
 
 void free_sphere(const std::vector<int>& res) {
-  std::printf("\n| free sphere, h0 / dx | max |v - v_ref| / v0 | v_end / v0 (SPH, reference) | gap_end [um] (SPH, reference) |\n|---|---|---|---|\n");
+  std::printf(
+      "\n| free sphere, h0 / dx | max |v - v_ref| / v0 | v_end / v0 (SPH, reference) | gap_end [um] (SPH, reference) "
+      "|\n|---|---|---|---|\n");
   for (int n : res) {
     const FreeSphereCase c = free_sphere_case(n);
     Solver<2> s(sphere_gap(c.spec));

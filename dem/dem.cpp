@@ -65,8 +65,8 @@ struct StateForce {
   bool hertz;
 
   struct Parts {
-    double contact = 0.0;  ///< solid contact force
-    double viscous = 0.0;  ///< film force
+    double contact = 0.0;    ///< solid contact force
+    double viscous = 0.0;    ///< film force
     bool above_min = false;  ///< h > h_min(v): a law acting below h_min uses h itself there, h_min below
     [[nodiscard]] double total() const noexcept { return contact + viscous; }
   };
@@ -90,12 +90,12 @@ struct PlainSetup {
   double m_i, m_j;
   double kick_i, kick_j;  ///< half kick per unit force: dt / (2 m) [s/kg]
   double h0, dt, v0;
-  double arrest;          ///< arrest speed [m/s]
+  double arrest;  ///< arrest speed [m/s]
   const LubricationTraits& law;
   StateForce force;
-  double t0;              ///< time of the initial state [s]
-  double start_gap;       ///< gap at zero displacements [m]
-  long steps;             ///< steps to t_end
+  double t0;         ///< time of the initial state [s]
+  double start_gap;  ///< gap at zero displacements [m]
+  long steps;        ///< steps to t_end
 };
 
 PlainSetup plain_setup(const Case& c, const CollisionModel& model) {
@@ -105,10 +105,21 @@ PlainSetup plain_setup(const Case& c, const CollisionModel& model) {
   const double v0 = model.v0();
   const LubricationTraits& law = traits(c.model.lubrication);
   const double t0 = model.initial_time();
-  return {c, s, m_i, m_j, 0.5 * s.dt / m_i, 0.5 * s.dt / m_j, h0, s.dt, v0,
-          std::max(model.arrest_speed(), dem_arrest_fraction * v0), law,
+  return {c,
+          s,
+          m_i,
+          m_j,
+          0.5 * s.dt / m_i,
+          0.5 * s.dt / m_j,
+          h0,
+          s.dt,
+          v0,
+          std::max(model.arrest_speed(), dem_arrest_fraction * v0),
+          law,
           StateForce{model, h0, !law.has_force, law.acts_below_min_separation, c.model.contact == ContactLaw::hertz},
-          t0, model.gap(model.initial_state()), static_cast<long>(std::ceil((s.t_end - t0) / s.dt))};
+          t0,
+          model.gap(model.initial_state()),
+          static_cast<long>(std::ceil((s.t_end - t0) / s.dt))};
 }
 
 /// One step from the pair p under force f (on j; on i: -f) [N]: v += dt/2 a; x += dt v;
@@ -160,9 +171,9 @@ struct PlainEvents {
 
 /// The events at a step end (recorded where the plain scheme sees them): film entry, the
 /// film's h_min switch (a law acting below h_min stays on, with h_min), contact start and end.
-[[gnu::always_inline]] inline void plain_book_events(const PlainSetup& k, const CollisionModel& model,
-                                                     const Pair& p, const StateForce::Parts& parts, double f,
-                                                     PlainEvents& ev, OutcomeBuilder& out, double t, double h) {
+[[gnu::always_inline]] inline void plain_book_events(const PlainSetup& k, const CollisionModel& model, const Pair& p,
+                                                     const StateForce::Parts& parts, double f, PlainEvents& ev,
+                                                     OutcomeBuilder& out, double t, double h) {
   const Case& c = k.c;
   const bool viscous_on = parts.above_min;
   ev.force_seen = ev.force_seen || f != 0.0;
@@ -176,8 +187,8 @@ struct PlainEvents {
     record(out, model, viscous_on ? EventKind::switch_on : EventKind::switch_off, t, p);
   }
   ev.was_viscous = viscous_on;
-  const bool contact_now = h < 0.0 && c.model.contact == ContactLaw::hertz &&
-                           (c.model.damping == Damping::liggghts || parts.contact > 0.0);
+  const bool contact_now =
+      h < 0.0 && c.model.contact == ContactLaw::hertz && (c.model.damping == Damping::liggghts || parts.contact > 0.0);
   if (contact_now && !ev.in_contact && !ev.touched) {
     record(out, model, EventKind::solid_contact, t, p);
     ev.touched = ev.in_contact = true;
@@ -206,8 +217,8 @@ struct PlainEnd {
     if (ev.touched && ev.released && h >= k.h0) return {true, EventKind::separation, true, -v / k.v0, false};
     // a law acting below h_min can overdamp the rebound: in contact the overlap only creeps back
     if (ev.in_contact) ev.peak_recede = std::max(ev.peak_recede, -v);
-    const bool stalled_in_contact = ev.in_contact && k.law.acts_below_min_separation &&
-                                    ev.peak_recede > 10.0 * k.arrest && -v < k.arrest;
+    const bool stalled_in_contact =
+        ev.in_contact && k.law.acts_below_min_separation && ev.peak_recede > 10.0 * k.arrest && -v < k.arrest;
     const bool arrested = stalled_in_contact || (h < k.h0 && ev.in_film && !ev.in_contact &&
                                                  (!ev.touched || ev.released) && (ev.touched ? -v : v) < k.arrest);
     if (arrested) return {true, EventKind::arrest, false, 0.0, !ev.touched};
@@ -267,8 +278,8 @@ struct PlainEnd {
 
 /// One velocity-Verlet step of length h in phase `phase` from (y, a), with the closing kick
 /// at the new velocity (two fixed-point corrections). Returns the new acceleration.
-std::array<double, 2> verlet_step(const CollisionModel& model, Phase phase, State& y,
-                                  const std::array<double, 2>& a, double h) {
+std::array<double, 2> verlet_step(const CollisionModel& model, Phase phase, State& y, const std::array<double, 2>& a,
+                                  double h) {
   State rate{};
   const double vhi = y[state::v_striker] + 0.5 * h * a[0];
   const double vhj = y[state::v_target] + 0.5 * h * a[1];
@@ -417,8 +428,10 @@ Switch earliest_switch(const CollisionModel& model, Phase phase, double t, const
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (lo + hi);
       const State ym = interpolate(y, trial, h, mid);
-      if (crosses(ev.direction, g0, model.event_value(phase, ev.kind, t + mid * h, ym))) hi = mid;
-      else lo = mid;
+      if (crosses(ev.direction, g0, model.event_value(phase, ev.kind, t + mid * h, ym)))
+        hi = mid;
+      else
+        lo = mid;
     }
     if (hi < first.theta) first = {hi, ev.kind};
   }
@@ -430,8 +443,14 @@ Switch earliest_switch(const CollisionModel& model, Phase phase, double t, const
 class EventAwareRun {
  public:
   EventAwareRun(const Case& c, const CollisionModel& model, const StepObserver& observe)
-      : c_(c), s_(c.solver.dem), model_(model), observe_(observe), out_(model, dem_rules(c)),
-        y_(model.initial_state()), t_(model.initial_time()), a_(acceleration(model, phase_, y_)),
+      : c_(c),
+        s_(c.solver.dem),
+        model_(model),
+        observe_(observe),
+        out_(model, dem_rules(c)),
+        y_(model.initial_state()),
+        t_(model.initial_time()),
+        a_(acceleration(model, phase_, y_)),
         arrest_(std::max(model.arrest_speed(), dem_arrest_fraction * model.v0())) {}
 
   Outcome run() {
@@ -458,7 +477,8 @@ class EventAwareRun {
   /// there, observed 1.25). Returns false if the run ended in it (arrest or t_end).
   bool hertz_contact() {
     long contact_steps = 0;
-    const ContactExit exit = contact_in_smooth_coordinates(model_, s_.dt, s_.t_end, arrest_, y_, t_, contact_steps, out_);
+    const ContactExit exit =
+        contact_in_smooth_coordinates(model_, s_.dt, s_.t_end, arrest_, y_, t_, contact_steps, out_);
     n_ += contact_steps - 1;
     if (exit != ContactExit::ended) {
       record(out_, model_, exit == ContactExit::arrested ? EventKind::arrest : EventKind::time_limit, t_, pair_of(y_));
@@ -587,8 +607,10 @@ namespace {
 void check_step_count(const Case& c) {
   const DemSettings& s = c.solver.dem;
   if (s.t_end / s.dt > 4e10) {
-    throw InputError(fmt::format("--dt = {} with a run of {} s (model.time_limit, default 0.2 s) is {:.3g} steps; "
-                                 "allowed: at most 4e10", s.dt, s.t_end, s.t_end / s.dt));
+    throw InputError(
+        fmt::format("--dt = {} with a run of {} s (model.time_limit, default 0.2 s) is {:.3g} steps; "
+                    "allowed: at most 4e10",
+                    s.dt, s.t_end, s.t_end / s.dt));
   }
 }
 

@@ -29,9 +29,7 @@ struct Dimensionless {
   double gt_scale;   ///< h_gt(v0) / h0, so that h_gt(V v0)/h0 = gt_scale sqrt(V)
 
   double truncation;  ///< A = R_d^2/(2 r* h0) for the truncated law
-  [[nodiscard]] double I(double u) const {
-    return film_integral(law, u, truncation);
-  }
+  [[nodiscard]] double I(double u) const { return film_integral(law, u, truncation); }
   /// Approach speed after a viscous phase from u = 1 down to u.
   [[nodiscard]] double approach_speed(double u) const { return 1.0 - I(u) / St; }
   [[nodiscard]] double min_separation(double speed) const {
@@ -52,8 +50,8 @@ double stopping_gap(const Dimensionless& d) {
   // stopping gap under e^-700 h0 is zero for every purpose here
   const double s_lo = -d.St - 10.0;
   if (s_lo < -700.0) return d.I(std::exp(-700.0)) < d.St ? 0.0 : std::exp(-700.0);
-  const double s = gsl::brent_root([&](double x) { return d.I(std::exp(x)) - d.St; }, s_lo, 0.0,
-                                   0.0, 1e-14, "closed form: stopping gap");
+  const double s = gsl::brent_root([&](double x) { return d.I(std::exp(x)) - d.St; }, s_lo, 0.0, 0.0, 1e-14,
+                                   "closed form: stopping gap");
   return std::exp(s);
 }
 
@@ -134,11 +132,13 @@ Outcome solve_closed_form(const Case& c, double v0) {
   const double h0 = c.liquid.film_thickness;
   const double r_star = reduced_radius(c);
   const double R_d = c.model.domain_radius.value_or(0.0);
-  const Dimensionless d{c.model.lubrication, c.model.min_separation, stokes_number(c, v0),
-                        c.model.roughness / h0,
-                        kernels::glass_transition_gap(c.liquid.viscosity, r_star, v0,
-                                                      c.model.glass_transition_pressure) / h0,
-                        R_d * R_d / (2.0 * r_star * h0)};
+  const Dimensionless d{
+      c.model.lubrication,
+      c.model.min_separation,
+      stokes_number(c, v0),
+      c.model.roughness / h0,
+      kernels::glass_transition_gap(c.liquid.viscosity, r_star, v0, c.model.glass_transition_pressure) / h0,
+      R_d * R_d / (2.0 * r_star * h0)};
   Outcome out;
   out.v0 = v0;
   out.St = d.St;
@@ -146,9 +146,7 @@ Outcome solve_closed_form(const Case& c, double v0) {
   out.contact_duration = nan;
   out.max_overlap = nan;
   out.t_final = nan;
-  auto event = [&](EventKind k, double u, double speed) {
-    out.events.push_back({k, nan, u * h0, speed * v0});
-  };
+  auto event = [&](EventKind k, double u, double speed) { out.events.push_back({k, nan, u * h0, speed * v0}); };
   event(EventKind::film_contact, 1.0, 1.0);
 
   // Approach: switch-off at the first u below 1 where u = h_min(V(u)) / h0.
@@ -204,8 +202,8 @@ Outcome solve_closed_form(const Case& c, double v0) {
   out.v_striker_final = v_cm + v_rel * m_j / (m_i + m_j);
   out.v_target_final = v_cm - v_rel * m_i / (m_i + m_j);
   out.energy.initial_kinetic = 0.5 * m_i * v0 * v0;
-  out.energy.final_kinetic = 0.5 * m_i * out.v_striker_final * out.v_striker_final +
-                             0.5 * m_j * out.v_target_final * out.v_target_final;
+  out.energy.final_kinetic =
+      0.5 * m_i * out.v_striker_final * out.v_striker_final + 0.5 * m_j * out.v_target_final * out.v_target_final;
   return out;
 }
 

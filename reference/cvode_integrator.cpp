@@ -22,8 +22,10 @@ int CvodeIntegrator::rhs_callback(realtype /*t*/, N_Vector y, N_Vector ydot, voi
   auto* in = static_cast<Integration*>(user_data);
   const std::span<const double> state_view{N_VGetArrayPointer(y), state::size};
   const std::span<double> rate{N_VGetArrayPointer(ydot), state::size};
-  if (in->contact_coordinates) in->model->contact_rhs(in->frame, state_view, rate);
-  else in->model->rhs(in->phase, state_view, rate);
+  if (in->contact_coordinates)
+    in->model->contact_rhs(in->frame, state_view, rate);
+  else
+    in->model->rhs(in->phase, state_view, rate);
   return 0;
 }
 
@@ -68,9 +70,7 @@ CvodeIntegrator::CvodeIntegrator(const CollisionModel& model, double rtol, long 
   sundials::check(CVodeSetMaxNumSteps(mem_.get(), max_steps_), "CVodeSetMaxNumSteps");
 }
 
-std::span<double> CvodeIntegrator::state() noexcept {
-  return {N_VGetArrayPointer(y_.get()), state::size};
-}
+std::span<double> CvodeIntegrator::state() noexcept { return {N_VGetArrayPointer(y_.get()), state::size}; }
 
 double CvodeIntegrator::gap() const noexcept {
   const double* y = N_VGetArrayPointer(y_.get());

@@ -106,8 +106,8 @@ class CvodeIntegrator {
   sundials::NonlinearSolverPtr nls_;
   sundials::CvodeMem mem_;
   sundials::NVectorPtr dky_;  ///< dense output, allocated on first use
-  double t_;        ///< physical time [s]
-  double cvode_t_;  ///< CVODE's independent variable: t, or sigma in contact coordinates
+  double t_;                  ///< physical time [s]
+  double cvode_t_;            ///< CVODE's independent variable: t, or sigma in contact coordinates
   long reinits_ = 0;
   SolverStats finished_phases_;  ///< counters of the phases already left
 };

@@ -55,9 +55,7 @@ class ReferenceRun {
   }
 
  private:
-  void record(EventKind kind) {
-    out_.event(kind, cvode_.time(), cvode_.gap(), model_.approach_speed(cvode_.state()));
-  }
+  void record(EventKind kind) { out_.event(kind, cvode_.time(), cvode_.gap(), model_.approach_speed(cvode_.state())); }
 
   /// Enters phase p: applies zero-length phases and a time limit that fell inside a contact,
   /// then (re)starts CVODE in the phase that runs.
@@ -115,9 +113,7 @@ Outcome solve_reference(const Case& c, double v0, const ReferenceObserver* obser
     run.run(nullptr);
     return run.finish();
   }
-  DenseOutput dense{observer->times, 0, [&](double t, const State& y) {
-                      observer->observe({t, model.gap(y), y});
-                    }};
+  DenseOutput dense{observer->times, 0, [&](double t, const State& y) { observer->observe({t, model.gap(y), y}); }};
   run.run(&dense);
   for (; dense.pending(); ++dense.next) observer->observe(run.final_sample(dense.times[dense.next]));
   return run.finish();

@@ -22,7 +22,7 @@ struct ReferenceSample {
 /// separation, time limit) gets the final state, with the final gap of the outcome; a time
 /// before the start gets the initial state.
 struct ReferenceObserver {
-  std::vector<double> times;  ///< ascending [s]
+  std::vector<double> times;                            ///< ascending [s]
   std::function<void(const ReferenceSample&)> observe;  ///< called once per time, in order
 };
 

@@ -24,8 +24,7 @@ struct CvodeMemDeleter {
   void operator()(void* mem) const noexcept { CVodeFree(&mem); }
 };
 using NVectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDeleter>;
-using NonlinearSolverPtr =
-    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
+using NonlinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
 using CvodeMem = std::unique_ptr<void, CvodeMemDeleter>;
 
 /// Throws NumericalError naming the function and its flag (and CVODE's own message) if flag < 0.

@@ -15,7 +15,8 @@ FilmGeometry parse_geometry(const std::string& text) {
   if (text == "sphere-sphere") return FilmGeometry::sphere_sphere;
   if (text == "sphere-plane") return FilmGeometry::sphere_plane;
   if (text == "rough-plane-3d") return FilmGeometry::rough_plane_3d;
-  throw InputError("sph.geometry = \"" + text + "\" is not allowed; allowed: sphere-sphere, sphere-plane, rough-plane-3d");
+  throw InputError("sph.geometry = \"" + text +
+                   "\" is not allowed; allowed: sphere-sphere, sphere-plane, rough-plane-3d");
 }
 
 SphereMotion parse_motion(const std::string& text) {
@@ -53,24 +54,38 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     throw InputError(fmt::format("{} = {} is not a string; allowed: {}", field, toml_text(node), allowed));
   };
   auto number = [&](const char* range) { return number_of(node, field, range); };
-  if (key == "geometry") s.geometry = parse_geometry(text("sphere-sphere, sphere-plane, rough-plane-3d"));
-  else if (key == "motion") s.motion = parse_motion(text("free, prescribed"));
-  else if (key == "spacing") s.spacing = number("0 < spacing <= a quarter of the gap [m]");
-  else if (key == "c0_factor") s.c0_factor = number(">= 10");
-  else if (key == "h_ratio") s.h_ratio = number("1 <= h_ratio <= 2.5");
-  else if (key == "delta") s.delta = number("0 <= delta <= 1");
-  else if (key == "density_scale") s.density_scale = number("> 0");
-  else if (key == "domain_radius") s.domain_radius = number("4 spacings < domain_radius < radius / 2 [m]");
-  else if (key == "end_time") s.end_time = number("> 0 s");
-  else if (key == "stop_gap") s.stop_gap = number(">= 1 spacing, below the starting gap");
-  else if (key == "output_interval") s.output_interval = number(">= end_time / 1000 [s]");
-  else if (key == "asperity_radius") s.asperity_radius = number(">= 0 m");
-  else if (key == "asperity_pitch") s.asperity_pitch = number(">= 2 asperity_radius [m]");
+  if (key == "geometry")
+    s.geometry = parse_geometry(text("sphere-sphere, sphere-plane, rough-plane-3d"));
+  else if (key == "motion")
+    s.motion = parse_motion(text("free, prescribed"));
+  else if (key == "spacing")
+    s.spacing = number("0 < spacing <= a quarter of the gap [m]");
+  else if (key == "c0_factor")
+    s.c0_factor = number(">= 10");
+  else if (key == "h_ratio")
+    s.h_ratio = number("1 <= h_ratio <= 2.5");
+  else if (key == "delta")
+    s.delta = number("0 <= delta <= 1");
+  else if (key == "density_scale")
+    s.density_scale = number("> 0");
+  else if (key == "domain_radius")
+    s.domain_radius = number("4 spacings < domain_radius < radius / 2 [m]");
+  else if (key == "end_time")
+    s.end_time = number("> 0 s");
+  else if (key == "stop_gap")
+    s.stop_gap = number(">= 1 spacing, below the starting gap");
+  else if (key == "output_interval")
+    s.output_interval = number(">= end_time / 1000 [s]");
+  else if (key == "asperity_radius")
+    s.asperity_radius = number(">= 0 m");
+  else if (key == "asperity_pitch")
+    s.asperity_pitch = number(">= 2 asperity_radius [m]");
   else {
-    throw InputError(fmt::format("{} is not a known key; allowed: geometry, motion, spacing, c0_factor, h_ratio, "
-                                 "delta, density_scale, domain_radius, end_time, stop_gap, output_interval, "
-                                 "asperity_radius, asperity_pitch",
-                                 field));
+    throw InputError(
+        fmt::format("{} is not a known key; allowed: geometry, motion, spacing, c0_factor, h_ratio, "
+                    "delta, density_scale, domain_radius, end_time, stop_gap, output_interval, "
+                    "asperity_radius, asperity_pitch",
+                    field));
   }
 }
 
@@ -98,12 +113,14 @@ SphSettings read_sph_settings(const std::string& case_file, const std::vector<st
 }
 
 SphRun plan(const Case& c, double v0, const SphSettings& s) {
-  SphRun run{c, v0, s, {}, {}, s.geometry == FilmGeometry::rough_plane_3d, s.geometry == FilmGeometry::sphere_sphere,
-             0.0, 0.0, 0.0};
+  SphRun run{
+      c,   v0,  s,  {}, {}, s.geometry == FilmGeometry::rough_plane_3d, s.geometry == FilmGeometry::sphere_sphere,
+      0.0, 0.0, 0.0};
   if (run.sphere_sphere && (c.striker.radius != c.target.radius || c.striker.density != c.target.density)) {
-    throw InputError(fmt::format("sph.geometry = \"sphere-sphere\" needs equal spheres (mid-plane symmetry); "
-                                 "target.radius = {} and target.density = {} differ from the striker's",
-                                 c.target.radius, c.target.density));
+    throw InputError(
+        fmt::format("sph.geometry = \"sphere-sphere\" needs equal spheres (mid-plane symmetry); "
+                    "target.radius = {} and target.density = {} differ from the striker's",
+                    c.target.radius, c.target.density));
   }
   const double R = c.striker.radius, H0 = c.liquid.film_thickness;
   const double gap = run.sphere_sphere ? 0.5 * H0 : H0;  // sphere to plane or mid-plane
@@ -125,7 +142,8 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   require(std::isfinite(run.end_time) && run.end_time > 0.0, "sph.end_time", run.end_time, "> 0 s");
   run.output_interval = s.output_interval.value_or(std::max(crossing / 40.0, run.end_time / 1000.0));
   require(std::isfinite(run.output_interval) && run.output_interval >= run.end_time / 1000.0, "sph.output_interval",
-          run.output_interval, fmt::format(">= end_time / 1000 = {} s (at most 1000 snapshots)", run.end_time / 1000.0));
+          run.output_interval,
+          fmt::format(">= end_time / 1000 = {} s (at most 1000 snapshots)", run.end_time / 1000.0));
   run.stop_gap = s.stop_gap * dx;
   run.spec.fluid = {c.liquid.density * s.density_scale, c.liquid.viscosity, s.c0_factor * v0};
   run.spec.numerics.spacing = dx;
@@ -138,9 +156,10 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   run.spec.mass = s.motion == SphereMotion::free ? mass(c.striker) : 0.0;
   run.spec.sphere_sphere = run.sphere_sphere;
   if (!run.spatial && (s.asperity_radius != 0.0 || s.asperity_pitch != 0.0)) {
-    throw InputError(fmt::format("sph.asperity_radius = {}, sph.asperity_pitch = {}: asperities need "
-                                 "geometry = \"rough-plane-3d\" (r-z cannot hold them)",
-                                 s.asperity_radius, s.asperity_pitch));
+    throw InputError(
+        fmt::format("sph.asperity_radius = {}, sph.asperity_pitch = {}: asperities need "
+                    "geometry = \"rough-plane-3d\" (r-z cannot hold them)",
+                    s.asperity_radius, s.asperity_pitch));
   }
   if (run.spatial) {
     require(std::isfinite(s.asperity_radius) && s.asperity_radius >= 0.0 && s.asperity_radius < gap,
@@ -150,9 +169,15 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
               "sph.asperity_pitch", s.asperity_pitch,
               fmt::format("{} <= asperity_pitch < domain_radius ({} m)", 2.0 * s.asperity_radius, Rd));
     }
-    run.spec3 = RoughSphereSpec{run.spec.fluid, run.spec.numerics, R, gap, Rd, v0,
-                                     s.asperity_radius, s.asperity_radius > 0.0 ? s.asperity_pitch : 0.0,
-                                     s.motion == SphereMotion::free ? 0.25 * mass(c.striker) : 0.0};
+    run.spec3 = RoughSphereSpec{run.spec.fluid,
+                                run.spec.numerics,
+                                R,
+                                gap,
+                                Rd,
+                                v0,
+                                s.asperity_radius,
+                                s.asperity_radius > 0.0 ? s.asperity_pitch : 0.0,
+                                s.motion == SphereMotion::free ? 0.25 * mass(c.striker) : 0.0};
   }
   return run;
 }

@@ -27,17 +27,17 @@ std::string_view to_string(SphereMotion m);
 struct SphSettings {
   FilmGeometry geometry = FilmGeometry::sphere_sphere;
   SphereMotion motion = SphereMotion::free;
-  std::optional<double> spacing;           ///< dx [m]; default: a sixteenth of the film
-  double c0_factor = 600.0;                ///< C0 = c0_factor v0 (the seed's PASIMODO choice)
+  std::optional<double> spacing;  ///< dx [m]; default: a sixteenth of the film
+  double c0_factor = 600.0;       ///< C0 = c0_factor v0 (the seed's PASIMODO choice)
   double h_ratio = 1.3;
   double delta = 0.1;
-  double density_scale = 1.0;              ///< fluid density multiplier (mass scaling)
-  std::optional<double> domain_radius;     ///< [m]; default model.domain_radius, else where the gap doubles
-  std::optional<double> end_time;          ///< [s]; default: until the gap is stop_gap spacings
-  double stop_gap = 5.0;                   ///< [spacings] stop below this gap (SPH does not resolve less)
-  std::optional<double> output_interval;   ///< [s] between particle snapshots; default 1/40 of h0 / v0
-  double asperity_radius = 0.0;            ///< rough-plane-3d: hemispherical asperities [m] (0: smooth)
-  double asperity_pitch = 0.0;             ///< rough-plane-3d: their square grid's pitch [m]
+  double density_scale = 1.0;             ///< fluid density multiplier (mass scaling)
+  std::optional<double> domain_radius;    ///< [m]; default model.domain_radius, else where the gap doubles
+  std::optional<double> end_time;         ///< [s]; default: until the gap is stop_gap spacings
+  double stop_gap = 5.0;                  ///< [spacings] stop below this gap (SPH does not resolve less)
+  std::optional<double> output_interval;  ///< [s] between particle snapshots; default 1/40 of h0 / v0
+  double asperity_radius = 0.0;           ///< rough-plane-3d: hemispherical asperities [m] (0: smooth)
+  double asperity_pitch = 0.0;            ///< rough-plane-3d: their square grid's pitch [m]
 };
 
 /// Sets `key` of the [sph] table (geometry and motion parsed to their enums here, once).
@@ -53,13 +53,13 @@ struct SphRun {
   Case c;
   double v0;
   SphSettings settings;
-  SphereGapSpec spec;     ///< r-z; for rough-plane-3d the shared sizes (spec3 the rest)
+  SphereGapSpec spec;  ///< r-z; for rough-plane-3d the shared sizes (spec3 the rest)
   RoughSphereSpec spec3;
-  bool spatial;           ///< rough-plane-3d
+  bool spatial;  ///< rough-plane-3d
   bool sphere_sphere;
-  double stop_gap;        ///< [m], sphere to plane / mid-plane
-  double end_time;        ///< [s]
-  double output_interval; ///< [s]
+  double stop_gap;         ///< [m], sphere to plane / mid-plane
+  double end_time;         ///< [s]
+  double output_interval;  ///< [s]
 };
 
 /// The run of case `c` at impact speed `v0` with settings `s`.

@@ -75,7 +75,8 @@ BodyRow body_row(const SphRun& run, const Solver<D>& s) {
   const double h_c = row.gap + run.spec.domain_radius * run.spec.domain_radius / (2.0 * r_star);
   const double cut = row.gap < h_c ? 1.0 - row.gap / h_c : 0.0;
   row.force_sph = quarters * sphere.fluid_force[axis];
-  row.force_truncated_law = 6.0 * pi * run.c.liquid.viscosity * r_star * r_star * row.approach_speed / row.gap * cut * cut;
+  row.force_truncated_law =
+      6.0 * pi * run.c.liquid.viscosity * r_star * r_star * row.approach_speed / row.gap * cut * cut;
   row.gap_reference = row.approach_speed_reference = std::numeric_limits<double>::quiet_NaN();
   return row;
 }
@@ -153,13 +154,13 @@ nlohmann::json summary_json(const SphRun& run, const Solver<D>& solver, const st
   meta["v0"] = run.v0;
   meta["St"] = stokes_number(run.c, run.v0);
   meta["sph"] = settings_json(run);
-  meta["statistics"] = {{"steps", st.steps},
-                        {"neighbour_builds", st.neighbour_builds},
-                        {"removed_outflow", st.removed},
-                        {"particles", solver.particle_count()},
-                        {"fluid_particles", solver.fluid_count()},
-                        {"last_dt_limits", {{"acoustic", st.limit_acoustic}, {"viscous", st.limit_viscous},
-                                            {"force", st.limit_force}}}};
+  meta["statistics"] = {
+      {"steps", st.steps},
+      {"neighbour_builds", st.neighbour_builds},
+      {"removed_outflow", st.removed},
+      {"particles", solver.particle_count()},
+      {"fluid_particles", solver.fluid_count()},
+      {"last_dt_limits", {{"acoustic", st.limit_acoustic}, {"viscous", st.limit_viscous}, {"force", st.limit_force}}}};
   meta["stopped_by"] = stopped;
   meta["units"] = "SI";
   return meta;
@@ -171,8 +172,11 @@ void write_results(const std::filesystem::path& folder, CollisionRunResult& r) {
   io::write_table((folder / "body.csv").string(), table);
   io::write_table((folder / "body.h5").string(), table);
   const BodyRow& last = r.rows.back();
-  r.summary["final"] = {{"t", last.t}, {"gap", last.gap}, {"approach_speed", last.approach_speed},
-                        {"force_sph", last.force_sph}, {"force_truncated_law", last.force_truncated_law},
+  r.summary["final"] = {{"t", last.t},
+                        {"gap", last.gap},
+                        {"approach_speed", last.approach_speed},
+                        {"force_sph", last.force_sph},
+                        {"force_truncated_law", last.force_truncated_law},
                         {"gap_reference", number_or_null(last.gap_reference)},
                         {"approach_speed_reference", number_or_null(last.approach_speed_reference)}};
   io::AtomicFile f(folder / "summary.json");
@@ -231,8 +235,10 @@ const io::RowSchema<BodyRow>& body_schema() {
       {"gap", "m", "surface gap (sphere-sphere: between the spheres)", &BodyRow::gap},
       {"approach_speed", "m/s", "relative approach speed", &BodyRow::approach_speed},
       {"force_sph", "N", "fluid force on the sphere along the axis (reaction of the wall pairs)", &BodyRow::force_sph},
-      {"force_truncated_law", "N", "6 pi mu r*^2 V / h (1 - h/h_c)^2 at this gap and speed", &BodyRow::force_truncated_law},
-      {"gap_reference", "m", "reference solver, truncated law, same case (free sphere-sphere only)", &BodyRow::gap_reference},
+      {"force_truncated_law", "N", "6 pi mu r*^2 V / h (1 - h/h_c)^2 at this gap and speed",
+       &BodyRow::force_truncated_law},
+      {"gap_reference", "m", "reference solver, truncated law, same case (free sphere-sphere only)",
+       &BodyRow::gap_reference},
       {"approach_speed_reference", "m/s", "reference solver, as gap_reference", &BodyRow::approach_speed_reference}};
   return schema;
 }

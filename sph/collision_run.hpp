@@ -19,12 +19,12 @@ namespace pendular::sph {
 
 /// The sphere at one instant.
 struct BodyRow {
-  double t = 0.0;                  ///< [s] since the start at the film's edge
-  double gap = 0.0;                ///< [m] surface gap (sphere-sphere: between the spheres)
-  double approach_speed = 0.0;     ///< [m/s] relative
-  double force_sph = 0.0;          ///< [N] fluid force on the sphere along the axis
-  double force_truncated_law = 0.0;  ///< [N] the truncated lubrication law at this gap and speed
-  double gap_reference = 0.0;      ///< [m] reference solver (free sphere-sphere only, else NaN)
+  double t = 0.0;                         ///< [s] since the start at the film's edge
+  double gap = 0.0;                       ///< [m] surface gap (sphere-sphere: between the spheres)
+  double approach_speed = 0.0;            ///< [m/s] relative
+  double force_sph = 0.0;                 ///< [N] fluid force on the sphere along the axis
+  double force_truncated_law = 0.0;       ///< [N] the truncated lubrication law at this gap and speed
+  double gap_reference = 0.0;             ///< [m] reference solver (free sphere-sphere only, else NaN)
   double approach_speed_reference = 0.0;  ///< [m/s] as gap_reference
 };
 const io::RowSchema<BodyRow>& body_schema();
@@ -45,6 +45,7 @@ using RunProgress = std::function<void(std::size_t done, std::size_t total)>;
 /// Runs the plan (r-z, or the 3D quarter domain for rough-plane-3d) and writes its results into
 /// `folder`: body.csv, body.h5, summary.json, particles.pvd with its snapshots, sph.gp and (with
 /// gnuplot) sph.png. The folder is created only once the set-up has accepted the plan.
-CollisionRunResult run_collision(const SphRun& run, const std::filesystem::path& folder, const RunProgress& progress = {});
+CollisionRunResult run_collision(const SphRun& run, const std::filesystem::path& folder,
+                                 const RunProgress& progress = {});
 
 }  // namespace pendular::sph

@@ -20,8 +20,8 @@ namespace pendular::sph {
 
 template <int D>
 struct ParticleSet {
-  std::vector<Vec<D>> x;   ///< positions [m] (r-z: (r, z))
-  std::vector<double> V;   ///< volumes m/rho [m^D, or m^2 per radian-free area in r-z]
+  std::vector<Vec<D>> x;  ///< positions [m] (r-z: (r, z))
+  std::vector<double> V;  ///< volumes m/rho [m^D, or m^2 per radian-free area in r-z]
 };
 
 /// grad_a W_ab for the pair, x_ab = x_a - x_b.
@@ -45,7 +45,7 @@ std::vector<Eigen::Matrix<double, D, D>> gradient_correction(const ParticleSet<D
     // singular moment matrix (an isolated particle, or a line of them): no correction
     const double scale = std::pow(M.norm(), D);
     L[a] = std::abs(M.determinant()) > 1e-10 * scale ? Eigen::Matrix<double, D, D>(M.inverse())
-                                                      : Eigen::Matrix<double, D, D>::Identity();
+                                                     : Eigen::Matrix<double, D, D>::Identity();
   }
   return L;
 }
@@ -53,8 +53,7 @@ std::vector<Eigen::Matrix<double, D, D>> gradient_correction(const ParticleSet<D
 /// Corrected gradient of a scalar field at every particle.
 template <int D>
 std::vector<Vec<D>> corrected_gradient(const ParticleSet<D>& p, const std::vector<double>& f, const WendlandC2<D>& W,
-                                       const CellList<D>& cells,
-                                       const std::vector<Eigen::Matrix<double, D, D>>& L) {
+                                       const CellList<D>& cells, const std::vector<Eigen::Matrix<double, D, D>>& L) {
   std::vector<Vec<D>> g(p.x.size(), Vec<D>::Zero());
   for (std::size_t a = 0; a < p.x.size(); ++a) {
     cells.for_each_neighbour(a, [&](std::size_t b) {
@@ -82,8 +81,7 @@ std::vector<double> morris_laplacian(const ParticleSet<D>& p, const std::vector<
 /// r-z divergence of a velocity (u_r, u_z): d u_r/dr + d u_z/dz (corrected gradients) + u_r / r.
 inline std::vector<double> axisymmetric_divergence(const ParticleSet<2>& p, const std::vector<double>& u_r,
                                                    const std::vector<double>& u_z, const WendlandC2<2>& W,
-                                                   const CellList<2>& cells,
-                                                   const std::vector<Eigen::Matrix2d>& L) {
+                                                   const CellList<2>& cells, const std::vector<Eigen::Matrix2d>& L) {
   const auto g_r = corrected_gradient(p, u_r, W, cells, L);
   const auto g_z = corrected_gradient(p, u_z, W, cells, L);
   std::vector<double> div(p.x.size());

@@ -76,7 +76,8 @@ System<2> pipe(const PipeSpec& spec) {
   for (int k = 0; k < spec.along; ++k) {
     const double z = (k + 0.5) * dx;
     for (int i = 0; i < spec.across; ++i) s.add_fluid(Vec<2>((i + 0.5) * dx, z), dx * dx);
-    for (int j = 0; j < layers; ++j) s.add_wall(Vec<2>(radius + (j + 0.5) * dx, z), dx * dx, 0, Vec<2>(-1.0, 0.0), (j + 0.5) * dx);
+    for (int j = 0; j < layers; ++j)
+      s.add_wall(Vec<2>(radius + (j + 0.5) * dx, z), dx * dx, 0, Vec<2>(-1.0, 0.0), (j + 0.5) * dx);
   }
   return s;
 }
@@ -153,7 +154,8 @@ System<2> sphere_gap(const SphereGapSpec& spec) {
     const double dz = gap / rows;
     for (int j = 0; j < rows; ++j) s.add_fluid(Vec<2>(r, (j + 0.5) * dz), dx * dz);
     if (!spec.sphere_sphere) {
-      for (int j = 0; j < layers; ++j) s.add_wall(Vec<2>(r, -(j + 0.5) * dx), dx * dx, 1, Vec<2>(0.0, 1.0), (j + 0.5) * dx);
+      for (int j = 0; j < layers; ++j)
+        s.add_wall(Vec<2>(r, -(j + 0.5) * dx), dx * dx, 1, Vec<2>(0.0, 1.0), (j + 0.5) * dx);
     }
   }
   // sphere layers: arcs at R - (k + 1/2) dx, one particle per dx of arc, out to r = Rd

@@ -37,8 +37,10 @@ template <int D>
 inline void minimum_image(Vec<D>& d, const std::vector<Periodic>& periodic) {
   for (const Periodic& pd : periodic) {
     const double L = pd.upper - pd.lower;
-    if (d[pd.axis] > 0.5 * L) d[pd.axis] -= L;
-    else if (d[pd.axis] < -0.5 * L) d[pd.axis] += L;
+    if (d[pd.axis] > 0.5 * L)
+      d[pd.axis] -= L;
+    else if (d[pd.axis] < -0.5 * L)
+      d[pd.axis] += L;
   }
 }
 
@@ -330,7 +332,8 @@ void Solver<D>::evaluate(double t) {
     const RigidBody<D>& b = s_.bodies[k];
     if (b.prescribed_velocity) {
       const double e = 1e-6 * std::max(dt_next_, 1e-12);
-      body_acc_[k] = (b.prescribed_velocity(t + e) - b.prescribed_velocity(std::max(t - e, 0.0))) / (t + e - std::max(t - e, 0.0));
+      body_acc_[k] =
+          (b.prescribed_velocity(t + e) - b.prescribed_velocity(std::max(t - e, 0.0))) / (t + e - std::max(t - e, 0.0));
     } else if (b.is_free()) {
       body_acc_[k] = b.fluid_force.cwiseProduct(b.free_axes) / b.mass;
     } else {
@@ -448,7 +451,8 @@ void Solver<D>::second_pass() {
         // corrected, still antisymmetric: (p_a w_a L_a + p_b w_b L_b) grad W (walls: L_a)
         const auto& Lb = wall ? correction_[a] : correction_[b];
         const Vec<D> pressure_pair = (-Vb * inv_rho_wa * F) * (pa_wa * correction_[a] + (p_[b] * w_[b]) * Lb) * x_ab;
-        const double scale = wall ? 2.0 * laplacian_scale_[a] : 4.0 / (1.0 / laplacian_scale_[a] + 1.0 / laplacian_scale_[b]);
+        const double scale =
+            wall ? 2.0 * laplacian_scale_[a] : 4.0 / (1.0 / laplacian_scale_[a] + 1.0 / laplacian_scale_[b]);
         const double viscous = nu_a * Vb * scale * F * r2 * inverse;
         Vec<D> pair = pressure_pair + viscous * u_ab;
         // r-z: this pair's share of nu (1/r) du/dr, the corrected gradient's (L grad W) . e_r
@@ -522,7 +526,7 @@ void Solver<D>::step(double not_after) {
     x_[a] += dt * u_half[a];
     u_[a] = u_half[a] + half * acc_[a];  // predicted velocity for the evaluation
     u_[a][0] /= 1.0 + half * hoop_rate_[a];
-    rho_[a] += dt * drho_[a];     // predicted density
+    rho_[a] += dt * drho_[a];  // predicted density
   }
   // bodies: kinematic at the midpoint velocity, free by the same kick-drift-kick
   std::vector<Vec<D>> body_half(s_.bodies.size());
@@ -548,7 +552,7 @@ void Solver<D>::step(double not_after) {
   if (neighbours_stale()) {
     // a rebuild may remove and reorder fluid particles: carry the half-step state along
     for (std::size_t a = 0; a < nf_; ++a) {
-      acc_[a] = u_half[a];   // borrowed as storage through the compaction
+      acc_[a] = u_half[a];  // borrowed as storage through the compaction
       drho_[a] = rho_half[a];
     }
     build_neighbours();

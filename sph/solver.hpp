@@ -20,17 +20,17 @@
 ///      (mu / rho_a) sum_b 2 V_b (u_a - u_b) x_ab . grad W_ab / (r^2 + 0.01 h^2),
 ///    in r-z the meridian-plane Laplacian, to which nu (1/r) du/dr (the corrected gradient, pair
 ///    by pair) is added: the conservative (1/r) div(r grad u) with signed radii gives ghost
-///    pairs across the axis negative weights, which was unstable. Optionally (Numerics::normalise_laplacian) each pair is scaled by 2 / (K_a + K_b),
-///    K_a = -(1/D) sum_b V_b r^4 F / (r^2 + 0.01 h^2), the operator's own response to a quadratic
-///    (K = 1 for the exact Laplacian): this removes the few-percent bias the Morris operator has
-///    at a fixed h / dx (3.7 % at 1.3, rung 0), keeping the pairs antisymmetric; the r-z hoop terms p_a / (rho_a r_a) - nu u_r,a / r_a^2 (the latter Crank-Nicolson in
-///    the step: near the axis it is stiffer than the viscous time step allows) complete the radial
-///    equation (Du_r/Dt = -dp/dr / rho + nu [lap u_r + (1/r) du_r/dr - u_r / r^2]);
+///    pairs across the axis negative weights, which was unstable. Optionally (Numerics::normalise_laplacian) each pair
+///    is scaled by 2 / (K_a + K_b), K_a = -(1/D) sum_b V_b r^4 F / (r^2 + 0.01 h^2), the operator's own response to a
+///    quadratic (K = 1 for the exact Laplacian): this removes the few-percent bias the Morris operator has at a fixed h
+///    / dx (3.7 % at 1.3, rung 0), keeping the pairs antisymmetric; the r-z hoop terms p_a / (rho_a r_a) - nu u_r,a /
+///    r_a^2 (the latter Crank-Nicolson in the step: near the axis it is stiffer than the viscous time step allows)
+///    complete the radial equation (Du_r/Dt = -dp/dr / rho + nu [lap u_r + (1/r) du_r/dr - u_r / r^2]);
 ///  - walls: boundary particles of rigid bodies, no slip by the per-pair mirror velocity
 ///    u_b = v_w - (d_b / d_a)(u_a - v_w), d the distances to the wall surface (Morris, Fox & Zhu
-///    1997; d_b = d_a is the plain mirror 2 v_w - u_a of SPHinXsys), pressure extrapolated from the fluid (Adami, Hu & Adams
-///    2012, J. Comput. Phys. 231, 7057): p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf)
-///    / sum_f W_wf, density from the inverse Tait law;
+///    1997; d_b = d_a is the plain mirror 2 v_w - u_a of SPHinXsys), pressure extrapolated from the fluid (Adami, Hu &
+///    Adams 2012, J. Comput. Phys. 231, 7057): p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf) / sum_f W_wf,
+///    density from the inverse Tait law;
 ///  - the force on a body is the exact reaction of the fluid-wall pair terms, -sum m_a a_ab
 ///    (in r-z m_a is the ring mass, so F_z = sum f_z 2 pi r);
 ///  - time step dt = min(cfl h / (c_max + |v|_max), 0.125 (2/D) h^2 / nu, 0.25 sqrt(h / |a|_max)),
@@ -48,7 +48,7 @@ namespace pendular::sph {
 struct SolverStatistics {
   long steps = 0;
   long neighbour_builds = 0;
-  long removed = 0;       ///< fluid particles that left the domain (keep_fluid)
+  long removed = 0;  ///< fluid particles that left the domain (keep_fluid)
   double limit_acoustic = 0.0, limit_viscous = 0.0, limit_force = 0.0;  ///< last step's limits [s]
 };
 
@@ -117,11 +117,12 @@ class Solver {
   std::vector<Vec<D>> x_, u_, grad_rho_;
   std::vector<double> rho_, p_, vol_, w_;
   std::vector<double> laplacian_scale_;
-  std::vector<Vec<D>> reflection_;  ///< +-1 per axis: the mirrors a ghost point went through  ///< 1 / K_a, the Laplacian's normalisation (fluid)
-  std::vector<int> kind_;  ///< -1 fluid (or its ghost), else body index
-  std::vector<double> mass_;  ///< real particles
-  std::vector<Vec<D>> normal_;  ///< boundary points: wall normal (mirrored for ghosts)
-  std::vector<double> depth_;   ///< boundary points: depth behind the wall surface
+  std::vector<Vec<D>> reflection_;  ///< +-1 per axis: the mirrors a ghost point went through  ///< 1 / K_a, the
+                                    ///< Laplacian's normalisation (fluid)
+  std::vector<int> kind_;           ///< -1 fluid (or its ghost), else body index
+  std::vector<double> mass_;        ///< real particles
+  std::vector<Vec<D>> normal_;      ///< boundary points: wall normal (mirrored for ghosts)
+  std::vector<double> depth_;       ///< boundary points: depth behind the wall surface
   // ghosts: the real point they mirror and the mirrors applied (bit k: mirror k)
   std::vector<std::size_t> ghost_source_;
   std::vector<unsigned> ghost_mirrors_;
@@ -129,8 +130,8 @@ class Solver {
   std::vector<Vec<D>> acc_;
   std::vector<double> drho_, div_;
   std::vector<Eigen::Matrix<double, D, D>> correction_;  ///< Bonet-Lok L_a
-  std::vector<double> hoop_rate_;  ///< r-z: nu / r^2 of the viscous hoop term (0 otherwise)
-  std::vector<Vec<D>> body_acc_;  ///< per body, for the wall pressure (Adami's a_w)
+  std::vector<double> hoop_rate_;                        ///< r-z: nu / r^2 of the viscous hoop term (0 otherwise)
+  std::vector<Vec<D>> body_acc_;                         ///< per body, for the wall pressure (Adami's a_w)
 
   VerletList<D> list_;
   // per listed pair of a fluid centre, from the first pass for the second: F = (dW/dr) / r

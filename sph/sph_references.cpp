@@ -102,7 +102,7 @@ RoughSphereCase sphere_plane_3d_case(int gap_over_dx, bool rough) {
 FreeSphereCase free_sphere_case(int half_gap_over_dx) {
   const double h0 = 80e-6, R = 8e-3, r_star = 0.5 * R, v0 = 0.05, mu = 3.0, rho_s = 7960.0;
   const double H0 = 2.0 * h0;
-  const double rho = 0.1 * mu / (v0 * H0);  // Re = rho v0 H0 / mu = 0.1 (density scaled)
+  const double rho = 0.1 * mu / (v0 * H0);         // Re = rho v0 H0 / mu = 0.1 (density scaled)
   const double Rd = std::sqrt(2.0 * r_star * H0);  // the gap has doubled at the domain edge
   const double H_end = 2.0 * 5.0 / 8.0 * h0;
   const double p_max = 3.0 * mu * r_star * v0 / (H_end * H_end);

@@ -96,10 +96,10 @@ RoughSphereCase sphere_plane_3d_case(int gap_over_dx, bool rough);
 
 /// Two equal free spheres closing through their film (the mid-plane a mirror), no contact.
 struct FreeSphereCase {
-  SphereGapSpec spec;      ///< one sphere, free, at half the approach speed
-  double approach_speed;   ///< v0, relative [m/s]
-  double sphere_density;   ///< [kg/m^3]
-  double end_time;         ///< when the half gap is about 5 / 8 of its start
+  SphereGapSpec spec;     ///< one sphere, free, at half the approach speed
+  double approach_speed;  ///< v0, relative [m/s]
+  double sphere_density;  ///< [kg/m^3]
+  double end_time;        ///< when the half gap is about 5 / 8 of its start
 };
 /// Half gap h0 = 80 um of `half_gap_over_dx` spacings, R = 8 mm, R_d where the gap has doubled,
 /// steel spheres at 0.05 m/s in a 3 Pa s film (St = 0.47), fluid density scaled to Re = 0.1.

@@ -50,21 +50,21 @@ struct Periodic {
 };
 
 struct FluidProperties {
-  double density;     ///< rho0 [kg/m^3]
-  double viscosity;   ///< mu [Pa s]
-  double sound_speed; ///< C0 [m/s]
+  double density;      ///< rho0 [kg/m^3]
+  double viscosity;    ///< mu [Pa s]
+  double sound_speed;  ///< C0 [m/s]
 };
 
 struct Numerics {
-  double spacing;             ///< initial particle spacing dx [m]
-  double h_ratio = 1.3;       ///< smoothing length h / dx
-  double delta = 0.1;         ///< delta-SPH coefficient (Antuono et al. 2010)
-  double cfl = 0.25;          ///< acoustic Courant number: dt <= cfl h / (c_max + |v|_max)
+  double spacing;        ///< initial particle spacing dx [m]
+  double h_ratio = 1.3;  ///< smoothing length h / dx
+  double delta = 0.1;    ///< delta-SPH coefficient (Antuono et al. 2010)
+  double cfl = 0.25;     ///< acoustic Courant number: dt <= cfl h / (c_max + |v|_max)
   /// dt <= viscous_factor (2 / D) h^2 / nu: 0.125 h^2 / nu in 2D (PySPH, GPUSPH); in 3D the
   /// normalised Morris operator with 0.125 went unstable in the rest test, 0.083 is stable
   double viscous_factor = 0.125;
-  double force_factor = 0.25;     ///< dt <= force_factor sqrt(h / |a|_max)
-  double skin = 0.15;         ///< Verlet-list skin, as a fraction of the kernel support
+  double force_factor = 0.25;  ///< dt <= force_factor sqrt(h / |a|_max)
+  double skin = 0.15;          ///< Verlet-list skin, as a fraction of the kernel support
   /// No slip: the wall particle b takes u_b = v_w - (d_b / d_a)(u_a - v_w) for fluid particle a
   /// (Morris, Fox & Zhu 1997), the factor 1 + d_b / d_a capped at this (2: the plain mirror).
   double no_slip_cap = 4.0;

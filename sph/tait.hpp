@@ -15,17 +15,13 @@ struct TaitEquation {
   double gamma = 7.0;  ///< Tait exponent [-]
 
   [[nodiscard]] double stiffness() const noexcept { return rho0 * c0 * c0 / gamma; }
-  [[nodiscard]] double pressure(double rho) const noexcept {
-    return stiffness() * (std::pow(rho / rho0, gamma) - 1.0);
-  }
+  [[nodiscard]] double pressure(double rho) const noexcept { return stiffness() * (std::pow(rho / rho0, gamma) - 1.0); }
   /// The inverse; pressures at or below -B (infinite tension) map to a vanishing density floor.
   [[nodiscard]] double density(double p) const noexcept {
     const double s = 1.0 + p / stiffness();
     return rho0 * std::pow(s > 1e-6 ? s : 1e-6, 1.0 / gamma);
   }
-  [[nodiscard]] double sound_speed(double rho) const noexcept {
-    return c0 * std::pow(rho / rho0, 0.5 * (gamma - 1.0));
-  }
+  [[nodiscard]] double sound_speed(double rho) const noexcept { return c0 * std::pow(rho / rho0, 0.5 * (gamma - 1.0)); }
 };
 
 }  // namespace pendular::sph

@@ -14,18 +14,20 @@ std::optional<std::string> unsupported(const Case& c, SolverKind solver) {
     case SolverKind::closed_form: {
       if (effects) break;
       if (c.model.time_limit) {
-        return fmt::format("--solver {}: model.time_limit is not supported (the closed form has no time); "
-                           "use --solver reference",
-                           name);
+        return fmt::format(
+            "--solver {}: model.time_limit is not supported (the closed form has no time); "
+            "use --solver reference",
+            name);
       }
       if (!traits(c.model.lubrication).film_integral) {
         std::string allowed;
         for (const auto& law : lubrication_laws.rows) {
           if (law.traits.film_integral) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", law.name);
         }
-        return fmt::format("--solver {}: model.lubrication = \"{}\" has no closed form (its viscous force acts in "
-                           "contact); allowed: {}",
-                           name, to_string(c.model.lubrication), allowed);
+        return fmt::format(
+            "--solver {}: model.lubrication = \"{}\" has no closed form (its viscous force acts in "
+            "contact); allowed: {}",
+            name, to_string(c.model.lubrication), allowed);
       }
       return std::nullopt;
     }
@@ -33,8 +35,8 @@ std::optional<std::string> unsupported(const Case& c, SolverKind solver) {
       if (effects) break;
       return std::nullopt;
   }
-  return fmt::format("--solver {}: [model.effects] are model terms of the reference solver only; use --solver reference",
-                     name);
+  return fmt::format(
+      "--solver {}: [model.effects] are model terms of the reference solver only; use --solver reference", name);
 }
 
 void require_supported(const Case& c, SolverKind solver) {

@@ -24,13 +24,11 @@ bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 
 void validate_sphere(const Sphere& s, std::string_view table) {
   auto name = [&](std::string_view key) { return fmt::format("{}.{}", table, key); };
-  require(positive_finite(s.radius) && s.radius < 10.0, name("radius"), s.radius,
-          "0 < radius < 10 m");
+  require(positive_finite(s.radius) && s.radius < 10.0, name("radius"), s.radius, "0 < radius < 10 m");
   require(positive_finite(s.density), name("density"), s.density, "density > 0 kg/m^3");
-  require(positive_finite(s.youngs_modulus), name("youngs_modulus"), s.youngs_modulus,
-          "youngs_modulus > 0 Pa");
-  require(std::isfinite(s.poisson_ratio) && s.poisson_ratio > -1.0 && s.poisson_ratio < 0.5,
-          name("poisson_ratio"), s.poisson_ratio, "-1 < poisson_ratio < 0.5");
+  require(positive_finite(s.youngs_modulus), name("youngs_modulus"), s.youngs_modulus, "youngs_modulus > 0 Pa");
+  require(std::isfinite(s.poisson_ratio) && s.poisson_ratio > -1.0 && s.poisson_ratio < 0.5, name("poisson_ratio"),
+          s.poisson_ratio, "-1 < poisson_ratio < 0.5");
 }
 
 }  // namespace
@@ -43,26 +41,23 @@ void validate_materials(const Case& c) {
   const Liquid& l = c.liquid;
   require(positive_finite(l.viscosity), "liquid.viscosity", l.viscosity, "viscosity > 0 Pa s");
   const double r_star = reduced_radius(c);
-  require(positive_finite(l.film_thickness) && l.film_thickness < r_star,
-          "liquid.film_thickness", l.film_thickness,
+  require(positive_finite(l.film_thickness) && l.film_thickness < r_star, "liquid.film_thickness", l.film_thickness,
           fmt::format("0 < film_thickness < reduced radius ({} m)", r_star));
-  require(positive_finite(l.surface_tension), "liquid.surface_tension", l.surface_tension,
-          "surface_tension > 0 N/m");
+  require(positive_finite(l.surface_tension), "liquid.surface_tension", l.surface_tension, "surface_tension > 0 N/m");
   require(positive_finite(l.density), "liquid.density", l.density, "density > 0 kg/m^3");
 }
 
 void validate_model(const Case& c) {
   const Model& m = c.model;
   const double h0 = c.liquid.film_thickness;
-  require(positive_finite(m.glass_transition_pressure), "model.glass_transition_pressure",
-          m.glass_transition_pressure, "glass_transition_pressure > 0 Pa");
+  require(positive_finite(m.glass_transition_pressure), "model.glass_transition_pressure", m.glass_transition_pressure,
+          "glass_transition_pressure > 0 Pa");
   if (traits(m.min_separation).uses_roughness) {
-    require(positive_finite(m.roughness) && m.roughness < h0, "model.roughness", m.roughness,
-            fmt::format("0 < roughness < film_thickness ({} m) for min_separation = {}", h0,
-                        to_string(m.min_separation)));
+    require(
+        positive_finite(m.roughness) && m.roughness < h0, "model.roughness", m.roughness,
+        fmt::format("0 < roughness < film_thickness ({} m) for min_separation = {}", h0, to_string(m.min_separation)));
   } else {
-    require(std::isfinite(m.roughness) && m.roughness >= 0.0, "model.roughness", m.roughness,
-            "roughness >= 0 m");
+    require(std::isfinite(m.roughness) && m.roughness >= 0.0, "model.roughness", m.roughness, "roughness >= 0 m");
   }
   if (m.lubrication == Lubrication::truncated) {
     const double r_star = reduced_radius(c);
@@ -71,8 +66,7 @@ void validate_model(const Case& c) {
             fmt::format("0 < domain_radius < reduced radius ({} m)", r_star));
   }
   if (m.time_limit) {
-    require(positive_finite(*m.time_limit), "model.time_limit", *m.time_limit,
-            "time_limit > 0 s");
+    require(positive_finite(*m.time_limit), "model.time_limit", *m.time_limit, "time_limit > 0 s");
   }
 }
 
@@ -88,14 +82,15 @@ void validate_effects(const Case& c) {
       for (const auto& law : lubrication_laws.rows) {
         if (law.traits.film_law) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", law.name);
       }
-      throw InputError(fmt::format("model.effects.{} = {} needs a film law; lubrication = {} has none it can "
-                                   "change (allowed: {})",
-                                   spec.key, e.*spec.value, to_string(m.lubrication), allowed));
+      throw InputError(
+          fmt::format("model.effects.{} = {} needs a film law; lubrication = {} has none it can "
+                      "change (allowed: {})",
+                      spec.key, e.*spec.value, to_string(m.lubrication), allowed));
     }
   }
   if (e.bridge()) {
-    const double rupture = kernels::rupture_distance(
-        e.contact_angle, kernels::bridge_volume(e.bridge_volume, reduced_radius(c), h0));
+    const double rupture =
+        kernels::rupture_distance(e.contact_angle, kernels::bridge_volume(e.bridge_volume, reduced_radius(c), h0));
     require(rupture > h0, "model.effects.bridge_volume", e.bridge_volume,
             fmt::format("a bridge that outlasts the film: (1 + theta/2) (c_V pi r* h0^2)^(1/3) = {} m must exceed "
                         "film_thickness = {} m",
@@ -104,8 +99,8 @@ void validate_effects(const Case& c) {
 }
 
 void validate_solver(const Case& c) {
-  require(std::isfinite(c.solver.rtol) && c.solver.rtol >= 1e-14 && c.solver.rtol <= 1e-3,
-          "solver.rtol", c.solver.rtol, "1e-14 <= rtol <= 1e-3");
+  require(std::isfinite(c.solver.rtol) && c.solver.rtol >= 1e-14 && c.solver.rtol <= 1e-3, "solver.rtol", c.solver.rtol,
+          "1e-14 <= rtol <= 1e-3");
   require(c.solver.max_steps >= 1000 && c.solver.max_steps <= 1000000000, "solver.max_steps",
           static_cast<double>(c.solver.max_steps), "1000 <= max_steps <= 1e9");
   const DemSettings& d = c.solver.dem;
@@ -134,9 +129,7 @@ double reduced_mass(const Case& c) {
 }
 
 double effective_modulus(const Case& c) {
-  auto compliance = [](const Sphere& s) {
-    return (1.0 - s.poisson_ratio * s.poisson_ratio) / s.youngs_modulus;
-  };
+  auto compliance = [](const Sphere& s) { return (1.0 - s.poisson_ratio * s.poisson_ratio) / s.youngs_modulus; };
   return 1.0 / (compliance(c.striker) + compliance(c.target));
 }
 
@@ -151,8 +144,7 @@ double impact_speed(const Case& c, double St) {
 }
 
 double capillary_number(const Case& c, double v0) {
-  return 3.0 * c.liquid.viscosity * v0 * reduced_radius(c) /
-         (c.liquid.surface_tension * c.liquid.film_thickness);
+  return 3.0 * c.liquid.viscosity * v0 * reduced_radius(c) / (c.liquid.surface_tension * c.liquid.film_thickness);
 }
 
 }  // namespace pendular

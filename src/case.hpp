@@ -13,10 +13,10 @@ namespace pendular {
 
 /// One sphere's material and size.
 struct Sphere {
-  double radius = 12.7e-3;         ///< r [m]
-  double density = 7960.0;         ///< rho_s [kg/m^3]
-  double youngs_modulus = 200e9;   ///< E [Pa]
-  double poisson_ratio = 0.265;    ///< nu [-]
+  double radius = 12.7e-3;        ///< r [m]
+  double density = 7960.0;        ///< rho_s [kg/m^3]
+  double youngs_modulus = 200e9;  ///< E [Pa]
+  double poisson_ratio = 0.265;   ///< nu [-]
 };
 
 /// The liquid film on the target sphere.
@@ -49,7 +49,7 @@ struct DemSettings {
   long stride = 1000;                      ///< output every `stride` steps
   DemReadout readout = DemReadout::paper;  ///< how the outcome is read (see dem/dem.hpp)
   DemScheme scheme = DemScheme::plain;
-  double t_end = 0.2;                      ///< stop after this time from film contact [s]
+  double t_end = 0.2;  ///< stop after this time from film contact [s]
 };
 
 /// Numerical settings of the solvers.
@@ -63,9 +63,9 @@ struct SolverSettings {
 
 struct Case {
   std::string name = "stainless-steel-smooth";  ///< preset name or file it came from
-  Sphere striker;                  ///< sphere i, dry, moving at v0
-  Sphere target;                   ///< sphere j, wetted, at rest
-  double restitution_dry = 0.90;   ///< e_dry of the pair [-], in (0, 1]
+  Sphere striker;                               ///< sphere i, dry, moving at v0
+  Sphere target;                                ///< sphere j, wetted, at rest
+  double restitution_dry = 0.90;                ///< e_dry of the pair [-], in (0, 1]
   Liquid liquid;
   Model model;
   SolverSettings solver;

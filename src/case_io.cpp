@@ -27,28 +27,37 @@ Enum choice(const toml::node& node, const std::string& field, const ChoiceTable<
   return parse_choice(table, field, text(node, field));
 }
 
-void unknown_key(const std::string& field) {
-  throw InputError(fmt::format("{} is not a known case key", field));
-}
+void unknown_key(const std::string& field) { throw InputError(fmt::format("{} is not a known case key", field)); }
 
-void apply_sphere_key(Sphere& s, double* restitution, const std::string& table,
-                      const std::string& key, const toml::node& node) {
+void apply_sphere_key(Sphere& s, double* restitution, const std::string& table, const std::string& key,
+                      const toml::node& node) {
   const std::string field = table + "." + key;
-  if (key == "radius") s.radius = number(node, field);
-  else if (key == "density") s.density = number(node, field);
-  else if (key == "youngs_modulus") s.youngs_modulus = number(node, field);
-  else if (key == "poisson_ratio") s.poisson_ratio = number(node, field);
-  else if (key == "restitution_dry" && restitution) *restitution = number(node, field);
-  else unknown_key(field);
+  if (key == "radius")
+    s.radius = number(node, field);
+  else if (key == "density")
+    s.density = number(node, field);
+  else if (key == "youngs_modulus")
+    s.youngs_modulus = number(node, field);
+  else if (key == "poisson_ratio")
+    s.poisson_ratio = number(node, field);
+  else if (key == "restitution_dry" && restitution)
+    *restitution = number(node, field);
+  else
+    unknown_key(field);
 }
 
 void apply_liquid_key(Liquid& l, const std::string& key, const toml::node& node) {
   const std::string field = "liquid." + key;
-  if (key == "viscosity") l.viscosity = number(node, field);
-  else if (key == "film_thickness") l.film_thickness = number(node, field);
-  else if (key == "surface_tension") l.surface_tension = number(node, field);
-  else if (key == "density") l.density = number(node, field);
-  else unknown_key(field);
+  if (key == "viscosity")
+    l.viscosity = number(node, field);
+  else if (key == "film_thickness")
+    l.film_thickness = number(node, field);
+  else if (key == "surface_tension")
+    l.surface_tension = number(node, field);
+  else if (key == "density")
+    l.density = number(node, field);
+  else
+    unknown_key(field);
 }
 
 /// One key of [model.effects] (strength 0 = off), by its row in effect_specs. A value out of its
@@ -60,8 +69,8 @@ void apply_effect_key(Effects& e, const std::string& key, const toml::node& node
     const auto form = node.value<std::string>();
     const auto value = form ? capillary_forms.find(*form) : std::nullopt;
     if (!value) {
-      throw InputError(fmt::format("{} = {} is not allowed; allowed: {}", field, toml_text(node),
-                                   capillary_forms.allowed(true)));
+      throw InputError(
+          fmt::format("{} = {} is not allowed; allowed: {}", field, toml_text(node), capillary_forms.allowed(true)));
     }
     e.capillary_form = *value;
     return;
@@ -103,35 +112,44 @@ void apply_model_key(Model& m, const std::string& key, const toml::node& node) {
 }
 
 /// Applies one table of keys; target keys are collected for after [sphere] is known.
-void apply_table(Case& c, toml::table& target_overrides, const std::string& table,
-                 const toml::table& keys) {
+void apply_table(Case& c, toml::table& target_overrides, const std::string& table, const toml::table& keys) {
   for (const auto& [k, node] : keys) {
     const std::string key(k.str());
-    if (table == "sphere") apply_sphere_key(c.striker, &c.restitution_dry, table, key, node);
+    if (table == "sphere")
+      apply_sphere_key(c.striker, &c.restitution_dry, table, key, node);
     else if (table == "target") {
       Sphere probe;
       apply_sphere_key(probe, nullptr, table, key, node);  // checks name and type now
       target_overrides.insert_or_assign(key, node);
-    } else if (table == "liquid") apply_liquid_key(c.liquid, key, node);
-    else if (table == "model") apply_model_key(c.model, key, node);
+    } else if (table == "liquid")
+      apply_liquid_key(c.liquid, key, node);
+    else if (table == "model")
+      apply_model_key(c.model, key, node);
     else if (table == "solver") {
-      if (key == "rtol") c.solver.rtol = number(node, "solver.rtol");
-      else if (key == "max_steps") c.solver.max_steps = static_cast<long>(number(node, "solver.max_steps"));
-      else unknown_key("solver." + key);
+      if (key == "rtol")
+        c.solver.rtol = number(node, "solver.rtol");
+      else if (key == "max_steps")
+        c.solver.max_steps = static_cast<long>(number(node, "solver.max_steps"));
+      else
+        unknown_key("solver." + key);
     } else {
-      throw InputError(fmt::format("[{}] is not a known case table; allowed: sphere, target, "
-                                   "liquid, model, solver (and sph for `pendular sph`)", table));
+      throw InputError(
+          fmt::format("[{}] is not a known case table; allowed: sphere, target, "
+                      "liquid, model, solver (and sph for `pendular sph`)",
+                      table));
     }
   }
 }
 
-void require_keys(const toml::table& file, const std::string& table,
-                  std::initializer_list<const char*> keys, const std::string& path) {
+void require_keys(const toml::table& file, const std::string& table, std::initializer_list<const char*> keys,
+                  const std::string& path) {
   const toml::table* t = file[table].as_table();
   for (const char* key : keys) {
     if (!t || !t->contains(key)) {
-      throw InputError(fmt::format("case file {}: {}.{} is missing (every key of [sphere] and "
-                                   "[liquid] must be given)", path, table, key));
+      throw InputError(
+          fmt::format("case file {}: {}.{} is missing (every key of [sphere] and "
+                      "[liquid] must be given)",
+                      path, table, key));
     }
   }
 }
@@ -147,18 +165,15 @@ Case load_case(const CaseSource& source) {
     try {
       file = toml::parse_file(*source.file);
     } catch (const toml::parse_error& err) {
-      throw InputError(fmt::format("case file {}: {} (line {})", *source.file, err.description(),
-                                   err.source().begin.line));
+      throw InputError(
+          fmt::format("case file {}: {} (line {})", *source.file, err.description(), err.source().begin.line));
     }
-    require_keys(file, "sphere",
-                 {"radius", "density", "youngs_modulus", "poisson_ratio", "restitution_dry"},
+    require_keys(file, "sphere", {"radius", "density", "youngs_modulus", "poisson_ratio", "restitution_dry"},
                  *source.file);
-    require_keys(file, "liquid", {"viscosity", "film_thickness", "surface_tension", "density"},
-                 *source.file);
+    require_keys(file, "liquid", {"viscosity", "film_thickness", "surface_tension", "density"}, *source.file);
     for (const auto& [name, node] : file) {
       const toml::table* t = node.as_table();
-      if (!t) throw InputError(fmt::format("case file {}: {} must be a table", *source.file,
-                                           name.str()));
+      if (!t) throw InputError(fmt::format("case file {}: {} must be a table", *source.file, name.str()));
       if (name.str() == "sph") continue;  // read by `pendular sph`
       apply_table(c, target_overrides, std::string(name.str()), *t);
     }
@@ -207,11 +222,12 @@ nlohmann::json to_json(const Case& c) {
   j["model"]["effects"] = effects;
   j["solver"] = {{"rtol", c.solver.rtol},
                  {"max_steps", c.solver.max_steps},
-                 {"dem", {{"dt", c.solver.dem.dt},
-                          {"stride", c.solver.dem.stride},
-                          {"readout", to_string(c.solver.dem.readout)},
-                          {"scheme", to_string(c.solver.dem.scheme)},
-                          {"t_end", c.solver.dem.t_end}}}};
+                 {"dem",
+                  {{"dt", c.solver.dem.dt},
+                   {"stride", c.solver.dem.stride},
+                   {"readout", to_string(c.solver.dem.readout)},
+                   {"scheme", to_string(c.solver.dem.scheme)},
+                   {"t_end", c.solver.dem.t_end}}}};
   return j;
 }
 

@@ -105,7 +105,8 @@ CollisionModel::CollisionModel(const Case& c, double v0, std::optional<double> s
     if (e.capillary > 0.0) {
       capture_e_max_ = c.restitution_dry;
       if (e.edry_velocity > 0.0) {
-        capture_e_max_ = std::min(1.0, capture_e_max_ * (1.0 + e.edry_velocity * std::pow(e.edry_reference_speed, 0.2)));
+        capture_e_max_ =
+            std::min(1.0, capture_e_max_ * (1.0 + e.edry_velocity * std::pow(e.edry_reference_speed, 0.2)));
       }
       if (e.capillary_form == CapillaryForm::rabinovich) tabulate_capillary_work();
       escape_speed2_ = 2.0 * capillary_work(rupture_gap_) / hertz_.reduced_mass;
@@ -113,13 +114,9 @@ CollisionModel::CollisionModel(const Case& c, double v0, std::optional<double> s
   }
 }
 
-double CollisionModel::initial_kinetic_energy() const noexcept {
-  return 0.5 * m_striker_ * v0_ * v0_;
-}
+double CollisionModel::initial_kinetic_energy() const noexcept { return 0.5 * m_striker_ * v0_ * v0_; }
 
-double CollisionModel::initial_time() const noexcept {
-  return -(start_gap_ - film_thickness()) / v0_;
-}
+double CollisionModel::initial_time() const noexcept { return -(start_gap_ - film_thickness()) / v0_; }
 
 State CollisionModel::initial_state() const noexcept {
   State y{};
@@ -150,7 +147,8 @@ double CollisionModel::viscous_force_with_effects(double h, double v) const noex
 
 double CollisionModel::capillary_force(double separation) const noexcept {
   const Effects& e = case_.model.effects;
-  const auto force = e.capillary_form == CapillaryForm::willett ? kernels::capillary_force : kernels::capillary_force_rabinovich;
+  const auto force =
+      e.capillary_form == CapillaryForm::willett ? kernels::capillary_force : kernels::capillary_force_rabinovich;
   return force(e.capillary, case_.liquid.surface_tension, e.contact_angle, r_star_, bridge_volume_, separation);
 }
 
@@ -162,15 +160,17 @@ void CollisionModel::tabulate_capillary_work() {
   capillary_work_table_.assign(n + 1, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const double a = step * static_cast<double>(i);
-    capillary_work_table_[i + 1] = capillary_work_table_[i] + step / 6.0 *
-        (capillary_force(a) + 4.0 * capillary_force(a + 0.5 * step) + capillary_force(a + step));
+    capillary_work_table_[i + 1] =
+        capillary_work_table_[i] +
+        step / 6.0 * (capillary_force(a) + 4.0 * capillary_force(a + 0.5 * step) + capillary_force(a + step));
   }
 }
 
 double CollisionModel::capillary_work(double separation) const noexcept {
   const Effects& e = case_.model.effects;
   if (e.capillary_form == CapillaryForm::rabinovich) {
-    const double x = std::clamp(separation, 0.0, rupture_gap_) / rupture_gap_ * static_cast<double>(capillary_work_intervals);
+    const double x =
+        std::clamp(separation, 0.0, rupture_gap_) / rupture_gap_ * static_cast<double>(capillary_work_intervals);
     const auto i = std::min(static_cast<std::size_t>(x), capillary_work_intervals - 1);
     const double f = x - static_cast<double>(i);
     return (1.0 - f) * capillary_work_table_[i] + f * capillary_work_table_[i + 1];
@@ -282,8 +282,7 @@ double CollisionModel::event_value(Phase p, EventKind k, double t, std::span<con
       return stall;
     }
     case EventKind::time_limit:
-      return case_.model.time_limit ? *case_.model.time_limit - t
-                                    : std::numeric_limits<double>::infinity();
+      return case_.model.time_limit ? *case_.model.time_limit - t : std::numeric_limits<double>::infinity();
   }
   return 1.0;
 }
@@ -296,7 +295,7 @@ Phase CollisionModel::next_phase(Phase p, EventKind k, std::span<double> y) cons
         // the liquid of the wetted cap takes its momentum: the relative speed drops, the
         // centre of mass of the spheres keeps its share
         const double keep = 1.0 - kernels::film_entry_loss(e.liquid_inertia, case_.liquid.density, r_star_,
-                                                            case_.liquid.film_thickness, hertz_.reduced_mass);
+                                                           case_.liquid.film_thickness, hertz_.reduced_mass);
         const double m_total = m_striker_ + m_target_;
         const double v_cm = (m_striker_ * y[state::v_striker] + m_target_ * y[state::v_target]) / m_total;
         const double v = approach_speed(y);
@@ -324,8 +323,7 @@ Phase CollisionModel::next_phase(Phase p, EventKind k, std::span<double> y) cons
     case EventKind::max_overlap: return p;
     case EventKind::contact_end: return Phase::cutoff_recede;
     case EventKind::switch_on: return Phase::film_recede;
-    case EventKind::separation:
-      return bridge_phase_ ? Phase::bridge_recede : Phase::finished;
+    case EventKind::separation: return bridge_phase_ ? Phase::bridge_recede : Phase::finished;
     case EventKind::rupture:
     case EventKind::arrest:
     case EventKind::time_limit: return Phase::finished;
@@ -349,13 +347,15 @@ ContactFrame CollisionModel::contact_frame(double t, std::span<const double> y) 
     const double e = restitution_at(v);
     law.beta = case_.model.damping == Damping::limited ? limited_beta(e) : kernels::liggghts_beta(e);
   }
-  return ContactFrame{v * T, T, t,
+  return ContactFrame{v * T,
+                      T,
+                      t,
                       (m_striker_ * y[state::x_striker] + m_target_ * y[state::x_target]) / m_total,
-                      (m_striker_ * y[state::v_striker] + m_target_ * y[state::v_target]) / m_total, law};
+                      (m_striker_ * y[state::v_striker] + m_target_ * y[state::v_target]) / m_total,
+                      law};
 }
 
-void CollisionModel::to_contact_coordinates(const ContactFrame& /*f*/, double t,
-                                            std::span<double> y) const noexcept {
+void CollisionModel::to_contact_coordinates(const ContactFrame& /*f*/, double t, std::span<double> y) const noexcept {
   const double overlap = std::max(0.0, -gap(y));
   y[contact_state::q] = std::pow(overlap, 0.25);
   y[contact_state::t] = t;
@@ -395,7 +395,8 @@ void CollisionModel::contact_rhs(const ContactFrame& f, std::span<const double> 
   dy[state::contact_work] = f_contact * v * dt;
 }
 
-double CollisionModel::contact_event_value(const ContactFrame& f, EventKind k, std::span<const double> y) const noexcept {
+double CollisionModel::contact_event_value(const ContactFrame& f, EventKind k,
+                                           std::span<const double> y) const noexcept {
   const double q = y[contact_state::q];
   const double v = approach_speed(y);
   if (k == EventKind::max_overlap) return v;
@@ -408,8 +409,7 @@ double CollisionModel::contact_event_value(const ContactFrame& f, EventKind k, s
   return q;
 }
 
-std::optional<CollisionModel::Immediate> CollisionModel::immediate(
-    Phase p, std::span<const double> y) const noexcept {
+std::optional<CollisionModel::Immediate> CollisionModel::immediate(Phase p, std::span<const double> y) const noexcept {
   const bool dry = dry_;
   const double h = gap(y);
   const double v = approach_speed(y);

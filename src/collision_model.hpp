@@ -30,16 +30,16 @@ enum class Phase {
 };
 
 enum class EventKind {
-  film_contact,    ///< h = h0 while approaching
-  switch_off,      ///< h = h_min(v) while approaching: viscous force off
-  solid_contact,   ///< h = 0 while approaching
-  max_overlap,     ///< d(delta)/dt = 0 in contact (recorded, changes nothing)
-  contact_end,     ///< contact force back to zero (h = 0, or F = 0 when clipped)
-  switch_on,       ///< h = h_min(v) while separating: viscous force on
-  separation,      ///< h = h0 while separating: e is read here (unless a bridge holds on)
-  rupture,         ///< h = S_c while separating with a bridge: e is read here
-  arrest,          ///< relative speed below arrest_fraction * v0 in the film
-  time_limit,      ///< t reaches model.time_limit
+  film_contact,   ///< h = h0 while approaching
+  switch_off,     ///< h = h_min(v) while approaching: viscous force off
+  solid_contact,  ///< h = 0 while approaching
+  max_overlap,    ///< d(delta)/dt = 0 in contact (recorded, changes nothing)
+  contact_end,    ///< contact force back to zero (h = 0, or F = 0 when clipped)
+  switch_on,      ///< h = h_min(v) while separating: viscous force on
+  separation,     ///< h = h0 while separating: e is read here (unless a bridge holds on)
+  rupture,        ///< h = S_c while separating with a bridge: e is read here
+  arrest,         ///< relative speed below arrest_fraction * v0 in the film
+  time_limit,     ///< t reaches model.time_limit
 };
 
 std::string_view to_string(EventKind k);
@@ -59,12 +59,12 @@ inline constexpr double arrest_fraction = 1e-12;
 /// Layout of the state vector: displacements of both spheres from their starting positions,
 /// their velocities, and two work integrals for the energy account.
 namespace state {
-inline constexpr int x_striker = 0;    ///< displacement of sphere i [m]
-inline constexpr int x_target = 1;     ///< displacement of sphere j [m]
-inline constexpr int v_striker = 2;    ///< velocity of sphere i [m/s]
-inline constexpr int v_target = 3;     ///< velocity of sphere j [m/s]
-inline constexpr int viscous_work = 4; ///< integral of F_visc v dt [J]
-inline constexpr int contact_work = 5; ///< integral of F_contact d(delta)/dt dt [J]
+inline constexpr int x_striker = 0;     ///< displacement of sphere i [m]
+inline constexpr int x_target = 1;      ///< displacement of sphere j [m]
+inline constexpr int v_striker = 2;     ///< velocity of sphere i [m/s]
+inline constexpr int v_target = 3;      ///< velocity of sphere j [m/s]
+inline constexpr int viscous_work = 4;  ///< integral of F_visc v dt [J]
+inline constexpr int contact_work = 5;  ///< integral of F_contact d(delta)/dt dt [J]
 inline constexpr int size = 6;
 }  // namespace state
 using State = std::array<double, state::size>;
@@ -80,16 +80,16 @@ using State = std::array<double, state::size>;
 /// In this phase the state slots x_striker and x_target hold q and t; the centre of mass moves
 /// uniformly and gives both positions back at the end.
 struct ContactFrame {
-  double length;      ///< L = v T [m]
-  double time;        ///< T = (m* / (K sqrt v))^{2/5} [s], K = 4/3 Y* sqrt(R*)
-  double t_start;     ///< time of solid contact [s]
-  double x_cm_start;  ///< centre-of-mass displacement at solid contact [m]
-  double v_cm;        ///< centre-of-mass velocity [m/s]
+  double length;               ///< L = v T [m]
+  double time;                 ///< T = (m* / (K sqrt v))^{2/5} [s], K = 4/3 Y* sqrt(R*)
+  double t_start;              ///< time of solid contact [s]
+  double x_cm_start;           ///< centre-of-mass displacement at solid contact [m]
+  double v_cm;                 ///< centre-of-mass velocity [m/s]
   kernels::HertzParams hertz;  ///< the contact law of this contact (edry-velocity: damping for its speed)
 };
 namespace contact_state {
-inline constexpr int q = state::x_striker;   ///< delta^{1/4} [m^{1/4}]
-inline constexpr int t = state::x_target;    ///< time [s]
+inline constexpr int q = state::x_striker;  ///< delta^{1/4} [m^{1/4}]
+inline constexpr int t = state::x_target;   ///< time [s]
 }  // namespace contact_state
 
 struct EventSpec {
@@ -166,7 +166,8 @@ class CollisionModel {
   /// d/dsigma of the contact-phase state.
   void contact_rhs(const ContactFrame& f, std::span<const double> y, std::span<double> dy) const noexcept;
   /// Event functions of the contact phase in contact coordinates (contact_end, max_overlap).
-  [[nodiscard]] double contact_event_value(const ContactFrame& f, EventKind k, std::span<const double> y) const noexcept;
+  [[nodiscard]] double contact_event_value(const ContactFrame& f, EventKind k,
+                                           std::span<const double> y) const noexcept;
   /// Whether phase p runs in contact coordinates (Hertz contact).
   [[nodiscard]] bool uses_contact_coordinates(Phase p) const noexcept {
     return p == Phase::contact && case_.model.contact == ContactLaw::hertz;
@@ -174,7 +175,10 @@ class CollisionModel {
 
   /// Whether entering phase p at state y switches on at once (zero-length phase), e.g. a film
   /// whose h_min is already above h0. Gives the immediate event and phase, or nothing.
-  struct Immediate { EventKind kind; Phase next; };
+  struct Immediate {
+    EventKind kind;
+    Phase next;
+  };
   [[nodiscard]] std::optional<Immediate> immediate(Phase p, std::span<const double> y) const noexcept;
 
  private:
@@ -184,16 +188,16 @@ class CollisionModel {
   double m_striker_, m_target_;
   double start_gap_;
   kernels::HertzParams hertz_;
-  bool effects_on_;  ///< any of [model.effects] switched on
-  EffectContext effect_context_;   ///< what the effects' hooks read
-  bool viscous_below_min_;         ///< the law acts below h_min and in contact (washino)
-  bool dry_;                       ///< the law has no force (none)
+  bool effects_on_;               ///< any of [model.effects] switched on
+  EffectContext effect_context_;  ///< what the effects' hooks read
+  bool viscous_below_min_;        ///< the law acts below h_min and in contact (washino)
+  bool dry_;                      ///< the law has no force (none)
   // the bridge (capillary, bridge-stretch), fixed by the case
-  double bridge_volume_ = 0.0;   ///< V = c_V pi r* h0^2 [m^3]
-  double rupture_gap_ = 0.0;     ///< S_c [m]
-  bool bridge_phase_ = false;    ///< a bridge that outlasts the film: bridge_recede follows separation
-  double capture_e_max_ = 1.0;   ///< the largest dry restitution a contact can have
-  double escape_speed2_ = 0.0;   ///< 2 W(0 -> S_c) / m*, the bridge's hold [m^2/s^2]
+  double bridge_volume_ = 0.0;  ///< V = c_V pi r* h0^2 [m^3]
+  double rupture_gap_ = 0.0;    ///< S_c [m]
+  bool bridge_phase_ = false;   ///< a bridge that outlasts the film: bridge_recede follows separation
+  double capture_e_max_ = 1.0;  ///< the largest dry restitution a contact can have
+  double escape_speed2_ = 0.0;  ///< 2 W(0 -> S_c) / m*, the bridge's hold [m^2/s^2]
 
   /// Rabinovich's work W(S) on [0, S_c], tabulated once per case (Willett's has a closed form).
   static constexpr std::size_t capillary_work_intervals = 2000;
@@ -209,13 +213,12 @@ class CollisionModel {
   [[nodiscard]] double restitution_at(double speed) const noexcept;
 };
 
-
 // Inline so that the fixed-step DEM loop can inline the force evaluation.
 inline double CollisionModel::criterion_gap(double speed) const noexcept {
   const Model& m = case_.model;
   if (m.min_separation == MinSeparation::constant) return m.roughness;
-  const double h_gt = kernels::glass_transition_gap(case_.liquid.viscosity, r_star_, speed,
-                                                    m.glass_transition_pressure);
+  const double h_gt =
+      kernels::glass_transition_gap(case_.liquid.viscosity, r_star_, speed, m.glass_transition_pressure);
   if (m.min_separation == MinSeparation::glass_transition) return h_gt;
   return kernels::max_criterion_gap(m.roughness, h_gt);
 }
@@ -244,8 +247,7 @@ inline double CollisionModel::law_force(double h, double v) const noexcept {
   switch (case_.model.lubrication) {
     case Lubrication::davis: return kernels::davis_force(l.viscosity, r_star_, l.film_thickness, h, v);
     case Lubrication::reynolds: return kernels::reynolds_force(l.viscosity, r_star_, h, v);
-    case Lubrication::washino:
-      return kernels::washino_force(l.viscosity, r_star_, h, min_separation(v), v);
+    case Lubrication::washino: return kernels::washino_force(l.viscosity, r_star_, h, min_separation(v), v);
     case Lubrication::truncated:
       return kernels::truncated_force(l.viscosity, r_star_, case_.model.domain_radius.value_or(0.0), h, v);
     case Lubrication::none: return 0.0;
@@ -255,9 +257,8 @@ inline double CollisionModel::law_force(double h, double v) const noexcept {
 
 inline double CollisionModel::contact_force(double overlap, double overlap_rate) const noexcept {
   if (overlap <= 0.0) return 0.0;
-  return case_.model.damping == Damping::limited
-             ? kernels::hertz_force_limited(hertz_, overlap, overlap_rate)
-             : kernels::hertz_force(hertz_, overlap, overlap_rate);
+  return case_.model.damping == Damping::limited ? kernels::hertz_force_limited(hertz_, overlap, overlap_rate)
+                                                 : kernels::hertz_force(hertz_, overlap, overlap_rate);
 }
 
 }  // namespace pendular

@@ -109,9 +109,8 @@ double limited_beta(double e_dry) {
       throw NumericalError(fmt::format("limited damping: no beta realises e_dry = {}", e_dry));
     }
   }
-  const double beta = gsl::brent_root(
-      [e_dry](double b) { return realised_restitution(b, true) - e_dry; }, lo, hi, 1e-15, 1e-14,
-      "limited damping calibration");
+  const double beta = gsl::brent_root([e_dry](double b) { return realised_restitution(b, true) - e_dry; }, lo, hi,
+                                      1e-15, 1e-14, "limited damping calibration");
   std::lock_guard lock(mutex);
   cache.emplace(e_dry, beta);
   return beta;

@@ -49,8 +49,8 @@ std::string range_text(const EffectSpec& spec, std::string_view key, double film
   std::string unit(spec.unit);
   if (!spec.bound_note.empty()) unit += fmt::format(" ({})", spec.bound_note);
   if (spec.is_effect()) return fmt::format("0 (off) <= {} <= {} {}", key, upper, unit);
-  return fmt::format("{} {} {} {} {}{}", spec.lower, spec.lower_open ? "<" : "<=", key, spec.upper_open ? "<" : "<=",
-                     upper, unit.empty() ? "" : " " + unit);
+  return fmt::format("{} {} {} {} {}{}", spec.lower, spec.lower_open ? "<" : "<=", key,
+                     spec.upper_open ? "<" : "<=", upper, unit.empty() ? "" : " " + unit);
 }
 
 void check_effect_value(const EffectSpec& spec, std::string_view key, double value, double film_thickness) {

@@ -24,18 +24,19 @@ namespace pendular {
 
 /// Values of `[model.effects]` (kernels and sources in src/kernels/effects.hpp).
 struct Effects {
-  double roughness = 0.0;        ///< Ra_eff [m]: h_min = max(Ra_eff, the criterion's h_min)
-  double capillary = 0.0;        ///< lambda [-]: bridge capillary force, lambda x (gamma cos theta)
-  double barus = 0.0;            ///< alpha [1/Pa]: mu = mu0 exp(alpha p) in the film; it locks at h_B
-  double ehd = 0.0;              ///< c_e [-]: h_min = max(h_min, c_e h_e), h_e the EHD gap
-  double edry_velocity = 0.0;    ///< c_g [(s/m)^{1/5}]: e_dry(v) = e_dry (1 - c_g (v^{1/5} - v_ref^{1/5}))
-  double cavitation = 0.0;       ///< 1 / p_c [1/Pa]: film tension limited to p_c on separation
-  double bridge_stretch = 0.0;   ///< c_b [-]: viscous force of the bridge stretched past h0
-  double liquid_inertia = 0.0;   ///< c_m [-]: speed lost on film entry, c_m rho_l pi r* h0^2 / m*
-  double shear_thinning = 0.0;   ///< tau [s]: mu = mu0 / (1 + tau gamma_dot) in the film (not in the workflow's catalogue)
+  double roughness = 0.0;       ///< Ra_eff [m]: h_min = max(Ra_eff, the criterion's h_min)
+  double capillary = 0.0;       ///< lambda [-]: bridge capillary force, lambda x (gamma cos theta)
+  double barus = 0.0;           ///< alpha [1/Pa]: mu = mu0 exp(alpha p) in the film; it locks at h_B
+  double ehd = 0.0;             ///< c_e [-]: h_min = max(h_min, c_e h_e), h_e the EHD gap
+  double edry_velocity = 0.0;   ///< c_g [(s/m)^{1/5}]: e_dry(v) = e_dry (1 - c_g (v^{1/5} - v_ref^{1/5}))
+  double cavitation = 0.0;      ///< 1 / p_c [1/Pa]: film tension limited to p_c on separation
+  double bridge_stretch = 0.0;  ///< c_b [-]: viscous force of the bridge stretched past h0
+  double liquid_inertia = 0.0;  ///< c_m [-]: speed lost on film entry, c_m rho_l pi r* h0^2 / m*
+  double shear_thinning =
+      0.0;  ///< tau [s]: mu = mu0 / (1 + tau gamma_dot) in the film (not in the workflow's catalogue)
   double edry_reference_speed = 0.1;  ///< v_ref [m/s], where e_dry(v) = e_dry
-  double contact_angle = 0.0;    ///< theta [rad] of the bridge (capillary, rupture distance)
-  double bridge_volume = 1.0;    ///< c_V [-]: bridge volume V = c_V pi r* h0^2
+  double contact_angle = 0.0;         ///< theta [rad] of the bridge (capillary, rupture distance)
+  double bridge_volume = 1.0;         ///< c_V [-]: bridge volume V = c_V pi r* h0^2
   CapillaryForm capillary_form = CapillaryForm::willett;
 
   [[nodiscard]] bool bridge() const noexcept;  ///< a bridge effect is on (capillary, bridge-stretch)
@@ -85,8 +86,8 @@ struct EffectSpec {
   std::string_view alias;  ///< the key's older kebab-case spelling, still accepted ("" if none)
   double Effects::*value;
   EffectKind kind;
-  std::string_view unit;   ///< for messages
-  double lower;            ///< allowed: lower <(=) value <(=) upper
+  std::string_view unit;  ///< for messages
+  double lower;           ///< allowed: lower <(=) value <(=) upper
   bool lower_open;
   double upper;
   bool upper_open;
@@ -117,12 +118,14 @@ inline double barus_gap(const EffectContext& c, double strength, double speed) n
 /// truncation factor F_law / F_Reynolds (an approximation, see docs/model.md).
 inline double barus_film(const EffectContext& c, double strength, double gap, double speed, double force) noexcept {
   const double reynolds = kernels::reynolds_force(c.viscosity, c.reduced_radius, gap, speed);
-  return reynolds != 0.0 ? kernels::barus_force(c.viscosity, c.reduced_radius, strength, gap, speed) * (force / reynolds)
-                         : 0.0;
+  return reynolds != 0.0
+             ? kernels::barus_force(c.viscosity, c.reduced_radius, strength, gap, speed) * (force / reynolds)
+             : 0.0;
 }
 
 /// Tension limited to p_c = 1 / strength: only the separating film (v < 0) is changed.
-inline double cavitation_film(const EffectContext& c, double strength, double gap, double speed, double force) noexcept {
+inline double cavitation_film(const EffectContext& c, double strength, double gap, double speed,
+                              double force) noexcept {
   if (speed >= 0.0) return force;
   return force * kernels::cavitation_factor(c.viscosity, c.reduced_radius, speed, 1.0 / strength, gap);
 }
@@ -201,9 +204,8 @@ inline constexpr std::array effect_specs{
 /// collision model composes its effects this way without an indirect call.
 template <class F>
 constexpr void for_each_effect_spec(F&& f) {
-  [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (f.template operator()<I>(), ...);
-  }(std::make_index_sequence<effect_specs.size()>{});
+  [&]<std::size_t... I>(std::index_sequence<I...>) { (f.template operator()<I>(), ...); }
+  (std::make_index_sequence<effect_specs.size()>{});
 }
 
 /// The key of `capillary_form` (an enum, not a number) and its alias.

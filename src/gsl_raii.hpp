@@ -57,8 +57,8 @@ double brent_root(F&& f_in, double lo, double hi, double epsabs, double epsrel, 
     check(gsl_root_fsolver_iterate(solver.get()), what);
     if (closure.error) std::rethrow_exception(closure.error);
     x = gsl_root_fsolver_root(solver.get());
-    status = gsl_root_test_interval(gsl_root_fsolver_x_lower(solver.get()),
-                                    gsl_root_fsolver_x_upper(solver.get()), epsabs, epsrel);
+    status = gsl_root_test_interval(gsl_root_fsolver_x_lower(solver.get()), gsl_root_fsolver_x_upper(solver.get()),
+                                    epsabs, epsrel);
   }
   if (closure.error) std::rethrow_exception(closure.error);
   check(status, what);

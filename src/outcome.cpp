@@ -4,8 +4,7 @@ namespace pendular {
 
 std::string outcome_label(const Outcome& o) { return o.rebound ? "rebound" : "agglomerated"; }
 
-double signed_outcome_of(bool rebound, double e, bool approaching, double gap,
-                         double film_thickness) noexcept {
+double signed_outcome_of(bool rebound, double e, bool approaching, double gap, double film_thickness) noexcept {
   if (rebound) return e;
   const double u = gap / film_thickness;
   return approaching ? -1.0 - u : -(1.0 - u);

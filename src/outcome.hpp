@@ -42,13 +42,13 @@ struct SolverStats {
 struct Outcome {
   double St = 0.0;
   double Ca = 0.0;
-  double v0 = 0.0;                ///< [m/s]
-  double e = 0.0;                 ///< separation speed at h = h0 over v0; 0 when agglomerated
-  bool rebound = false;           ///< "rebound" or "agglomerated"
-  double v_striker_final = 0.0;   ///< [m/s] at the end (separation, arrest or time limit)
-  double v_target_final = 0.0;    ///< [m/s]
-  double t_final = 0.0;           ///< [s] after film contact
-  double gap_final = 0.0;         ///< [m]
+  double v0 = 0.0;               ///< [m/s]
+  double e = 0.0;                ///< separation speed at h = h0 over v0; 0 when agglomerated
+  bool rebound = false;          ///< "rebound" or "agglomerated"
+  double v_striker_final = 0.0;  ///< [m/s] at the end (separation, arrest or time limit)
+  double v_target_final = 0.0;   ///< [m/s]
+  double t_final = 0.0;          ///< [s] after film contact
+  double gap_final = 0.0;        ///< [m]
   std::vector<EventRecord> events;
   double contact_duration = 0.0;  ///< solid contact start to end [s]; 0 for instantaneous
   double max_overlap = 0.0;       ///< [m]

@@ -33,8 +33,7 @@ Outcome OutcomeBuilder::finish(const Ending& end, const SolverStats& stats) {
   out_.v_target_final = end.v_target;
   out_.signed_outcome = signed_outcome_of(end.rebound, end.e, end.approaching, end.gap, rules_.signed_outcome_gap);
   if (std::isnan(out_.closest_gap)) {
-    const bool final_gap =
-        rules_.closest_gap == OutcomeRules::ClosestGapFallback::final_gap || end.approaching;
+    const bool final_gap = rules_.closest_gap == OutcomeRules::ClosestGapFallback::final_gap || end.approaching;
     out_.closest_gap = final_gap ? end.gap : 0.0;
   }
   const double m_i = mass(c.striker), m_j = mass(c.target);

@@ -12,7 +12,7 @@ namespace pendular {
 
 struct Preset {
   std::string_view name;
-  std::string_view material;     ///< stainless-steel | chrome-steel | alumina
+  std::string_view material;  ///< stainless-steel | chrome-steel | alumina
   Case value;
 };
 

@@ -20,21 +20,22 @@ CriticalResult find_critical(const Case& c, SolverKind solver, double rel_tol) {
     while (f > 0.0) {
       hi = lo;
       lo *= 0.5;
-      if (lo < 1e-6) throw InputError(fmt::format("no critical Stokes number: case {} rebounds down to St = {}", c.name, lo));
+      if (lo < 1e-6)
+        throw InputError(fmt::format("no critical Stokes number: case {} rebounds down to St = {}", c.name, lo));
       f = signed_outcome(lo);
     }
   } else {
     while (f <= 0.0) {
       lo = hi;
       hi *= 2.0;
-      if (hi > 1e8) throw InputError(fmt::format("no critical Stokes number: case {} does not rebound up to St = {}", c.name, hi));
+      if (hi > 1e8)
+        throw InputError(fmt::format("no critical Stokes number: case {} does not rebound up to St = {}", c.name, hi));
       f = signed_outcome(hi);
     }
   }
   r.bracket_lo = lo;
   r.bracket_hi = hi;
-  r.St_c = gsl::brent_root(signed_outcome, lo, hi, 0.0, rel_tol, "critical Stokes number",
-                           &r.iterations);
+  r.St_c = gsl::brent_root(signed_outcome, lo, hi, 0.0, rel_tol, "critical Stokes number", &r.iterations);
   r.v0_c = impact_speed(c, r.St_c);
   return r;
 }

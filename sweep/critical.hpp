@@ -7,12 +7,12 @@ namespace pendular {
 
 struct CriticalResult {
   double St_c = 0.0;
-  double v0_c = 0.0;       ///< impact speed at St_c [m/s]
-  int solves = 0;          ///< collision solves used, bracketing included
-  int iterations = 0;      ///< Brent iterations
-  double bracket_lo = 0.0; ///< St with e = 0 where Brent started
-  double bracket_hi = 0.0; ///< St with e > 0 where Brent started
-  double rel_tol = 0.0;    ///< requested relative accuracy of St_c
+  double v0_c = 0.0;        ///< impact speed at St_c [m/s]
+  int solves = 0;           ///< collision solves used, bracketing included
+  int iterations = 0;       ///< Brent iterations
+  double bracket_lo = 0.0;  ///< St with e = 0 where Brent started
+  double bracket_hi = 0.0;  ///< St with e > 0 where Brent started
+  double rel_tol = 0.0;     ///< requested relative accuracy of St_c
 };
 
 /// Brackets St_c by doubling or halving from St = 1, then refines it to |dSt| <= rel_tol St.

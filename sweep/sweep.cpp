@@ -16,13 +16,14 @@ namespace {
 double parse_number(const std::string& text, const std::string& option, const std::string& spec) {
   const auto parsed = io::parse_double(text);
   if (!parsed) {
-    throw InputError(fmt::format("{} = \"{}\" is malformed: \"{}\" is not a number; allowed: "
-                                 "start:stop:count or a comma list of numbers > 0", option, spec, text));
+    throw InputError(
+        fmt::format("{} = \"{}\" is malformed: \"{}\" is not a number; allowed: "
+                    "start:stop:count or a comma list of numbers > 0",
+                    option, spec, text));
   }
   const double x = *parsed;
   if (!std::isfinite(x) || x <= 0.0) {
-    throw InputError(fmt::format("{} = \"{}\": value {} is out of range; allowed: finite values > 0",
-                                 option, spec, x));
+    throw InputError(fmt::format("{} = \"{}\": value {} is out of range; allowed: finite values > 0", option, spec, x));
   }
   return x;
 }
@@ -47,8 +48,10 @@ std::vector<double> parse_values(const std::string& spec, bool log, const std::s
   const double stop = parse_number(parts[1], option, spec);
   const double count = parse_number(parts[2], option, spec);
   if (count < 2 || count > 1e7 || count != std::floor(count)) {
-    throw InputError(fmt::format("{} = \"{}\": count = {} is out of range; allowed: an integer "
-                                 "2 <= count <= 1e7", option, spec, parts[2]));
+    throw InputError(
+        fmt::format("{} = \"{}\": count = {} is out of range; allowed: an integer "
+                    "2 <= count <= 1e7",
+                    option, spec, parts[2]));
   }
   if (stop <= start) {
     throw InputError(fmt::format("{} = \"{}\": stop = {} must exceed start = {}", option, spec, stop, start));
@@ -90,18 +93,29 @@ io::Table outcome_table(const Case& c, const std::vector<Outcome>& rows, SolverK
               [](const Outcome& o) { return o.e; }),
       io::Column{"outcome", "-", "rebound or agglomerated", labels},
       numeric("Ca", "-", "capillary number 3 mu v0 r* / (sigma h0), seed Eq. 1", [](const Outcome& o) { return o.Ca; }),
-      numeric("v_striker_final", "m/s", "velocity of the striker at the end", [](const Outcome& o) { return o.v_striker_final; }),
-      numeric("v_target_final", "m/s", "velocity of the target at the end", [](const Outcome& o) { return o.v_target_final; }),
-      numeric("contact_duration", "s", "duration of solid contact (NaN: not computed)", [](const Outcome& o) { return o.contact_duration; }),
-      numeric("max_overlap", "m", "maximum overlap in solid contact (NaN: not computed)", [](const Outcome& o) { return o.max_overlap; }),
-      numeric("closest_gap", "m", "closest gap while the film acted, before solid contact", [](const Outcome& o) { return o.closest_gap; }),
-      numeric("t_final", "s", "time of the last event after film contact (NaN: not computed)", [](const Outcome& o) { return o.t_final; }),
-      numeric("signed_outcome", "-", "e if rebound, else minus the missing distance to h0 over h0", [](const Outcome& o) { return o.signed_outcome; }),
-      numeric("energy_residual", "-", "(KE lost - viscous work - contact work) / KE0", [](const Outcome& o) { return o.energy.relative_residual(); }),
+      numeric("v_striker_final", "m/s", "velocity of the striker at the end",
+              [](const Outcome& o) { return o.v_striker_final; }),
+      numeric("v_target_final", "m/s", "velocity of the target at the end",
+              [](const Outcome& o) { return o.v_target_final; }),
+      numeric("contact_duration", "s", "duration of solid contact (NaN: not computed)",
+              [](const Outcome& o) { return o.contact_duration; }),
+      numeric("max_overlap", "m", "maximum overlap in solid contact (NaN: not computed)",
+              [](const Outcome& o) { return o.max_overlap; }),
+      numeric("closest_gap", "m", "closest gap while the film acted, before solid contact",
+              [](const Outcome& o) { return o.closest_gap; }),
+      numeric("t_final", "s", "time of the last event after film contact (NaN: not computed)",
+              [](const Outcome& o) { return o.t_final; }),
+      numeric("signed_outcome", "-", "e if rebound, else minus the missing distance to h0 over h0",
+              [](const Outcome& o) { return o.signed_outcome; }),
+      numeric("energy_residual", "-", "(KE lost - viscous work - contact work) / KE0",
+              [](const Outcome& o) { return o.energy.relative_residual(); }),
       numeric("steps", "-", "CVODE steps", [](const Outcome& o) { return o.stats.steps; }),
-      numeric("rhs_evals", "-", "CVODE right-hand-side evaluations", [](const Outcome& o) { return o.stats.rhs_evals; }),
-      numeric("root_evals", "-", "CVODE root-function evaluations", [](const Outcome& o) { return o.stats.root_evals; }),
-      numeric("error_test_failures", "-", "CVODE error-test failures", [](const Outcome& o) { return o.stats.error_test_failures; }),
+      numeric("rhs_evals", "-", "CVODE right-hand-side evaluations",
+              [](const Outcome& o) { return o.stats.rhs_evals; }),
+      numeric("root_evals", "-", "CVODE root-function evaluations",
+              [](const Outcome& o) { return o.stats.root_evals; }),
+      numeric("error_test_failures", "-", "CVODE error-test failures",
+              [](const Outcome& o) { return o.stats.error_test_failures; }),
   };
   SolverStats total;
   for (const Outcome& o : rows) {

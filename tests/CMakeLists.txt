@@ -19,7 +19,9 @@ add_executable(reference_tests
   test_critical.cpp
 )
 target_link_libraries(reference_tests PRIVATE pendular_sweep GTest::gtest_main pendular_warnings)
-gtest_discover_tests(reference_tests PROPERTIES LABELS "regression;convergence")
+# One label per discovered suite: gtest_discover_tests passes a list-valued property on as
+# separate words, so a second label would be lost.
+gtest_discover_tests(reference_tests PROPERTIES LABELS regression)
 
 add_executable(validation_tests test_validation.cpp test_film.cpp test_synthesize.cpp)
 target_link_libraries(validation_tests PRIVATE pendular_validation GTest::gtest_main pendular_warnings)
@@ -30,7 +32,7 @@ gtest_discover_tests(validation_tests PROPERTIES LABELS validation)
 add_executable(discrepancy_tests test_discrepancy.cpp)
 target_link_libraries(discrepancy_tests PRIVATE pendular_validation GTest::gtest_main pendular_warnings)
 target_compile_definitions(discrepancy_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(discrepancy_tests PROPERTIES LABELS "validation;discrepancy" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(discrepancy_tests PROPERTIES LABELS discrepancy DISCOVERY_TIMEOUT 60)
 
 add_executable(sph_tests test_sph_operators.cpp test_sph_flows.cpp)
 target_link_libraries(sph_tests PRIVATE pendular_sph_crosscheck GTest::gtest_main pendular_warnings)
@@ -40,7 +42,7 @@ gtest_discover_tests(sph_tests PROPERTIES LABELS sph ENVIRONMENT OMP_NUM_THREADS
 
 add_executable(dem_tests test_dem.cpp)
 target_link_libraries(dem_tests PRIVATE pendular_sweep GTest::gtest_main pendular_warnings)
-gtest_discover_tests(dem_tests PROPERTIES LABELS "dem;convergence")
+gtest_discover_tests(dem_tests PROPERTIES LABELS dem)
 
 # The command-line contract: exit codes, JSON keys, no partial output on bad input.
 add_executable(cli_tests test_cli.cpp)

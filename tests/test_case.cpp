@@ -49,7 +49,10 @@ roughness = 2e-6
 }  // namespace
 
 TEST(Presets, AllTenFromTableOneAndSectionThree) {
-  struct Expected { const char* name; double rho, E, nu, e_dry, mu, h0, ra; };
+  struct Expected {
+    const char* name;
+    double rho, E, nu, e_dry, mu, h0, ra;
+  };
   // Table I (rho, E, nu, e_dry, mu), section III.C (h0), III.B (roughness) of the seed.
   const Expected expected[] = {
       {"stainless-steel-smooth", 7960, 200e9, 0.265, 0.90, 3, 168e-6, 1e-6},
@@ -95,7 +98,8 @@ TEST(DerivedQuantities, EffectiveModulusOfEqualSpheres) {
 }
 
 TEST(CaseInput, PresetWithOverrides) {
-  const Case c = load_case({std::nullopt, "chrome-steel-14um", {"model.min_separation=constant", "sphere.radius=0.01"}});
+  const Case c =
+      load_case({std::nullopt, "chrome-steel-14um", {"model.min_separation=constant", "sphere.radius=0.01"}});
   EXPECT_EQ(c.model.min_separation, MinSeparation::constant);
   EXPECT_EQ(c.striker.radius, 0.01);
   EXPECT_EQ(c.target.radius, 0.01);  // [sphere] is both spheres unless [target] overrides
@@ -154,7 +158,8 @@ TEST(CaseInput, TruncatedLawNeedsItsDomainRadius) {
   const Case c = load_case({std::nullopt, std::nullopt, {"model.lubrication=truncated", "model.domain_radius=2e-3"}});
   EXPECT_EQ(c.model.domain_radius.value(), 2e-3);
   EXPECT_NE(input_error_of({std::nullopt, std::nullopt, {"model.lubrication=truncated", "model.domain_radius=1"}})
-                .find("0 < domain_radius"), std::string::npos);
+                .find("0 < domain_radius"),
+            std::string::npos);
 }
 
 TEST(CaseInput, FileMustGiveEverySphereAndLiquidKey) {
@@ -164,8 +169,8 @@ TEST(CaseInput, FileMustGiveEverySphereAndLiquidKey) {
 }
 
 TEST(CaseInput, RoughnessMustBeInsideTheFilmForTheConstantCriterion) {
-  const std::string msg = input_error_of({std::nullopt, "alumina-57um", {"model.min_separation=constant",
-                                                                         "liquid.film_thickness=50e-6"}});
+  const std::string msg =
+      input_error_of({std::nullopt, "alumina-57um", {"model.min_separation=constant", "liquid.film_thickness=50e-6"}});
   EXPECT_NE(msg.find("model.roughness"), std::string::npos) << msg;
 }
 

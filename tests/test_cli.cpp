@@ -115,7 +115,10 @@ TEST(Cli, ValidationBadInput) {
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("column 'density' is missing"), std::string::npos) << r.out;
   EXPECT_FALSE(std::filesystem::exists(temp_path("pendular_cli_fitplot")));
-  EXPECT_EQ(run(std::string("fit --data ") + PENDULAR_SOURCE_DIR + "/validation/data/seed_measurements.csv --param colour").status, 2);
+  EXPECT_EQ(
+      run(std::string("fit --data ") + PENDULAR_SOURCE_DIR + "/validation/data/seed_measurements.csv --param colour")
+          .status,
+      2);
   const std::string short_track = temp_path("pendular_cli_short.csv");
   ASSERT_EQ(run("synthesize-track --frames-before 30 --out " + short_track).status, 0);
   const Result s = run("track " + short_track + " --preset stainless-steel-smooth");
@@ -151,7 +154,10 @@ TEST(Cli, TableCsvAndHdf5) {
 
 TEST(Cli, BadInputExitsTwoNamesTheFieldAndWritesNothing) {
   const std::string out = temp_path("pendular_cli_bad.csv");
-  struct Bad { std::string args; std::string needle; };
+  struct Bad {
+    std::string args;
+    std::string needle;
+  };
   const Bad cases[] = {
       {"table --St 0.5:20:5 --set sphere.restitution_dry=1.5", "sphere.restitution_dry = 1.5"},
       {"table --St 0.5:20:5 --set sphere.restitution_dry=0", "sphere.restitution_dry = 0"},
@@ -196,7 +202,8 @@ TEST(Cli, SphRunAndBadInput) {
   const Result r = run(base + " --set sph.spacing=21e-6 --set sph.stop_gap=3 --json --out " + folder, false);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"case", "sph", "statistics", "final", "version", "stopped_by"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"case", "sph", "statistics", "final", "version", "stopped_by"})
+    EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["stopped_by"], "stop_gap");
   // the film has slowed the sphere, and the reference solver (same truncated law) agrees to 2 %
   const double v = j["final"]["approach_speed"], v_ref = j["final"]["approach_speed_reference"];
@@ -208,9 +215,12 @@ TEST(Cli, SphRunAndBadInput) {
   // the 3D quarter domain over a rough plane (prescribed approach): runs and writes the same files
   const std::string folder3 = (std::filesystem::temp_directory_path() / "pendular_cli_sph3d").string();
   std::filesystem::remove_all(folder3);
-  const Result r3 = run(base + " --set sph.geometry=rough-plane-3d --set sph.spacing=21e-6 --set sph.domain_radius=0.3e-3"
-                               " --set sph.asperity_radius=30e-6 --set sph.asperity_pitch=120e-6 --set sph.stop_gap=7.5"
-                               " --set sph.motion=prescribed --json --out " + folder3, false);
+  const Result r3 = run(base +
+                            " --set sph.geometry=rough-plane-3d --set sph.spacing=21e-6 --set sph.domain_radius=0.3e-3"
+                            " --set sph.asperity_radius=30e-6 --set sph.asperity_pitch=120e-6 --set sph.stop_gap=7.5"
+                            " --set sph.motion=prescribed --json --out " +
+                            folder3,
+                        false);
   ASSERT_EQ(r3.status, 0) << r3.out;
   const auto j3 = nlohmann::json::parse(r3.out);
   EXPECT_EQ(j3["stopped_by"], "stop_gap");
@@ -218,12 +228,16 @@ TEST(Cli, SphRunAndBadInput) {
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(folder3) / "particles.pvd"));
   const std::string bad_folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_bad").string();
   std::filesystem::remove_all(bad_folder);
-  struct Bad { std::string set; std::string needle; };
-  for (const Bad& b : {Bad{"sph.spacing=1e-4", "sph.spacing = 0.0001"}, Bad{"sph.typo=1", "sph.typo"},
-                       Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=2", "sph.c0_factor = 2"},
-                       Bad{"target.radius=0.01", "equal spheres"},
-                       Bad{"sph.asperity_radius=2e-5", "rough-plane-3d"},  // asperities need the 3D geometry
-                       Bad{"sph.geometry=rough-plane-3d --set sph.asperity_radius=1e-3", "sph.asperity_radius = 0.001"}}) {
+  struct Bad {
+    std::string set;
+    std::string needle;
+  };
+  for (const Bad& b :
+       {Bad{"sph.spacing=1e-4", "sph.spacing = 0.0001"}, Bad{"sph.typo=1", "sph.typo"},
+        Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=2", "sph.c0_factor = 2"},
+        Bad{"target.radius=0.01", "equal spheres"},
+        Bad{"sph.asperity_radius=2e-5", "rough-plane-3d"},  // asperities need the 3D geometry
+        Bad{"sph.geometry=rough-plane-3d --set sph.asperity_radius=1e-3", "sph.asperity_radius = 0.001"}}) {
     const Result bad = run(base + " --set " + b.set + " --out " + bad_folder);
     EXPECT_EQ(bad.status, 2) << b.set << "\n" << bad.out;
     EXPECT_NE(bad.out.find(b.needle), std::string::npos) << b.set << "\n" << bad.out;
@@ -236,8 +250,9 @@ TEST(Cli, SphRunAndBadInput) {
 TEST(Cli, SynthesizeAndFit) {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string design = (dir / "pendular_cli_design.toml").string();
-  std::ofstream(design) << "seed = 5\n[noise]\nfps = 5000\nsigma_x = 50e-6\n[truth]\nglass_transition_pressure = 2e7\n"
-                           "[[series]]\nname = \"a\"\npreset = \"stainless-steel-smooth\"\nv0 = [0.1, 0.6]\npoints = 8\n";
+  std::ofstream(design)
+      << "seed = 5\n[noise]\nfps = 5000\nsigma_x = 50e-6\n[truth]\nglass_transition_pressure = 2e7\n"
+         "[[series]]\nname = \"a\"\npreset = \"stainless-steel-smooth\"\nv0 = [0.1, 0.6]\npoints = 8\n";
   const std::string out = temp_path("pendular_cli_syn.csv");
   const auto j = json_of("synthesize --design " + design + " --out " + out);
   EXPECT_EQ(j["rows"], 8);
@@ -253,12 +268,16 @@ TEST(Cli, SynthesizeAndFit) {
 
 TEST(Cli, DiscrepancyJsonKeysAndReport) {
   const std::string data = temp_path("pendular_cli_disc.csv");
-  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR + "/validation/designs/clean.toml --seed 5 --out " + data).status, 0);
+  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
+                "/validation/designs/clean.toml --seed 5 --out " + data)
+                .status,
+            0);
   const std::string report = temp_path("pendular_cli_disc_report_" + std::to_string(::getpid()));
   std::error_code ignored;
   std::filesystem::remove_all(report, ignored);
   const auto j = json_of("discrepancy --quiet --no-floor --data " + data + " --report " + report);
-  for (const char* key : {"decision", "effect", "candidates", "gap_before", "gap_after", "fitted", "provenance", "confusion"}) {
+  for (const char* key :
+       {"decision", "effect", "candidates", "gap_before", "gap_after", "fitted", "provenance", "confusion"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["candidates"].size(), 8u);
@@ -266,7 +285,8 @@ TEST(Cli, DiscrepancyJsonKeysAndReport) {
   EXPECT_EQ(j["provenance"]["data_sha256"].get<std::string>().size(), 64u);
   EXPECT_TRUE(std::filesystem::exists(report + "/report.md"));
   EXPECT_TRUE(std::filesystem::exists(report + "/report.json"));
-  for (const char* f : {"/e_st.gp", "/points.csv", "/curves.csv"}) EXPECT_TRUE(std::filesystem::exists(report + f)) << f;
+  for (const char* f : {"/e_st.gp", "/points.csv", "/curves.csv"})
+    EXPECT_TRUE(std::filesystem::exists(report + f)) << f;
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     EXPECT_TRUE(std::filesystem::exists(report + "/e_st.png"));
     EXPECT_TRUE(std::filesystem::exists(report + "/residuals.png"));
@@ -275,7 +295,10 @@ TEST(Cli, DiscrepancyJsonKeysAndReport) {
 
 TEST(Cli, DiscrepancyBadInput) {
   const std::string data = temp_path("pendular_cli_disc_bad.csv");
-  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR + "/validation/designs/clean.toml --seed 5 --out " + data).status, 0);
+  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
+                "/validation/designs/clean.toml --seed 5 --out " + data)
+                .status,
+            0);
   const std::string report = temp_path("pendular_cli_disc_bad_report_" + std::to_string(::getpid()));
   std::error_code ignored;
   std::filesystem::remove_all(report, ignored);
@@ -306,7 +329,8 @@ TEST(Cli, DiscrepancyBadInput) {
     for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
     return cells;
   };
-  const std::map<std::string, std::string> fixed = {{"v0", "0.3"}, {"v0_sigma", "0.0056"}, {"e", "0.5"}, {"e_sigma", "0.02"}};
+  const std::map<std::string, std::string> fixed = {
+      {"v0", "0.3"}, {"v0_sigma", "0.0056"}, {"e", "0.5"}, {"e_sigma", "0.02"}};
   while (std::getline(again, line)) {
     if (!line.empty() && line[0] != '#' && line.rfind("series", 0) == 0) header = cells_of(line);
     if (!line.empty() && line[0] != '#' && line.rfind("ss,", 0) == 0) {

@@ -48,22 +48,26 @@ TEST_P(ReferenceAgainstClosedForm, SweepOverStokesNumber) {
 
 const Combination combinations[] = {
     // every law x criterion on smooth steel with Hertz/liggghts
-    {"stainless-steel-smooth", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::hertz, Damping::liggghts},
+    {"stainless-steel-smooth", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::hertz,
+     Damping::liggghts},
     {"stainless-steel-smooth", Lubrication::davis, MinSeparation::constant, ContactLaw::hertz, Damping::liggghts},
     {"stainless-steel-smooth", Lubrication::davis, MinSeparation::max, ContactLaw::hertz, Damping::liggghts},
-    {"stainless-steel-smooth", Lubrication::reynolds, MinSeparation::glass_transition, ContactLaw::hertz, Damping::liggghts},
+    {"stainless-steel-smooth", Lubrication::reynolds, MinSeparation::glass_transition, ContactLaw::hertz,
+     Damping::liggghts},
     {"stainless-steel-smooth", Lubrication::reynolds, MinSeparation::constant, ContactLaw::hertz, Damping::liggghts},
     {"stainless-steel-smooth", Lubrication::reynolds, MinSeparation::max, ContactLaw::hertz, Damping::liggghts},
     // instantaneous contact and limited damping
     {"stainless-steel-32.5um", Lubrication::davis, MinSeparation::max, ContactLaw::instantaneous, Damping::liggghts},
-    {"stainless-steel-32.5um", Lubrication::reynolds, MinSeparation::constant, ContactLaw::instantaneous, Damping::liggghts},
+    {"stainless-steel-32.5um", Lubrication::reynolds, MinSeparation::constant, ContactLaw::instantaneous,
+     Damping::liggghts},
     {"chrome-steel-14um", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::hertz, Damping::limited},
     // alumina
     {"alumina-smooth", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::hertz, Damping::liggghts},
     {"alumina-44um", Lubrication::davis, MinSeparation::constant, ContactLaw::hertz, Damping::limited},
     {"alumina-57um", Lubrication::reynolds, MinSeparation::max, ContactLaw::instantaneous, Damping::liggghts},
     // the SPH cross-check's law, truncated at a 2 mm domain (model.domain_radius below)
-    {"stainless-steel-smooth", Lubrication::truncated, MinSeparation::glass_transition, ContactLaw::hertz, Damping::liggghts},
+    {"stainless-steel-smooth", Lubrication::truncated, MinSeparation::glass_transition, ContactLaw::hertz,
+     Damping::liggghts},
     {"alumina-44um", Lubrication::truncated, MinSeparation::constant, ContactLaw::hertz, Damping::limited},
 };
 

@@ -16,7 +16,8 @@ TEST(Critical, ReferenceAgreesWithClosedForm) {
       c.model.min_separation = crit;
       const CriticalResult ref = find_critical(c, SolverKind::reference);
       const CriticalResult exact = find_critical(c, SolverKind::closed_form);
-      EXPECT_NEAR(ref.St_c, exact.St_c, 1e-9 * exact.St_c) << name << " " << to_string(crit);  // the reference's claimed accuracy
+      EXPECT_NEAR(ref.St_c, exact.St_c, 1e-9 * exact.St_c)
+          << name << " " << to_string(crit);  // the reference's claimed accuracy
       EXPECT_GT(ref.solves, 3);
     }
   }

@@ -38,7 +38,7 @@ TEST(Damping, ClippingRaisesTheRestitution) {
 TEST(Damping, LimitedModeIsCalibratedToEDry) {
   for (double e : restitutions) {
     const double beta = limited_beta(e);
-    EXPECT_LT(beta, kernels::liggghts_beta(e));  // clipping needs more damping
+    EXPECT_LT(beta, kernels::liggghts_beta(e));                             // clipping needs more damping
     EXPECT_NEAR(realised_restitution(beta, true), e, 1e-9) << "e = " << e;  // the reference's claimed accuracy
   }
 }

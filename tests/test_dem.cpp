@@ -52,7 +52,10 @@ double fitted_order(Case c, DemScheme scheme, std::initializer_list<double> step
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (double dt : steps) {
     const double x = std::log(dt), y = std::log(mean_error(c, scheme, dt));
-    sx += x; sy += y; sxx += x * x; sxy += x * y;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
   }
   const double n = static_cast<double>(steps.size());
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
@@ -122,7 +125,7 @@ TEST(DemReadout, PaperAndFilmExitAgreeOnAReboundAtTheSeedsStride) {
 
 TEST(DemReadout, PaperReadsAgglomeratesFromTheFinalVelocities) {
   Case c = preset("stainless-steel-smooth");
-  c.solver.dem.t_end = 2e-3;  // short, to keep the test fast
+  c.solver.dem.t_end = 2e-3;               // short, to keep the test fast
   const double v0 = impact_speed(c, 2.0);  // below St_c = 2.28
   c.solver.dem.readout = DemReadout::paper;
   const Outcome paper = solve_dem(c, v0);

@@ -62,10 +62,12 @@ TEST(Descriptors, EffectKeysAreUniqueSnakeCaseAndTheirAliasesReadTheSameCase) {
       EXPECT_EQ(find_effect_key(s.alias), &s);
     }
   }
-  const Case snake = load_case({std::nullopt, std::nullopt,
+  const Case snake = load_case({std::nullopt,
+                                std::nullopt,
                                 {"model.effects.bridge_stretch=0.5", "model.effects.contact_angle=0.2",
                                  "model.effects.capillary_form=\"rabinovich\""}});
-  const Case kebab = load_case({std::nullopt, std::nullopt,
+  const Case kebab = load_case({std::nullopt,
+                                std::nullopt,
                                 {"model.effects.bridge-stretch=0.5", "model.effects.contact-angle=0.2",
                                  "model.effects.capillary-form=\"rabinovich\""}});
   EXPECT_EQ(to_json(snake), to_json(kebab));

@@ -63,7 +63,8 @@ void expect_named(const std::string& effect, const std::string& design, Baseline
       // held-out chi2 per point of 30 points from 3 series: 1 at the noise, +-0.4 by chance
       EXPECT_LT(*r.gap_after, 1.6);
     } else if (r.effect) {
-      EXPECT_GT(std::abs(confusion(r, effect, *r.effect)), confusable_correlation) << "confident wrong name " << *r.effect;
+      EXPECT_GT(std::abs(confusion(r, effect, *r.effect)), confusable_correlation)
+          << "confident wrong name " << *r.effect;
     } else if (r.decision == "ambiguous") {
       EXPECT_NE(std::find(r.ambiguous_set.begin(), r.ambiguous_set.end(), effect), r.ambiguous_set.end());
     }
@@ -226,8 +227,8 @@ TEST(Discrepancy, ThresholdMatchesTheClosedFormNull) {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(30), w = Eigen::VectorXd::Zero(30);
   u(3) = a;
   w(7) = a;
-  const double z1 = 1.750686;   // z_(0.96)
-  const double z2 = 2.049552;   // z_(sqrt(0.96)) = z_(0.979796)
+  const double z1 = 1.750686;  // z_(0.96)
+  const double z2 = 2.049552;  // z_(sqrt(0.96)) = z_(0.979796)
   // 200 000 draws: the quantile's Monte-Carlo error is about 0.02 in chi2 here
   EXPECT_NEAR(screen_threshold({u}, alpha, 200000, 3), 2.0 * a * z1 - a * a, 0.05);
   EXPECT_NEAR(screen_threshold({u, w}, alpha, 200000, 3), 2.0 * a * z2 - a * a, 0.05);
@@ -263,7 +264,7 @@ TEST(Discrepancy, EffectiveSigmaIsTheSpreadOfTheResiduals) {
   }
   const double n = static_cast<double>(data.points.size());
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
-  EXPECT_NEAR(sd, 1.0, 0.1);      // SE of a standard deviation from 400 draws: 0.035
-  EXPECT_NEAR(mean, 0.0, 0.15);   // 3 SE
+  EXPECT_NEAR(sd, 1.0, 0.1);                     // SE of a standard deviation from 400 draws: 0.035
+  EXPECT_NEAR(mean, 0.0, 0.15);                  // 3 SE
   EXPECT_GT(std::sqrt(independent2 / n), 1.15);  // the covariance term matters here
 }

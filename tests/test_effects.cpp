@@ -104,8 +104,8 @@ TEST(Effects, EhdSetsTheMinimumSeparation) {
   c.model.roughness = 1e-7;
   c.model.effects.ehd = 2.0;
   const CollisionModel m(c, 0.205);
-  const double he = std::pow(4.0 * 0.205 * c.liquid.viscosity / (pi * effective_modulus(c)), 0.4) *
-                    std::pow(reduced_radius(c), 0.6);
+  const double he =
+      std::pow(4.0 * 0.205 * c.liquid.viscosity / (pi * effective_modulus(c)), 0.4) * std::pow(reduced_radius(c), 0.6);
   EXPECT_NEAR(m.min_separation(0.205), 2.0 * he, 1e-15);
   EXPECT_GT(2.0 * he, 1e-7);  // the EHD gap governs here
 }
@@ -122,7 +122,7 @@ TEST(Effects, CavitationWeakensOnlyTheSeparatingFilm) {
   Case cav = base;
   cav.model.effects.cavitation = 1.0 / 1e5;  // p_c = 1 bar
   const Outcome a = solve_reference(base, 0.3), b = solve_reference(cav, 0.3);
-  EXPECT_GT(b.e, a.e);  // less suction on the way out
+  EXPECT_GT(b.e, a.e);                      // less suction on the way out
   EXPECT_EQ(a.max_overlap, b.max_overlap);  // the approach is untouched
   Case faint = base;
   faint.model.effects.cavitation = 1e-14;  // p_c = 1e14 Pa: never reached
@@ -141,7 +141,7 @@ TEST(Effects, ShearThinningLowersTheFilmForceByCrossLaw) {
   Case thin = base;
   thin.model.effects.shear_thinning = tau;
   const Outcome a = solve_reference(base, 0.3), b = solve_reference(thin, 0.3);
-  EXPECT_GT(b.e, a.e);  // a thinner film dissipates less, both ways
+  EXPECT_GT(b.e, a.e);                      // a thinner film dissipates less, both ways
   EXPECT_GT(b.max_overlap, a.max_overlap);  // and brakes less on the approach
   Case faint = base;
   faint.model.effects.shear_thinning = 1e-16;  // tau gamma_dot < 1e-7 down to a 0.1 um gap
@@ -153,8 +153,8 @@ TEST(Effects, LiquidInertiaTakesItsShareOfTheSpeedOnFilmEntry) {
   c.model.lubrication = Lubrication::none;
   c.model.contact = ContactLaw::instantaneous;
   c.model.effects.liquid_inertia = 2.0;
-  const double loss = 2.0 * c.liquid.density * pi * reduced_radius(c) * std::pow(c.liquid.film_thickness, 2) /
-                      reduced_mass(c);
+  const double loss =
+      2.0 * c.liquid.density * pi * reduced_radius(c) * std::pow(c.liquid.film_thickness, 2) / reduced_mass(c);
   EXPECT_NEAR(solve_reference(c, 0.2).e, c.restitution_dry * (1.0 - loss), 1e-11);
 }
 
@@ -300,16 +300,18 @@ TEST(Effects, ACapturedPairIsCalledAtOnce) {
     }
   }
   const double volume = pi * reduced_radius(c) * std::pow(c.liquid.film_thickness, 2);
-  EXPECT_NEAR(kernels::capillary_work(1.0, c.liquid.surface_tension, 0.0, reduced_radius(c), volume, 1e-4),
-              [&] {  // the work against a midpoint sum of the force
-                double w = 0.0;
-                for (int i = 0; i < 100000; ++i) {
-                  w += kernels::capillary_force(1.0, c.liquid.surface_tension, 0.0, reduced_radius(c), volume,
-                                                (i + 0.5) * 1e-9) * 1e-9;
-                }
-                return w;
-              }(),
-              1e-9 * kernels::capillary_force(1.0, c.liquid.surface_tension, 0.0, reduced_radius(c), volume, 0.0) * 1e-4);
+  EXPECT_NEAR(
+      kernels::capillary_work(1.0, c.liquid.surface_tension, 0.0, reduced_radius(c), volume, 1e-4),
+      [&] {  // the work against a midpoint sum of the force
+        double w = 0.0;
+        for (int i = 0; i < 100000; ++i) {
+          w += kernels::capillary_force(1.0, c.liquid.surface_tension, 0.0, reduced_radius(c), volume,
+                                        (i + 0.5) * 1e-9) *
+               1e-9;
+        }
+        return w;
+      }(),
+      1e-9 * kernels::capillary_force(1.0, c.liquid.surface_tension, 0.0, reduced_radius(c), volume, 0.0) * 1e-4);
 }
 
 TEST(Effects, ABridgeCanHoldTheSpheresAndRaisesTheCriticalStokesNumber) {

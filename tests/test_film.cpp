@@ -48,9 +48,11 @@ std::string render(const std::string& name, double outer_px, double film_px, dou
 
 TEST(Film, ThicknessWithinOnePixel) {
   const double pixel = 20e-6;  // 20 um per pixel
-  struct Case { double outer_px, film_px, cx, cy; };
-  const Case cases[] = {{200.0, 8.4, 300.3, 290.7}, {150.5, 12.0, 280.0, 310.2}, {230.2, 5.1, 305.6, 300.0},
-                        {120.0, 20.3, 250.9, 260.4}};
+  struct Case {
+    double outer_px, film_px, cx, cy;
+  };
+  const Case cases[] = {
+      {200.0, 8.4, 300.3, 290.7}, {150.5, 12.0, 280.0, 310.2}, {230.2, 5.1, 305.6, 300.0}, {120.0, 20.3, 250.9, 260.4}};
   unsigned seed = 1;
   for (const Case& k : cases) {
     std::string name = "pendular_film_";  // appended, not +: GCC 12 warns falsely on the + form
@@ -82,7 +84,7 @@ TEST(Film, MicrosphereOffsetOfEquation19) {
 TEST(Film, HoleAndSuspensionWireAreIgnored) {
   cv::Mat image(400, 400, CV_8UC1, cv::Scalar(225));
   cv::circle(image, cv::Point(200, 210), 120, cv::Scalar(35), cv::FILLED);
-  cv::circle(image, cv::Point(190, 200), 6, cv::Scalar(240), cv::FILLED);       // a glint
+  cv::circle(image, cv::Point(190, 200), 6, cv::Scalar(240), cv::FILLED);      // a glint
   cv::line(image, cv::Point(200, 0), cv::Point(200, 100), cv::Scalar(35), 3);  // the wire
   const auto path = (std::filesystem::temp_directory_path() / "pendular_film_wire.png").string();
   cv::imwrite(path, image);
@@ -107,8 +109,8 @@ TEST(Film, NotASilhouetteIsBadInput) {
   cv::rectangle(box, cv::Point(60, 100), cv::Point(240, 200), cv::Scalar(30), cv::FILLED);
   cv::imwrite((dir / "pendular_box.png").string(), box);
   FilmSettings s{10e-6, 0.5e-3, 0.0};
-  for (const char* name : {"pendular_flat.png", "pendular_noise.png", "pendular_edge.png", "pendular_ellipse.png",
-                           "pendular_box.png"}) {
+  for (const char* name :
+       {"pendular_flat.png", "pendular_noise.png", "pendular_edge.png", "pendular_ellipse.png", "pendular_box.png"}) {
     EXPECT_THROW(measure_film((dir / name).string(), s), InputError) << name;
   }
   EXPECT_THROW(measure_film("/no/such/image.png", s), InputError);

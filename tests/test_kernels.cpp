@@ -21,8 +21,8 @@ TEST(Hertz, DampingOpposesTheOverlapRate) {
   const HertzParams p{1.07e11, 6.35e-3, 0.034, liggghts_beta(0.5)};
   EXPECT_GT(hertz_force(p, 1e-6, 0.1), hertz_force(p, 1e-6, 0.0));
   EXPECT_LT(hertz_force(p, 1e-6, -0.1), hertz_force(p, 1e-6, 0.0));
-  EXPECT_LT(hertz_force(p, 1e-9, -0.5), 0.0);            // unclipped: attractive near the end
-  EXPECT_EQ(hertz_force_limited(p, 1e-9, -0.5), 0.0);    // clipped at zero
+  EXPECT_LT(hertz_force(p, 1e-9, -0.5), 0.0);          // unclipped: attractive near the end
+  EXPECT_EQ(hertz_force_limited(p, 1e-9, -0.5), 0.0);  // clipped at zero
 }
 
 TEST(Hertz, LiggghtsBeta) {

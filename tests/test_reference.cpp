@@ -39,12 +39,11 @@ TEST(Reference, SeedAnchorsForSmoothStainlessSteel) {
 
 TEST(Reference, EventSequenceOfARebound) {
   const Outcome o = solve_reference(preset("stainless-steel-smooth"), 0.3);
-  const std::vector<EventKind> expected = {EventKind::film_contact, EventKind::switch_off,
-                                           EventKind::solid_contact, EventKind::max_overlap,
-                                           EventKind::contact_end, EventKind::switch_on,
+  const std::vector<EventKind> expected = {EventKind::film_contact, EventKind::switch_off,  EventKind::solid_contact,
+                                           EventKind::max_overlap,  EventKind::contact_end, EventKind::switch_on,
                                            EventKind::separation};
   EXPECT_EQ(kinds(o), expected);
-  EXPECT_NEAR(o.events.front().t, 0.0, 1e-15);  // film contact at t = 0 by construction
+  EXPECT_NEAR(o.events.front().t, 0.0, 1e-15);    // film contact at t = 0 by construction
   EXPECT_NEAR(o.events.back().h, 168e-6, 1e-17);  // e is read at h = h0 (root to rounding)
   EXPECT_GT(o.contact_duration, 0.0);
   EXPECT_GT(o.max_overlap, 0.0);
@@ -53,7 +52,8 @@ TEST(Reference, EventSequenceOfARebound) {
 
 TEST(Reference, ArrestOnTheWayInAndOnTheWayOut) {
   // Low St: the film stops the striker before it reaches h_min.
-  const Outcome in = solve_reference(preset("stainless-steel-smooth"), impact_speed(preset("stainless-steel-smooth"), 0.3));
+  const Outcome in =
+      solve_reference(preset("stainless-steel-smooth"), impact_speed(preset("stainless-steel-smooth"), 0.3));
   EXPECT_FALSE(in.rebound);
   EXPECT_EQ(in.events.back().kind, EventKind::arrest);
   EXPECT_LT(in.signed_outcome, -1.0);
@@ -78,8 +78,7 @@ TEST(Reference, MomentumIsConservedAndEnergyAccountCloses) {
           // momentum: exact in the model; CVODE keeps it to its tolerance times a few
           EXPECT_NEAR(m_i * o.v_striker_final + m_j * o.v_target_final, m_i * v0, 1e-10 * m_i * v0);
           // energy: kinetic energy lost = viscous work + contact dissipation, to ~10 rtol
-          EXPECT_LT(std::abs(o.energy.relative_residual()), 1e-10)
-              << name << " " << to_string(crit) << " St " << St;
+          EXPECT_LT(std::abs(o.energy.relative_residual()), 1e-10) << name << " " << to_string(crit) << " St " << St;
         }
       }
     }
@@ -101,8 +100,8 @@ TEST(Reference, ErrorFallsAsTheToleranceTightens) {
 }
 
 TEST(Reference, InstantaneousContactHasNoDuration) {
-  const Case c = with("stainless-steel-smooth", MinSeparation::glass_transition, Lubrication::davis,
-                      ContactLaw::instantaneous);
+  const Case c =
+      with("stainless-steel-smooth", MinSeparation::glass_transition, Lubrication::davis, ContactLaw::instantaneous);
   const Outcome o = solve_reference(c, 0.3);
   EXPECT_TRUE(o.rebound);
   EXPECT_EQ(o.contact_duration, 0.0);

@@ -219,8 +219,8 @@ TEST(SphSpatial, SpherePlaneSmoothAndRough) {
                                            [&](double t) { return truncated_force(smooth.same_in_rz, t); });
   const double ratio_rough = measure(sphere_plane_3d_case(4, true));
   std::printf("F / F_truncated at h = 4 dx: 3D %.4f, r-z %.4f, 3D rough %.4f\n", ratio_3d, ratio_rz, ratio_rough);
-  EXPECT_NEAR(ratio_3d, 1.0, 0.10);       // 4 spacings across the film: the resolution's limit
-  EXPECT_NEAR(ratio_3d, ratio_rz, 0.08);  // the two geometries' lattices differ at 4 spacings
+  EXPECT_NEAR(ratio_3d, 1.0, 0.10);        // 4 spacings across the film: the resolution's limit
+  EXPECT_NEAR(ratio_3d, ratio_rz, 0.08);   // the two geometries' lattices differ at 4 spacings
   EXPECT_GT(ratio_rough, 1.1 * ratio_3d);  // asperities 1.5 dx high (37 % of the gap) cover 20 % of it
 }
 

@@ -78,7 +78,7 @@ TEST(SphOperators, CorrectedGradientOfALinearFieldIsExactEverywhere2D) {
   for (const auto& x : p.x) f.push_back(3.0 * x[0] / dx - 2.0 * x[1] / dx + 1.0);
   const auto g = corrected_gradient(p, f, W, cells, L);
   for (std::size_t a = 0; a < p.x.size(); ++a) {  // corners and edges included
-    EXPECT_NEAR(g[a][0] * dx, 3.0, 1e-10);   // round-off of sums of ~30 terms of order 1
+    EXPECT_NEAR(g[a][0] * dx, 3.0, 1e-10);        // round-off of sums of ~30 terms of order 1
     EXPECT_NEAR(g[a][1] * dx, -2.0, 1e-10);
   }
 }

@@ -66,8 +66,8 @@ TEST(Synthesize, NoiseIsTheTrackingErrorModel) {
     v0_pulls += std::pow((m.v0 - 0.3) / m.v0_sigma, 2) / rows.size();
   }
   const double se = std::sqrt(1.0 + e_true * e_true) * sigma / 0.3 / std::sqrt(400.0);
-  EXPECT_LT(std::abs(mean), 3.0 * se);               // unbiased to 3 standard errors
-  EXPECT_NEAR(std::sqrt(pulls), 1.0, 0.1);           // e_sigma is the scatter (400 draws: 3.5 % sd)
+  EXPECT_LT(std::abs(mean), 3.0 * se);      // unbiased to 3 standard errors
+  EXPECT_NEAR(std::sqrt(pulls), 1.0, 0.1);  // e_sigma is the scatter (400 draws: 3.5 % sd)
   EXPECT_NEAR(std::sqrt(v0_pulls), 1.0, 0.1);
 }
 
@@ -81,19 +81,19 @@ TEST(Synthesize, TheTruthModelsEffectsAndOffsetsAreInTheData) {
   double mean = 0.0;
   for (const Measurement& m : rows) mean += m.e / rows.size();
   const double standard_error = speed_sigma(d.noise) * std::sqrt(1.0 + mean * mean) / 0.3 / std::sqrt(100.0);
-  EXPECT_GT(mean - e_baseline, 10.0 * standard_error);  // the earlier lock-up, far above the noise
+  EXPECT_GT(mean - e_baseline, 10.0 * standard_error);        // the earlier lock-up, far above the noise
   EXPECT_DOUBLE_EQ(rows[0].collision.liquid.viscosity, 3.0);  // the file keeps the nominal values
-  EXPECT_FALSE(rows[0].collision.model.effects.any());         // and says nothing of the truth
+  EXPECT_FALSE(rows[0].collision.model.effects.any());        // and says nothing of the truth
   // a per-series viscosity offset moves a series' points together
-  Design offset = read_design(write_design("pendular_syn_offset.toml", std::string(one_speed) +
-                                                                            "[[series]]\nname = \"twin\"\npreset = "
-                                                                            "\"stainless-steel-smooth\"\nv0 = [0.3, 0.3]\n"
-                                                                            "points = 400\n"));
+  Design offset = read_design(
+      write_design("pendular_syn_offset.toml", std::string(one_speed) + "[[series]]\nname = \"twin\"\npreset = "
+                                                                        "\"stainless-steel-smooth\"\nv0 = [0.3, 0.3]\n"
+                                                                        "points = 400\n"));
   offset.noise.viscosity_offset = 0.2;
   offset.noise.sigma_x = 0.0;
   const auto twin = synthesize(offset);
-  EXPECT_NE(twin.front().e, twin.back().e);        // two series, two hidden viscosities
-  EXPECT_DOUBLE_EQ(twin.front().e, twin[1].e);     // noise-free: one value per series
+  EXPECT_NE(twin.front().e, twin.back().e);     // two series, two hidden viscosities
+  EXPECT_DOUBLE_EQ(twin.front().e, twin[1].e);  // noise-free: one value per series
 }
 
 TEST(Synthesize, WrittenFileReadsBackAsMeasuredData) {

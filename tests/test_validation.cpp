@@ -25,8 +25,9 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 /// The header line followed by one data row (built with append: GCC 12 warns falsely on +).
 std::string with_header(const char* row) {
-  std::string text = "series,radius,density,youngs_modulus,poisson_ratio,restitution_dry,viscosity,film_thickness,"
-                     "roughness,v0,v0_sigma,e,e_sigma\n";
+  std::string text =
+      "series,radius,density,youngs_modulus,poisson_ratio,restitution_dry,viscosity,film_thickness,"
+      "roughness,v0,v0_sigma,e,e_sigma\n";
   text.append(row);
   return text;
 }
@@ -77,8 +78,8 @@ TEST(MeasuredData, OptionalBridgeColumnsReadOrDefault) {
   const Case& d = default_case();
   EXPECT_EQ(rows[1].collision.liquid.surface_tension, d.liquid.surface_tension);
   EXPECT_EQ(rows[1].collision.model.effects.bridge_volume, d.model.effects.bridge_volume);
-  const auto absent = read_measurements(write_temp("pendular_no_bridge_columns.csv",
-                                                   with_header("s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,0.4,\n")));
+  const auto absent = read_measurements(write_temp(
+      "pendular_no_bridge_columns.csv", with_header("s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,0.4,\n")));
   EXPECT_EQ(absent[0].collision.model.effects.bridge_volume, d.model.effects.bridge_volume);
   try {
     read_measurements(write_temp("pendular_bad_bridge.csv",
@@ -106,7 +107,7 @@ TEST(Tracking, NoiseFreeTrackGivesTheReferenceOutcome) {
   const Outcome ref = solve_reference(c, v0);
   const auto track = synthetic_track(c, v0, 5000, 0.0, 120, 120, 1);
   const auto r = analyze_track(track, c, TrackSettings{});
-  EXPECT_NEAR(r.v0, v0, 1e-9);   // uniform motion: Eq. 18 is exact on it
+  EXPECT_NEAR(r.v0, v0, 1e-9);    // uniform motion: Eq. 18 is exact on it
   EXPECT_NEAR(r.e, ref.e, 3e-7);  // the synthetic trajectory is the event-aware DEM at 1e-7 s
   EXPECT_NEAR(r.St, stokes_number(c, v0), 1e-8);
   EXPECT_GE(r.pre_frames, 50);

@@ -109,8 +109,8 @@ DemSummaryRow summarise_scheme(const StudyCase& s, DemScheme scheme, const std::
   for (const DemRunRow& row : runs.rows) {
     if (row.dt == seed_dt) ++votes[row.dominant_event];
   }
-  const auto top = std::max_element(votes.begin(), votes.end(),
-                                    [](const auto& a, const auto& b) { return a.second < b.second; });
+  const auto top =
+      std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   std::vector<double> fine_dts, fine_err;
   for (std::size_t d = 0; d < dts.size(); ++d) {
     if (dts[d] <= 1e-7) {
@@ -134,8 +134,8 @@ DemSummaryRow summarise_scheme(const StudyCase& s, DemScheme scheme, const std::
 /// late, so near St_c too.
 std::vector<ReadoutRow> readout_rows(const StudyCase& s) {
   const double St_c = s.St_c;
-  const double readout_St[] = {0.9 * St_c, 0.99 * St_c, 1.0001 * St_c, 1.001 * St_c, 1.01 * St_c,
-                               1.05 * St_c, 1.5 * St_c, 3.0 * St_c};
+  const double readout_St[] = {0.9 * St_c,  0.99 * St_c, 1.0001 * St_c, 1.001 * St_c,
+                               1.01 * St_c, 1.05 * St_c, 1.5 * St_c,    3.0 * St_c};
   std::vector<ReadoutRow> rows;
   for (double St : readout_St) {
     Case k = s.c;
@@ -170,14 +170,16 @@ void write_convergence_plot(const std::filesystem::path& folder, const DemConver
     gp << "# |e_DEM - e_ref| against dt; run: gnuplot verify_convergence.gp\n"
        << "set terminal pngcairo size 1100,700 font ',10'\nset output 'verify_convergence.png'\n"
        << "set datafile separator ','\nset datafile commentschars '#'\nset logscale xy\nset format xy '%.0e'\n"
-       << "set xrange [1e-9:1e-6]\nset xlabel 'dt [s]'\nset ylabel 'mean |e_{DEM} - e_{ref}|'\nset key outside right font ',8'\nset grid\n"
+       << "set xrange [1e-9:1e-6]\nset xlabel 'dt [s]'\nset ylabel 'mean |e_{DEM} - e_{ref}|'\nset key outside right "
+          "font ',8'\nset grid\n"
        << "set title 'DEM convergence (film-exit read-out): plain (solid) and event-aware (dashed)'\n"
        << "titles = \"";
     for (std::size_t i = 1; i < plot.columns.size(); ++i) gp << (i > 1 ? " " : "") << plot.columns[i].name;
     // columns alternate event-aware, plain (alphabetical), starting at 2
     const std::size_t last = plot.columns.size();
     gp << "\"\nplot for [i=2:" << last << ":2] 'verify_convergence.csv' every ::1 using 1:i with linespoints "
-       << "dashtype 2 title word(titles, i - 1), \\\n     for [i=3:" << last << ":2] 'verify_convergence.csv' every ::1 "
+       << "dashtype 2 title word(titles, i - 1), \\\n     for [i=3:" << last
+       << ":2] 'verify_convergence.csv' every ::1 "
        << "using 1:i with linespoints dashtype 1 title word(titles, i - 1)\n";
   }
   io::run_gnuplot(folder, "verify_convergence.gp");
@@ -238,7 +240,11 @@ double fitted_order(const std::vector<double>& dts, const std::vector<double>& e
   for (std::size_t i = 0; i < dts.size(); ++i) {
     if (!(errors[i] > 1e-10)) continue;
     const double x = std::log(dts[i]), y = std::log(errors[i]);
-    sx += x; sy += y; sxx += x * x; sxy += x * y; n += 1;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    n += 1;
   }
   return n >= 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : std::nan("");
 }
@@ -292,7 +298,8 @@ void write_dem_convergence(const std::filesystem::path& folder, const DemConverg
   io::write_table((folder / "verify_summary.csv").string(), io::row_table(result.summary, dem_summary_schema(), meta));
   nlohmann::json readout_meta = meta;
   readout_meta["readout_comparison"] = "plain scheme, dt = 1e-8 s, stride 1000, t_end 0.2 s";
-  io::write_table((folder / "verify_readouts.csv").string(), io::row_table(result.readouts, readout_schema(), readout_meta));
+  io::write_table((folder / "verify_readouts.csv").string(),
+                  io::row_table(result.readouts, readout_schema(), readout_meta));
   write_convergence_plot(folder, result, meta);
 }
 

@@ -35,11 +35,11 @@ struct DemRunRow {
 struct DemSummaryRow {
   std::string preset, criterion, scheme;
   double St_c = 0.0;
-  double order = 0.0;              ///< fitted to the mean |de| over dt <= 1e-7 s
-  double dt_max_1e3 = 0.0;         ///< largest dt of the grid with |de| <= 1e-3 there and below
-  double dt_max_1e6 = 0.0;         ///< the same for 1e-6
-  double max_error_at_1e8 = 0.0;   ///< largest |de| at dt = 1e-8 s
-  std::string dominant_event;      ///< the most frequent at dt = 1e-8 s
+  double order = 0.0;             ///< fitted to the mean |de| over dt <= 1e-7 s
+  double dt_max_1e3 = 0.0;        ///< largest dt of the grid with |de| <= 1e-3 there and below
+  double dt_max_1e6 = 0.0;        ///< the same for 1e-6
+  double max_error_at_1e8 = 0.0;  ///< largest |de| at dt = 1e-8 s
+  std::string dominant_event;     ///< the most frequent at dt = 1e-8 s
 };
 
 /// The paper read-out against film-exit at one St (plain scheme, dt = 1e-8 s, stride 1000).

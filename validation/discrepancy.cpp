@@ -30,17 +30,18 @@ void check_data(const DataSet& data, const ModelSpec& spec) {
   const std::size_t n = data.points.size();
   const std::size_t needed = spec.global_count() + 2 + 3;
   if (n < needed) {
-    throw InputError(fmt::format("--data: {} points are too few to fit the {} baseline ({} parameter{}, 2 offsets "
-                                 "per series) and test a candidate; at least {} are needed",
-                                 n, to_string(spec.baseline), spec.global_count(), spec.global_count() == 1 ? "" : "s",
-                                 needed));
+    throw InputError(
+        fmt::format("--data: {} points are too few to fit the {} baseline ({} parameter{}, 2 offsets "
+                    "per series) and test a candidate; at least {} are needed",
+                    n, to_string(spec.baseline), spec.global_count(), spec.global_count() == 1 ? "" : "s", needed));
   }
   for (std::size_t s = 0; s < data.series.size(); ++s) {
     const SeriesSpan sp = series_span(data, s);
     if (sp.count < 3 || sp.v0_max <= sp.v0_min * (1.0 + 1e-9) || sp.e_max <= sp.e_min) {
-      throw InputError(fmt::format("--data: series {} has {} point(s) with v0 in [{:g}, {:g}] m/s and e in [{:g}, {:g}]; "
-                                   "a series needs at least 3 points whose v0 and e vary",
-                                   data.series[s], sp.count, sp.v0_min, sp.v0_max, sp.e_min, sp.e_max));
+      throw InputError(
+          fmt::format("--data: series {} has {} point(s) with v0 in [{:g}, {:g}] m/s and e in [{:g}, {:g}]; "
+                      "a series needs at least 3 points whose v0 and e vary",
+                      data.series[s], sp.count, sp.v0_min, sp.v0_max, sp.e_min, sp.e_max));
     }
   }
 }
@@ -95,7 +96,8 @@ ModelSummary summarise(const Fit& fit, const DataSet& data) {
 }
 
 /// The whitened change of the model when candidate c at strength x joins the fitted baseline.
-VectorXd signature(const DataSet& data, const Fit& base, const Candidate& c, double x, const std::vector<double>& sigma) {
+VectorXd signature(const DataSet& data, const Fit& base, const Candidate& c, double x,
+                   const std::vector<double>& sigma) {
   const ModelSpec spec = with_effect(base.spec, c);
   std::vector<double> theta = base.theta;
   theta.insert(theta.begin() + static_cast<std::ptrdiff_t>(spec.strength_index()), std::log(x));
@@ -282,7 +284,8 @@ Screening screen(const DataSet& data, const Fit& base, const std::vector<const C
   const Projector P(base.jacobian);
   const VectorXd r = P(base.residual);
   std::vector<VectorXd> all_projected;
-  Screening sc{std::vector<std::vector<VectorXd>>(candidates.size()), std::vector<std::vector<VectorXd>>(candidates.size())};
+  Screening sc{std::vector<std::vector<VectorXd>>(candidates.size()),
+               std::vector<std::vector<VectorXd>>(candidates.size())};
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     const Candidate& c = *candidates[k];
     CandidateScore score;
@@ -344,7 +347,8 @@ void confusion(const DataSet& data, const Fit& base, const Screening& sc, const 
       out.confusion[j][k] = den > 0.0 ? reference[j].dot(reference[k]) / den : 0.0;
     }
   }
-  for (std::size_t k = 0; k < K; ++k) out.candidates[k].cv_gap_linear = linear_cv_gap(data, base, settings.noise, sc.raw[k]);
+  for (std::size_t k = 0; k < K; ++k)
+    out.candidates[k].cv_gap_linear = linear_cv_gap(data, base, settings.noise, sc.raw[k]);
   out.gap_before_linear = linear_cv_gap(data, base, settings.noise, {});
 }
 
@@ -379,7 +383,8 @@ std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& 
                                       c.id, f.failed_trials, f.last_failure));
     }
     if (f.stop == FitStop::iteration_limit || f.stop == FitStop::boxed_in) {
-      out.notes.push_back(fmt::format("refit of {} stopped: {} ({} iterations)", c.id, to_string(f.stop), f.iterations));
+      out.notes.push_back(
+          fmt::format("refit of {} stopped: {} ({} iterations)", c.id, to_string(f.stop), f.iterations));
     }
     c.theta = f.theta;
     c.strength = std::exp(f.theta[ks.strength_index()]);
@@ -403,8 +408,8 @@ std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& 
 std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, const Fit& base,
                                   const DiscrepancySettings& settings, DiscrepancyResult& out) {
   const double gof_p = out.baseline.gof_p;
-  const CandidateScore* best = nullptr;   // best refitted
-  const CandidateScore* chosen = nullptr; // best viable
+  const CandidateScore* best = nullptr;    // best refitted
+  const CandidateScore* chosen = nullptr;  // best viable
   for (const CandidateScore& c : out.candidates) {
     if (!c.refitted || !c.passes) continue;
     if (!best || c.delta_chi2 > best->delta_chi2) best = &c;
@@ -418,15 +423,17 @@ std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, co
   auto index_of = [&](const CandidateScore* c) { return static_cast<std::size_t>(c - out.candidates.data()); };
   if (!out.discrepancy) {
     out.decision = Decision::none;
-    out.reasons.push_back(fmt::format("no candidate's screen statistic exceeds the family-wise threshold {:.2f} "
-                                      "(largest {:.2f}) and the baseline fits (chi2 = {:.1f} on {} dof, p = {:.3g})",
-                                      out.threshold, out.max_statistic, base.chi2, base.dof, gof_p));
+    out.reasons.push_back(
+        fmt::format("no candidate's screen statistic exceeds the family-wise threshold {:.2f} "
+                    "(largest {:.2f}) and the baseline fits (chi2 = {:.1f} on {} dof, p = {:.3g})",
+                    out.threshold, out.max_statistic, base.chi2, base.dof, gof_p));
   } else if (!chosen) {
     out.decision = Decision::unexplained;
     if (!best) {
-      out.reasons.push_back(fmt::format("the baseline fails its goodness of fit (chi2 = {:.1f} on {} dof, p = {:.3g} < "
-                                        "{:.3g}) but no candidate's signature passes the threshold {:.2f}",
-                                        base.chi2, base.dof, gof_p, out.alpha_gof, out.threshold));
+      out.reasons.push_back(
+          fmt::format("the baseline fails its goodness of fit (chi2 = {:.1f} on {} dof, p = {:.3g} < "
+                      "{:.3g}) but no candidate's signature passes the threshold {:.2f}",
+                      base.chi2, base.dof, gof_p, out.alpha_gof, out.threshold));
     } else {
       for (const CandidateScore& c : out.candidates) {
         if (c.refitted && c.passes) out.reasons.push_back("not viable: " + describe(c));
@@ -439,7 +446,8 @@ std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, co
   } else {
     std::vector<const CandidateScore*> rivals;
     for (const CandidateScore& c : out.candidates) {
-      if (&c != chosen && c.passes && c.viable && chosen->delta_chi2 - c.delta_chi2 <= settings.margin) rivals.push_back(&c);
+      if (&c != chosen && c.passes && c.viable && chosen->delta_chi2 - c.delta_chi2 <= settings.margin)
+        rivals.push_back(&c);
     }
     if (rivals.empty()) {
       out.decision = Decision::named;
@@ -450,10 +458,10 @@ std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, co
           // how alike the two signatures are on this design: a lead over a close look-alike is the
           // weakest kind of evidence (the study: |C| ~ 0.88 gave 2 wrong names in 20 data sets)
           const double C = std::abs(out.confusion[index_of(chosen)][index_of(&c)]);
-          out.reasons.push_back(fmt::format("behind by {:.2f} (margin {:.1f}; |C| = {:.2f}{}): ",
-                                            chosen->delta_chi2 - c.delta_chi2, settings.margin, C,
-                                            C > confusable_correlation ? ", confusable on this design" : "") +
-                                describe(c));
+          out.reasons.push_back(
+              fmt::format("behind by {:.2f} (margin {:.1f}; |C| = {:.2f}{}): ", chosen->delta_chi2 - c.delta_chi2,
+                          settings.margin, C, C > confusable_correlation ? ", confusable on this design" : "") +
+              describe(c));
         }
       }
       return index_of(chosen);
@@ -485,10 +493,11 @@ void held_out_gaps(const DataSet& data, const Fit& base, const std::optional<Fit
     const int points = static_cast<int>(n);
     const double predictive_p = chi2_q(before.gap * points, points);
     if (predictive_p < 0.01) {
-      out.notes.push_back(fmt::format("no discrepancy at the family-wise level, yet the baseline predicts held-out "
-                                      "series worse than its noise: gap {:.2f} on {} points (p = {:.2g} for a model "
-                                      "at the noise); an effect too weak for the screen, or one its library lacks",
-                                      before.gap, points, predictive_p));
+      out.notes.push_back(
+          fmt::format("no discrepancy at the family-wise level, yet the baseline predicts held-out "
+                      "series worse than its noise: gap {:.2f} on {} points (p = {:.2g} for a model "
+                      "at the noise); an effect too weak for the screen, or one its library lacks",
+                      before.gap, points, predictive_p));
     }
   }
   if (named) {

@@ -60,15 +60,15 @@ struct DiscrepancySettings {
   Baseline baseline = Baseline::glass_transition;
   std::vector<const Candidate*> candidates;  ///< empty: the whole catalogue
   NoiseModel noise;
-  double alpha = 0.05;        ///< family-wise false-alarm rate of "a discrepancy exists"
-  double gof_share = 0.2;     ///< part of alpha given to the baseline's goodness of fit
-  double gof_level = 0.01;    ///< a model whose chi^2 p-value is below this does not explain the data
-  double margin = 2.0;        ///< chi^2 (= BIC) lead the named candidate needs over any rival
-  int grid = 9;               ///< strengths per candidate in the screening (a factor of about 2 apart)
-  int draws = 20000;          ///< Monte Carlo draws for the threshold
-  std::uint64_t seed = 1;     ///< of those draws
-  double rtol = 1e-9;         ///< reference solver tolerance of the fits
-  bool floor = true;          ///< compute the Gaussian-process floor
+  double alpha = 0.05;      ///< family-wise false-alarm rate of "a discrepancy exists"
+  double gof_share = 0.2;   ///< part of alpha given to the baseline's goodness of fit
+  double gof_level = 0.01;  ///< a model whose chi^2 p-value is below this does not explain the data
+  double margin = 2.0;      ///< chi^2 (= BIC) lead the named candidate needs over any rival
+  int grid = 9;             ///< strengths per candidate in the screening (a factor of about 2 apart)
+  int draws = 20000;        ///< Monte Carlo draws for the threshold
+  std::uint64_t seed = 1;   ///< of those draws
+  double rtol = 1e-9;       ///< reference solver tolerance of the fits
+  bool floor = true;        ///< compute the Gaussian-process floor
   std::function<void(const std::string&)> progress;  ///< one line per stage, may be empty
 };
 
@@ -81,19 +81,19 @@ struct CandidateScore {
   double cv_gap_linear = 0.0;     ///< linearised leave-one-series-out gap
   bool passes = false;            ///< screen statistic above the family-wise threshold
   bool refitted = false;
-  std::string refit_error;        ///< the solver's diagnosis when the refit failed
+  std::string refit_error;                   ///< the solver's diagnosis when the refit failed
   double strength = 0.0, strength_se = 0.0;  ///< refit
   double chi2 = 0.0, delta_chi2 = 0.0, aic = 0.0, bic = 0.0, gof_p = 0.0;
   bool plausible = false;
-  bool viable = false;            ///< refitted, plausible and gof_p >= gof_level
-  std::vector<double> e_model;    ///< refit, per point
-  std::vector<double> theta;      ///< refit parameters
+  bool viable = false;          ///< refitted, plausible and gof_p >= gof_level
+  std::vector<double> e_model;  ///< refit, per point
+  std::vector<double> theta;    ///< refit parameters
 };
 
 struct SeparatingMeasurement {
-  std::string series;      ///< whose spheres and film
-  double v0 = 0.0;         ///< [m/s]
-  double viscosity = 0.0;  ///< [Pa s], nominal (each model applies its series offset)
+  std::string series;           ///< whose spheres and film
+  double v0 = 0.0;              ///< [m/s]
+  double viscosity = 0.0;       ///< [Pa s], nominal (each model applies its series offset)
   double film_thickness = 0.0;  ///< [m], nominal
   std::string first, second;
   double e_first = 0.0, e_second = 0.0;
@@ -112,13 +112,13 @@ struct ModelSummary {
 
 struct DiscrepancyResult {
   Decision decision = Decision::none;
-  std::optional<std::string> effect;      ///< when named
-  std::vector<std::string> ambiguous_set; ///< when ambiguous
-  std::vector<std::string> reasons;       ///< why, one line each
-  std::vector<std::string> notes;         ///< what the solver could not do (left out, failed)
+  std::optional<std::string> effect;       ///< when named
+  std::vector<std::string> ambiguous_set;  ///< when ambiguous
+  std::vector<std::string> reasons;        ///< why, one line each
+  std::vector<std::string> notes;          ///< what the solver could not do (left out, failed)
   ModelSummary baseline;
   std::optional<ModelSummary> final_model;  ///< baseline + the named effect
-  double threshold = 0.0;                 ///< family-wise threshold of the screen statistic
+  double threshold = 0.0;                   ///< family-wise threshold of the screen statistic
   double alpha_screen = 0.0, alpha_gof = 0.0;
   double max_statistic = 0.0;
   bool discrepancy = false;
@@ -126,12 +126,12 @@ struct DiscrepancyResult {
   std::vector<std::vector<double>> confusion;  ///< candidates x candidates
   std::optional<SeparatingMeasurement> separating;
   double gap_before = 0.0;
-  double gap_before_linear = 0.0;         ///< the baseline's gap by the screening's linearisation
+  double gap_before_linear = 0.0;  ///< the baseline's gap by the screening's linearisation
   std::optional<double> gap_after;
   std::optional<double> gap_floor;
   std::vector<double> gap_before_series, gap_after_series;  ///< per series
-  std::vector<double> sigma;              ///< per point
-  std::vector<double> St;                 ///< per point, nominal
+  std::vector<double> sigma;                                ///< per point
+  std::vector<double> St;                                   ///< per point, nominal
 };
 
 /// The (1 - a) quantile of max(0, max_j 2 z^T u_j - |u_j|^2) over z ~ N(0, I) (the u_j already

@@ -103,9 +103,7 @@ SeriesSpan series_span(const DataSet& data, std::size_t series) {
   return span;
 }
 
-std::string ModelSpec::name() const {
-  return to_string(baseline) + (effect ? " + " + effect->id : std::string());
-}
+std::string ModelSpec::name() const { return to_string(baseline) + (effect ? " + " + effect->id : std::string()); }
 
 std::string ModelSpec::parameter_name(std::size_t k, const DataSet& data) const {
   if (k < baseline_count()) {
@@ -134,7 +132,7 @@ namespace {
 
 constexpr double beyond_scan_factor = 3.0;
 constexpr double settle_time = 0.05;  ///< [s] after film contact, for the approach and contact
-constexpr long step_budget = 400000;      ///< CVODE steps per phase; a collision takes < 2000
+constexpr long step_budget = 400000;  ///< CVODE steps per phase; a collision takes < 2000
 
 /// Puts strength x of candidate c into the case of row m, held within the row's allowed range
 /// (a roughness factor scales the row's own roughness, kept below 0.95 h0).
@@ -175,9 +173,9 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
     // rupture) at readable_restitution v0; one still inside then would leave with e < readable_restitution, which
     // restitution() reads as 0 for every model alike.
     const Effects& fx = c.model.effects;
-    const double reach = fx.bridge() ? kernels::rupture_distance(fx.contact_angle,
-                                                                 kernels::bridge_volume(fx.bridge_volume, reduced_radius(c),
-                                                                                        c.liquid.film_thickness))
+    const double reach = fx.bridge() ? kernels::rupture_distance(
+                                           fx.contact_angle, kernels::bridge_volume(fx.bridge_volume, reduced_radius(c),
+                                                                                    c.liquid.film_thickness))
                                      : c.liquid.film_thickness;
     c.model.time_limit = settle_time + reach / (readable_restitution * m.v0);
     // a solve that chatters in some corner of a scan fails fast instead of after 1e6 steps

@@ -22,12 +22,12 @@ std::string to_string(Baseline b);
 /// the range of strengths the screening scans.
 struct Candidate {
   std::string id;
-  std::string strength;      ///< symbol of the strength
+  std::string strength;  ///< symbol of the strength
   std::string unit;
   double plausible_lo, plausible_hi;
   double scan_lo, scan_hi;
-  std::string signature;     ///< one line: what it does to e(St)
-  const EffectSpec* spec;    ///< its row in effect_specs
+  std::string signature;   ///< one line: what it does to e(St)
+  const EffectSpec* spec;  ///< its row in effect_specs
 };
 
 /// The candidates: the rows of effect_specs listed in the catalogue, in their order.
@@ -41,10 +41,10 @@ std::vector<const Candidate*> parse_candidates(const std::string& list);
 /// roughness classes (one h_min each for the constant baseline).
 struct DataSet {
   std::vector<Measurement> points;
-  std::vector<std::string> series;       ///< names, in order of first appearance
-  std::vector<std::size_t> series_of;    ///< per point
-  std::vector<double> classes;           ///< distinct roughness values, ascending
-  std::vector<std::size_t> class_of;     ///< per point
+  std::vector<std::string> series;     ///< names, in order of first appearance
+  std::vector<std::size_t> series_of;  ///< per point
+  std::vector<double> classes;         ///< distinct roughness values, ascending
+  std::vector<std::size_t> class_of;   ///< per point
 };
 DataSet make_data_set(std::vector<Measurement> points);
 
@@ -59,10 +59,10 @@ SeriesSpan series_span(const DataSet& data, std::size_t series);
 /// The parameter layout of one model: [baseline | ln strength | (ln mu, ln h0) offset per series].
 struct ModelSpec {
   Baseline baseline = Baseline::glass_transition;
-  std::size_t class_count = 1;         ///< constant baseline: one ln h_min per roughness class
-  const Candidate* effect = nullptr;   ///< the candidate added, if any
+  std::size_t class_count = 1;        ///< constant baseline: one ln h_min per roughness class
+  const Candidate* effect = nullptr;  ///< the candidate added, if any
   std::size_t series_count = 0;
-  double rtol = 1e-9;                  ///< of the reference solver (synthetic truth uses 1e-12)
+  double rtol = 1e-9;  ///< of the reference solver (synthetic truth uses 1e-12)
 
   [[nodiscard]] std::size_t baseline_count() const { return baseline == Baseline::glass_transition ? 1 : class_count; }
   [[nodiscard]] std::size_t strength_index() const { return baseline_count(); }
@@ -70,7 +70,7 @@ struct ModelSpec {
   [[nodiscard]] std::size_t viscosity_index(std::size_t s) const { return global_count() + 2 * s; }
   [[nodiscard]] std::size_t film_index(std::size_t s) const { return global_count() + 2 * s + 1; }
   [[nodiscard]] std::size_t size() const { return global_count() + 2 * series_count; }
-  [[nodiscard]] std::string name() const;           ///< "glass-transition" or "glass-transition + capillary"
+  [[nodiscard]] std::string name() const;  ///< "glass-transition" or "glass-transition + capillary"
   [[nodiscard]] std::string parameter_name(std::size_t k, const DataSet& data) const;
 };
 
@@ -84,9 +84,9 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
 /// of every tracking design here), with a linear ramp from it to twice it.
 inline constexpr double readable_restitution = 0.01;
 
-/// How the workflow reads a model's e: camera_reading(e) = 0 for e <= readable_restitution, 2 (e - readable_restitution)
-/// up to 2 readable_restitution, e above. The same for every model, so that a time limit a candidate needs
-/// (near St_c) puts nothing of its own into the candidate's signature.
+/// How the workflow reads a model's e: camera_reading(e) = 0 for e <= readable_restitution, 2 (e -
+/// readable_restitution) up to 2 readable_restitution, e above. The same for every model, so that a time limit a
+/// candidate needs (near St_c) puts nothing of its own into the candidate's signature.
 double camera_reading(double e);
 
 /// e of an arbitrary case at v0 as read (closed form without effects and time limit, the

@@ -59,8 +59,8 @@ std::string write_plot(const std::filesystem::path& dir, const DataSet& data, co
   std::string points = "# measured points: series index, St, e, sigma, e_baseline and e_final at the point (fitted)\n",
               curves = "# model curves: series index, St, e_baseline, e_final\n";
   for (std::size_t i = 0; i < data.points.size(); ++i) {
-    points += fmt::format("{},{:.8g},{:.8g},{:.6g},{:.8g},{}\n", data.series_of[i], r.St[i], data.points[i].e, r.sigma[i],
-                          r.baseline.e_model[i],
+    points += fmt::format("{},{:.8g},{:.8g},{:.6g},{:.8g},{}\n", data.series_of[i], r.St[i], data.points[i].e,
+                          r.sigma[i], r.baseline.e_model[i],
                           named ? fmt::format("{:.8g}", r.final_model->e_model[i]) : std::string("NaN"));
   }
   for (std::size_t k = 0; k < data.series.size(); ++k) {
@@ -71,9 +71,9 @@ std::string write_plot(const std::filesystem::path& dir, const DataSet& data, co
     const Case cn = named ? point_case(data, first, *named, r.final_model->theta) : cb;
     for (int g = 0; g < 40; ++g) {
       const double v0 = 0.8 * vlo * std::pow(1.25 * vhi / (0.8 * vlo), g / 39.0);
-      curves += fmt::format("{},{:.8g},{:.8g},{}\n", k, stokes_number(data.points[first].collision, v0),
-                            restitution(cb, v0),
-                            named ? fmt::format("{:.8g}", restitution(cn, v0)) : std::string("NaN"));
+      curves +=
+          fmt::format("{},{:.8g},{:.8g},{}\n", k, stokes_number(data.points[first].collision, v0), restitution(cb, v0),
+                      named ? fmt::format("{:.8g}", restitution(cn, v0)) : std::string("NaN"));
     }
   }
   write_atomically(dir / "points.csv", points);
@@ -87,31 +87,33 @@ std::string write_plot(const std::filesystem::path& dir, const DataSet& data, co
     std::string text = fmt::format("set output '{}'\nset multiplot layout {},{} title {}\n", output, rows, cols,
                                    io::gnuplot_quoted(title));
     for (std::size_t k = 0; k < S; ++k) {
-      text += fmt::format("set title {} noenhanced\nset xlabel 'St'\nset grid\n{}plot {}\n", io::gnuplot_quoted(data.series[k]),
-                          axes, layers(k));
+      text += fmt::format("set title {} noenhanced\nset xlabel 'St'\nset grid\n{}plot {}\n",
+                          io::gnuplot_quoted(data.series[k]), axes, layers(k));
     }
     return text + "unset multiplot\n";
   };
   auto named_layer = [&](std::size_t k, const std::string& file, const std::string& columns, const std::string& style) {
-    return named ? fmt::format(", '{}' using ($1=={}?$2:1/0):{} {} lc rgb '#d62728' title '+ {}'", file, k, columns, style,
-                               *r.effect)
+    return named ? fmt::format(", '{}' using ($1=={}?$2:1/0):{} {} lc rgb '#d62728' title '+ {}'", file, k, columns,
+                               style, *r.effect)
                  : std::string();
   };
-  std::string gp = fmt::format("set terminal pngcairo size {},{} font ',9'\nset datafile separator ','\n", 380 * cols,
-                               300 * rows);
+  std::string gp =
+      fmt::format("set terminal pngcairo size {},{} font ',9'\nset datafile separator ','\n", 380 * cols, 300 * rows);
   gp += page("e_st.png", "e(St) per series: " + models, "set ylabel 'e'\nset key bottom right\n", [&](std::size_t k) {
-    return fmt::format("'points.csv' using ($1=={0}?$2:1/0):3:4 with yerrorbars pt 7 ps 0.6 lc rgb 'black' title "
-                       "'measured', 'curves.csv' using ($1=={0}?$2:1/0):3 with lines lw 2 lc rgb '#1f77b4' title "
-                       "'baseline'",
-                       k) +
+    return fmt::format(
+               "'points.csv' using ($1=={0}?$2:1/0):3:4 with yerrorbars pt 7 ps 0.6 lc rgb 'black' title "
+               "'measured', 'curves.csv' using ($1=={0}?$2:1/0):3 with lines lw 2 lc rgb '#1f77b4' title "
+               "'baseline'",
+               k) +
            named_layer(k, "curves.csv", "4", "with lines lw 2 dt 2");
   });
   // the residuals in sigma of each point: where the small effects show
-  gp += page("residuals.png", "(e - model) / sigma per series: " + models, "set ylabel '(e - model) / sigma'\nset key below\n",
-             [&](std::size_t k) {
-               return fmt::format("'points.csv' using ($1=={}?$2:1/0):(($3-$5)/$4) with points pt 7 ps 0.8 lc rgb "
-                                  "'#1f77b4' title 'baseline'",
-                                  k) +
+  gp += page("residuals.png", "(e - model) / sigma per series: " + models,
+             "set ylabel '(e - model) / sigma'\nset key below\n", [&](std::size_t k) {
+               return fmt::format(
+                          "'points.csv' using ($1=={}?$2:1/0):(($3-$5)/$4) with points pt 7 ps 0.8 lc rgb "
+                          "'#1f77b4' title 'baseline'",
+                          k) +
                       named_layer(k, "points.csv", "(($3-$6)/$4)", "with points pt 9 ps 0.9") +
                       ", 2 with lines dt 3 lc rgb 'gray' notitle, -2 with lines dt 3 lc rgb 'gray' notitle";
              });
@@ -119,26 +121,30 @@ std::string write_plot(const std::filesystem::path& dir, const DataSet& data, co
   if (!io::run_gnuplot(dir, "e_st.gp")) {
     return io::gnuplot_installed() ? "(gnuplot failed on e_st.gp)" : "(gnuplot is not installed: run e_st.gp later)";
   }
-  return "![e(St) per series, before and after](e_st.png)\n\n![residuals in sigma per series, before and after](residuals.png)";
+  return "![e(St) per series, before and after](e_st.png)\n\n![residuals in sigma per series, before and "
+         "after](residuals.png)";
 }
 
 /// Section 1. the data and the noise model.
 std::string data_section(const DataSet& data, const nlohmann::json& j) {
   std::string md;
-  md += fmt::format("\n## 1. Data and noise model\n\n{} points in {} series from `{}` (SHA-256 `{}`).\n"
-                    "Point errors: e_sigma and v0_sigma with the covariance of e = v_f / v0; per-series offsets of ln mu "
-                    "(prior sd {}) and ln h0 (prior sd {}) fitted with the rest.\n",
-                    data.points.size(), data.series.size(), j["provenance"]["data"].get<std::string>(),
-                    j["provenance"]["data_sha256"].get<std::string>(),
-                    j["provenance"]["settings"]["viscosity_offset"].dump(), j["provenance"]["settings"]["film_offset"].dump());
+  md += fmt::format(
+      "\n## 1. Data and noise model\n\n{} points in {} series from `{}` (SHA-256 `{}`).\n"
+      "Point errors: e_sigma and v0_sigma with the covariance of e = v_f / v0; per-series offsets of ln mu "
+      "(prior sd {}) and ln h0 (prior sd {}) fitted with the rest.\n",
+      data.points.size(), data.series.size(), j["provenance"]["data"].get<std::string>(),
+      j["provenance"]["data_sha256"].get<std::string>(), j["provenance"]["settings"]["viscosity_offset"].dump(),
+      j["provenance"]["settings"]["film_offset"].dump());
   return md;
 }
 
 /// Section 2. the baseline fit.
 std::string baseline_section(const DiscrepancyResult& r, const nlohmann::json& j) {
   std::string md;
-  md += fmt::format("\n## 2. Baseline fit: {}\n\nchi2 = {:.2f} on {} dof (p = {:.3g}).\n\n| parameter | value | stderr |\n|---|---|---|\n",
-                    r.baseline.name, r.baseline.chi2, r.baseline.dof, r.baseline.gof_p);
+  md += fmt::format(
+      "\n## 2. Baseline fit: {}\n\nchi2 = {:.2f} on {} dof (p = {:.3g}).\n\n| parameter | value | stderr "
+      "|\n|---|---|---|\n",
+      r.baseline.name, r.baseline.chi2, r.baseline.dof, r.baseline.gof_p);
   for (const auto& [name, v] : j["baseline"]["parameters"].items()) {
     md += fmt::format("| {} | {:.5g} | {:.2g} |\n", name, v["value"].get<double>(), v["stderr"].get<double>());
   }
@@ -148,11 +154,14 @@ std::string baseline_section(const DiscrepancyResult& r, const nlohmann::json& j
 /// Section 3. detection: threshold, screen statistics, what each candidate does.
 std::string detection_section(const DiscrepancyResult& r) {
   std::string md;
-  md += fmt::format("\n## 3. Detection\n\nFamily-wise threshold on the screen statistic (linearised chi2 gain, max over "
-                    "strengths and candidates) at alpha = {:.3g}: **{:.2f}**; largest: {:.2f}. Baseline goodness of fit "
-                    "tested at {:.3g}. Discrepancy: **{}**.\n\n",
-                    r.alpha_screen, r.threshold, r.max_statistic, r.alpha_gof, r.discrepancy ? "yes" : "no");
-  md += "| candidate | screen stat | at strength | noncentrality | identifiability | passes | LOSO gap (lin.) |\n|---|---|---|---|---|---|---|\n";
+  md += fmt::format(
+      "\n## 3. Detection\n\nFamily-wise threshold on the screen statistic (linearised chi2 gain, max over "
+      "strengths and candidates) at alpha = {:.3g}: **{:.2f}**; largest: {:.2f}. Baseline goodness of fit "
+      "tested at {:.3g}. Discrepancy: **{}**.\n\n",
+      r.alpha_screen, r.threshold, r.max_statistic, r.alpha_gof, r.discrepancy ? "yes" : "no");
+  md +=
+      "| candidate | screen stat | at strength | noncentrality | identifiability | passes | LOSO gap (lin.) "
+      "|\n|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.candidates) {
     md += fmt::format("| {} | {:.2f} | {:.3g} | {:.2f} | {:.2f} | {} | {:.3f} |\n", c.id, c.screen_statistic,
                       c.screen_strength, c.noncentrality, c.identifiability, c.passes ? "yes" : "no", c.cv_gap_linear);
@@ -169,18 +178,20 @@ std::string detection_section(const DiscrepancyResult& r) {
 /// Section 4. the refits, the confusion matrix and the separating measurement.
 std::string refits_section(const DiscrepancyResult& r) {
   std::string md;
-  md += "\n## 4. Refits (every candidate once a discrepancy exists; those that pass decide)\n\n"
-        "| candidate | passes | strength | stderr | chi2 gain | AIC | BIC | GOF p | plausible | viable |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n";
+  md +=
+      "\n## 4. Refits (every candidate once a discrepancy exists; those that pass decide)\n\n"
+      "| candidate | passes | strength | stderr | chi2 gain | AIC | BIC | GOF p | plausible | viable |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.candidates) {
     if (!c.refitted) continue;
     md += fmt::format("| {} | {} | {:.4g} | {:.2g} | {:.2f} | {:.2f} | {:.2f} | {:.3g} | {} | {} |\n", c.id,
-                      c.passes ? "yes" : "no", c.strength,
-                      c.strength_se, c.delta_chi2, c.aic, c.bic, c.gof_p, c.plausible ? "yes" : "no", c.viable ? "yes" : "no");
+                      c.passes ? "yes" : "no", c.strength, c.strength_se, c.delta_chi2, c.aic, c.bic, c.gof_p,
+                      c.plausible ? "yes" : "no", c.viable ? "yes" : "no");
   }
-  md += fmt::format("\nConfusion (cosine of the projected signatures where |P d| ~ 4, a 4-sigma effect; |C| > {}: this "
-                    "design tells them apart only when the effect is strong):\n\n|   |",
-                    confusable_correlation);
+  md += fmt::format(
+      "\nConfusion (cosine of the projected signatures where |P d| ~ 4, a 4-sigma effect; |C| > {}: this "
+      "design tells them apart only when the effect is strong):\n\n|   |",
+      confusable_correlation);
   for (const auto& c : r.candidates) md += " " + c.id + " |";
   md += "\n|---|";
   for (std::size_t k = 0; k < r.candidates.size(); ++k) md += "---|";
@@ -192,9 +203,11 @@ std::string refits_section(const DiscrepancyResult& r) {
   }
   if (r.separating) {
     const auto& m = *r.separating;
-    md += fmt::format("\n**Separating measurement**: series {} spheres with nominal mu = {:.4g} Pa s, h0 = {:.4g} m (each model adds its own offsets for the series) at v0 = {:.4g} m/s: "
-                      "e = {:.4f} under {} against {:.4f} under {}, {:.1f} sigma of one collision apart.\n",
-                      m.series, m.viscosity, m.film_thickness, m.v0, m.e_first, m.first, m.e_second, m.second, m.separation);
+    md += fmt::format(
+        "\n**Separating measurement**: series {} spheres with nominal mu = {:.4g} Pa s, h0 = {:.4g} m (each model adds "
+        "its own offsets for the series) at v0 = {:.4g} m/s: "
+        "e = {:.4f} under {} against {:.4f} under {}, {:.1f} sigma of one collision apart.\n",
+        m.series, m.viscosity, m.film_thickness, m.v0, m.e_first, m.first, m.e_second, m.second, m.separation);
   }
   return md;
 }
@@ -202,24 +215,27 @@ std::string refits_section(const DiscrepancyResult& r) {
 /// Section 5. the gaps on held-out series and the final model.
 std::string gaps_section(const DataSet& data, const DiscrepancyResult& r, const nlohmann::json& j) {
   std::string md;
-  md += fmt::format("\n## 5. Gap on held-out series (leave-one-series-out refits; 1 = the noise)\n\n"
-                    "- before (baseline): **{:.3f}**\n- after (+ named effect): **{}**\n- floor (baseline + Gaussian-process "
-                    "discrepancy): {}\n- closure (before - after) / (before - floor): {}\n\n| series | before | after |\n|---|---|---|\n",
-                    r.gap_before, r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "—",
-                    r.gap_floor ? fmt::format("{:.3f}", *r.gap_floor) : "—",
-                    j["closure"].is_null() ? "—" : fmt::format("{:.2f}", j["closure"].get<double>()));
+  md += fmt::format(
+      "\n## 5. Gap on held-out series (leave-one-series-out refits; 1 = the noise)\n\n"
+      "- before (baseline): **{:.3f}**\n- after (+ named effect): **{}**\n- floor (baseline + Gaussian-process "
+      "discrepancy): {}\n- closure (before - after) / (before - floor): {}\n\n| series | before | after "
+      "|\n|---|---|---|\n",
+      r.gap_before, r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "—",
+      r.gap_floor ? fmt::format("{:.3f}", *r.gap_floor) : "—",
+      j["closure"].is_null() ? "—" : fmt::format("{:.2f}", j["closure"].get<double>()));
   for (std::size_t k = 0; k < data.series.size(); ++k) {
     md += fmt::format("| {} | {:.3f} | {} |\n", data.series[k], r.gap_before_series[k],
                       r.gap_after_series.empty() ? "—" : fmt::format("{:.3f}", r.gap_after_series[k]));
   }
   if (r.final_model) {
-    md += fmt::format("\nFinal model {}: chi2 = {:.2f} on {} dof (p = {:.3g}).\n", r.final_model->name, r.final_model->chi2,
-                      r.final_model->dof, r.final_model->gof_p);
+    md += fmt::format("\nFinal model {}: chi2 = {:.2f} on {} dof (p = {:.3g}).\n", r.final_model->name,
+                      r.final_model->chi2, r.final_model->dof, r.final_model->gof_p);
   }
   return md;
 }
 
-std::string markdown(const DataSet& data, const DiscrepancyResult& r, const nlohmann::json& j, const std::string& plot) {
+std::string markdown(const DataSet& data, const DiscrepancyResult& r, const nlohmann::json& j,
+                     const std::string& plot) {
   std::string md = "# Discrepancy report (pendular discrepancy)\n\n";
   md += fmt::format("**Decision: {}**{}\n\n", to_string(r.decision), r.effect ? fmt::format(" — `{}`", *r.effect) : "");
   for (const auto& line : r.reasons) md += "- " + line + "\n";
@@ -269,8 +285,12 @@ nlohmann::json separating_json(const DiscrepancyResult& r) {
   nlohmann::json separating;
   if (r.separating) {
     const auto& m = *r.separating;
-    separating = {{"series", m.series}, {"v0", m.v0}, {"viscosity", m.viscosity}, {"film_thickness", m.film_thickness},
-                  {"e", {{m.first, m.e_first}, {m.second, m.e_second}}}, {"separation_sigma", m.separation}};
+    separating = {{"series", m.series},
+                  {"v0", m.v0},
+                  {"viscosity", m.viscosity},
+                  {"film_thickness", m.film_thickness},
+                  {"e", {{m.first, m.e_first}, {m.second, m.e_second}}},
+                  {"separation_sigma", m.separation}};
   }
   return separating;
 }
@@ -279,8 +299,9 @@ nlohmann::json separating_json(const DiscrepancyResult& r) {
 nlohmann::json gap_per_series_json(const DataSet& data, const DiscrepancyResult& r) {
   nlohmann::json per_series = nlohmann::json::object();
   for (std::size_t k = 0; k < data.series.size(); ++k) {
-    per_series[data.series[k]] = {{"before", r.gap_before_series[k]},
-                                  {"after", r.gap_after_series.empty() ? nlohmann::json() : nlohmann::json(r.gap_after_series[k])}};
+    per_series[data.series[k]] = {
+        {"before", r.gap_before_series[k]},
+        {"after", r.gap_after_series.empty() ? nlohmann::json() : nlohmann::json(r.gap_after_series[k])}};
   }
   return per_series;
 }
@@ -290,7 +311,11 @@ nlohmann::json points_json(const DataSet& data, const DiscrepancyResult& r) {
   nlohmann::json points = nlohmann::json::array();
   for (std::size_t i = 0; i < data.points.size(); ++i) {
     const auto& m = data.points[i];
-    points.push_back({{"series", m.series}, {"v0", m.v0}, {"St", r.St[i]}, {"e", m.e}, {"sigma", r.sigma[i]},
+    points.push_back({{"series", m.series},
+                      {"v0", m.v0},
+                      {"St", r.St[i]},
+                      {"e", m.e},
+                      {"sigma", r.sigma[i]},
                       {"e_baseline", r.baseline.e_model[i]},
                       {"e_final", r.final_model ? nlohmann::json(r.final_model->e_model[i]) : nlohmann::json()}});
   }

@@ -20,7 +20,8 @@ FilmResult measure_film(const std::string& image_path, const FilmSettings& s) {
   };
   require(std::isfinite(s.pixel_size) && s.pixel_size > 0.0,
           fmt::format("--pixel-size = {} is out of range; allowed: > 0 m", s.pixel_size));
-  require(std::isfinite(s.radius) && s.radius > 0.0, fmt::format("--radius = {} is out of range; allowed: > 0 m", s.radius));
+  require(std::isfinite(s.radius) && s.radius > 0.0,
+          fmt::format("--radius = {} is out of range; allowed: > 0 m", s.radius));
   require(std::isfinite(s.microsphere_radius) && s.microsphere_radius >= 0.0,
           fmt::format("--microsphere-radius = {} is out of range; allowed: >= 0 m", s.microsphere_radius));
   require(std::filesystem::is_regular_file(image_path), fmt::format("film: {} is not a file", image_path));
@@ -34,8 +35,10 @@ FilmResult measure_film(const std::string& image_path, const FilmSettings& s) {
   cv::Mat background;
   cv::bitwise_not(mask, background);
   const double bright = cv::mean(image, background)[0];
-  require(bright - dark >= 20.0, fmt::format("film: {} is not a silhouette: the two grey-level classes differ by {:.1f} "
-                                             "(need >= 20)", image_path, bright - dark));
+  require(bright - dark >= 20.0,
+          fmt::format("film: {} is not a silhouette: the two grey-level classes differ by {:.1f} "
+                      "(need >= 20)",
+                      image_path, bright - dark));
   // remove thin attachments (a suspension wire, a thread of oil) narrower than 7 pixels
   cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
   // keep the largest dark component (the sphere with its film)
@@ -68,18 +71,20 @@ FilmResult measure_film(const std::string& image_path, const FilmSettings& s) {
   // radii and sub-pixel centres), so half a pixel is added: residual bias +0.08 pixels.
   const double outer_px = max_distance + 0.5;
   require(outer_px >= 5.0, fmt::format("film: {} is not a silhouette of a sphere: the dark region holds no disk "
-                                       "wider than {:.1f} pixels", image_path, outer_px));
+                                       "wider than {:.1f} pixels",
+                                       image_path, outer_px));
   // round: its width is the inscribed disk's diameter (a drip below adds height, not width)
   require(std::abs(width - 2.0 * outer_px) <= std::max(4.0, 0.05 * outer_px),
           fmt::format("film: {} is not a silhouette of a sphere: the dark region is {} pixels wide, its inscribed "
-                      "disk {:.1f}", image_path, width, 2.0 * outer_px));
+                      "disk {:.1f}",
+                      image_path, width, 2.0 * outer_px));
   FilmResult r;
   r.outer_radius = outer_px * s.pixel_size;
   r.thickness = r.outer_radius - s.radius - roughness_offset(s.microsphere_radius);
   require(r.thickness > -s.pixel_size,
           fmt::format("film: {}: the silhouette's radius {:.6g} m is smaller than --radius + the microsphere offset "
-                      "({:.6g} m); check --radius, --microsphere-radius and --pixel-size", image_path,
-                      r.outer_radius, s.radius + roughness_offset(s.microsphere_radius)));
+                      "({:.6g} m); check --radius, --microsphere-radius and --pixel-size",
+                      image_path, r.outer_radius, s.radius + roughness_offset(s.microsphere_radius)));
   r.thickness_sigma = 0.5 * s.pixel_size;
   r.centre_x = centre.x;
   r.centre_y = centre.y;

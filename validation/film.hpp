@@ -15,11 +15,11 @@ struct FilmSettings {
 };
 
 struct FilmResult {
-  double thickness = 0.0;        ///< h0 [m]
-  double thickness_sigma = 0.0;  ///< [m]: half a pixel, the quantisation of the maximum
-  double outer_radius = 0.0;     ///< sphere plus film [m]
+  double thickness = 0.0;                 ///< h0 [m]
+  double thickness_sigma = 0.0;           ///< [m]: half a pixel, the quantisation of the maximum
+  double outer_radius = 0.0;              ///< sphere plus film [m]
   double centre_x = 0.0, centre_y = 0.0;  ///< [pixel]
-  double otsu_threshold = 0.0;   ///< grey level
+  double otsu_threshold = 0.0;            ///< grey level
 };
 
 /// Measures one image. Throws InputError if the file is not an image or not a silhouette (no

@@ -55,7 +55,8 @@ void write_fit_script(const std::filesystem::path& folder, const std::vector<Mea
      << io::gnuplot_quoted("measured e(St) and the fitted model (" + to_string(fits.front().param) + ")")
      << " noenhanced\n"
      << "titles = \"" << series_names << "\"\n"
-     << "plot for [i=0:" << names.size() - 1 << "] 'fit_curves.csv' index i using 1:2 with lines lw 2 title word(titles, i + 1), "
+     << "plot for [i=0:" << names.size() - 1
+     << "] 'fit_curves.csv' index i using 1:2 with lines lw 2 title word(titles, i + 1), "
      << "'fit_points.csv' using 1:2:3 with yerrorbars pt 7 lc rgb 'black' title 'measured'\n";
 }
 

@@ -116,9 +116,10 @@ FitResult fit_parameter(const std::vector<Measurement>& points, FitParameter p) 
     if (std::isnan(m.e_sigma) && std::isnan(m.v0_sigma)) unweighted_lines.push_back(m.line);
   }
   if (!unweighted_lines.empty() && unweighted_lines.size() != points.size()) {
-    throw InputError(fmt::format("fit: the points on lines {} have neither e_sigma nor v0_sigma while others do; "
-                                 "give them an uncertainty (or none to all, for an unweighted fit)",
-                                 fmt::join(unweighted_lines, ", ")));
+    throw InputError(
+        fmt::format("fit: the points on lines {} have neither e_sigma nor v0_sigma while others do; "
+                    "give them an uncertainty (or none to all, for an unweighted fit)",
+                    fmt::join(unweighted_lines, ", ")));
   }
   const bool weighted = unweighted_lines.empty();
   bool any_rebound = false;
@@ -187,7 +188,8 @@ FitResult fit_parameter(const std::vector<Measurement>& points, FitParameter p) 
   r.dof = static_cast<int>(n) - 1;
   r.chi2_dof = r.dof > 0 ? r.chi2 / r.dof : std::nan("");
   std::unique_ptr<gsl_matrix, MatrixDeleter> covar(gsl_matrix_alloc(1, 1));
-  gsl::check(gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w.get()), 0.0, covar.get()), "gsl_multifit_nlinear_covar");
+  gsl::check(gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w.get()), 0.0, covar.get()),
+             "gsl_multifit_nlinear_covar");
   double var_theta = gsl_matrix_get(covar.get(), 0, 0);
   if (!weighted) var_theta *= r.dof > 0 ? r.chi2_dof : std::nan("");
   r.stderr_value = r.value * std::sqrt(var_theta);

@@ -14,13 +14,13 @@ std::string to_string(FitParameter p);
 
 struct FitResult {
   FitParameter param;
-  std::string series;            ///< "all", or the series of a per-series fit
-  double value = 0.0;            ///< P_gt [Pa] or the constant h_min [m]
-  double stderr_value = 0.0;     ///< standard error from the covariance
+  std::string series;         ///< "all", or the series of a per-series fit
+  double value = 0.0;         ///< P_gt [Pa] or the constant h_min [m]
+  double stderr_value = 0.0;  ///< standard error from the covariance
   double chi2 = 0.0;
-  int dof = 0;                   ///< points - 1
-  double chi2_dof = 0.0;         ///< NaN when dof = 0
-  bool weighted = true;          ///< false if some point had neither e_sigma nor v0_sigma
+  int dof = 0;            ///< points - 1
+  double chi2_dof = 0.0;  ///< NaN when dof = 0
+  bool weighted = true;   ///< false if some point had neither e_sigma nor v0_sigma
   int iterations = 0;
   std::vector<double> St, e_measured, e_model, sigma, residual;  ///< per point; residual in sigmas
   std::vector<std::string> point_series;

@@ -61,7 +61,8 @@ double gp_floor(const DataSet& data, const std::vector<double>& residual, const 
   double best_ll = -std::numeric_limits<double>::infinity(), amp2 = 0.0, length = 1.0;
   for (const double a2 : {0.0, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0}) {
     for (const double l : {0.25, 0.5, 1.0, 2.0, 4.0}) {
-      const MatrixXd C = kernel(Z, all, all, a2, l * scale) + MatrixXd::Identity(static_cast<Index>(n), static_cast<Index>(n));
+      const MatrixXd C =
+          kernel(Z, all, all, a2, l * scale) + MatrixXd::Identity(static_cast<Index>(n), static_cast<Index>(n));
       const Eigen::LLT<MatrixXd> llt(C);
       const double logdet = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
       const double ll = -0.5 * r.dot(llt.solve(r)) - 0.5 * logdet;
@@ -75,7 +76,8 @@ double gp_floor(const DataSet& data, const std::vector<double>& residual, const 
   }
   double total = 0.0;
   for (const GpFold& f : folds) {
-    const VectorXd rt = Eigen::Map<const VectorXd>(f.train_residual.data(), static_cast<Index>(f.train_residual.size()));
+    const VectorXd rt =
+        Eigen::Map<const VectorXd>(f.train_residual.data(), static_cast<Index>(f.train_residual.size()));
     const MatrixXd Ktt = kernel(Z, f.train_points, f.train_points, amp2, length) +
                          MatrixXd::Identity(static_cast<Index>(rt.size()), static_cast<Index>(rt.size()));
     const MatrixXd Kht = kernel(Z, f.held.points, f.train_points, amp2, length);

@@ -14,9 +14,9 @@
 namespace pendular::validation {
 
 struct GpFold {
-  HeldOut held;                            ///< the baseline's prediction of the held-out series
-  std::vector<std::size_t> train_points;   ///< the points of the other series
-  std::vector<double> train_residual;      ///< their whitened residuals under the fold's fit
+  HeldOut held;                           ///< the baseline's prediction of the held-out series
+  std::vector<std::size_t> train_points;  ///< the points of the other series
+  std::vector<double> train_residual;     ///< their whitened residuals under the fold's fit
 };
 
 /// The floor gap; `residual` are the whitened residuals of the full-data baseline fit per point

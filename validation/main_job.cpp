@@ -43,8 +43,9 @@ SummaryRow preset_under(const Preset& p, MinSeparation criterion, const std::vec
   io::write_table((folder / (stem + ".h5")).string(), table);
   io::write_table((folder / (stem + ".csv")).string(), table);
   const CriticalResult r = find_critical(c, SolverKind::reference);
-  return {std::string(p.name), std::string(to_string(criterion)), r.St_c, rows.back().e,
-          c.model.glass_transition_pressure, c.model.roughness, static_cast<double>(r.solves)};
+  return {
+      std::string(p.name), std::string(to_string(criterion)), r.St_c, rows.back().e, c.model.glass_transition_pressure,
+      c.model.roughness,   static_cast<double>(r.solves)};
 }
 
 void write_summary(const std::filesystem::path& folder, const std::vector<SummaryRow>& summary, int points) {
@@ -79,8 +80,8 @@ MainJobResult run_main_job(const std::string& folder, int points, const std::str
       const std::string stem = fmt::format("{}_{}", p.name, to_string(criterion));
       summary.push_back(preset_under(p, criterion, St_values, folder, stem));
       io::PlotPanel& panel = panels[material][criterion];
-      panel.title = criterion == MinSeparation::constant ? "constant h_{min} = roughness"
-                                                         : "glass transition, P_{gt} = 9 MPa";
+      panel.title =
+          criterion == MinSeparation::constant ? "constant h_{min} = roughness" : "glass transition, P_{gt} = 9 MPa";
       panel.curves.push_back({stem + ".csv", std::string(p.name)});
       if (progress) progress(++done, total);
     }

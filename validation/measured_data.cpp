@@ -32,8 +32,9 @@ std::vector<std::string> split(const std::string& line) {
 
 const std::vector<std::string>& measurement_columns() {
   static const std::vector<std::string> names = {
-      "series",    "radius",         "density",   "youngs_modulus", "poisson_ratio", "restitution_dry", "viscosity",
-      "film_thickness", "roughness", "v0",        "v0_sigma",       "e",             "e_sigma"};
+      "series",          "radius",    "density",        "youngs_modulus", "poisson_ratio",
+      "restitution_dry", "viscosity", "film_thickness", "roughness",      "v0",
+      "v0_sigma",        "e",         "e_sigma"};
   return names;
 }
 
@@ -51,13 +52,14 @@ ColumnIndex read_header(const std::vector<std::string>& cells, const std::string
   ColumnIndex index;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (!index.emplace(cells[i], i).second) {
-      throw InputError(fmt::format("--data {}: column '{}' appears twice in the header (line {})", path, cells[i], number));
+      throw InputError(
+          fmt::format("--data {}: column '{}' appears twice in the header (line {})", path, cells[i], number));
     }
   }
   for (const std::string& name : measurement_columns()) {
     if (!index.count(name)) {
-      throw InputError(fmt::format("--data {}: column '{}' is missing from the header (line {}); required: {}",
-                                   path, name, number, fmt::join(measurement_columns(), ", ")));
+      throw InputError(fmt::format("--data {}: column '{}' is missing from the header (line {}); required: {}", path,
+                                   name, number, fmt::join(measurement_columns(), ", ")));
     }
   }
   const auto& required = measurement_columns();
@@ -65,9 +67,10 @@ ColumnIndex read_header(const std::vector<std::string>& cells, const std::string
   for (const auto& [name, i] : index) {
     if (std::find(required.begin(), required.end(), name) == required.end() &&
         std::find(optional.begin(), optional.end(), name) == optional.end()) {
-      throw InputError(fmt::format("--data {}: column '{}' (line {}) is not a known column; known: {}, and "
-                                   "optionally {}",
-                                   path, name, number, fmt::join(required, ", "), fmt::join(optional, ", ")));
+      throw InputError(
+          fmt::format("--data {}: column '{}' (line {}) is not a known column; known: {}, and "
+                      "optionally {}",
+                      path, name, number, fmt::join(required, ", "), fmt::join(optional, ", ")));
     }
   }
   return index;
@@ -77,7 +80,8 @@ ColumnIndex read_header(const std::vector<std::string>& cells, const std::string
 Measurement read_row(const std::vector<std::string>& cells, const ColumnIndex& index, const std::string& path,
                      int number) {
   if (cells.size() > index.size()) {
-    throw InputError(fmt::format("--data {} line {}: {} values for {} columns", path, number, cells.size(), index.size()));
+    throw InputError(
+        fmt::format("--data {} line {}: {} values for {} columns", path, number, cells.size(), index.size()));
   }
   auto cell = [&](const std::string& name) -> std::string {
     const auto it = index.find(name);
@@ -128,8 +132,9 @@ Measurement read_row(const std::vector<std::string>& cells, const ColumnIndex& i
   m.e = number_of("e", false);
   m.e_sigma = number_of("e_sigma", true);
   auto check = [&](bool ok, const char* name, double value, const char* range) {
-    if (!ok) throw InputError(fmt::format("--data {} line {}: {} = {} is out of range; allowed: {}", path, number,
-                                          name, value, range));
+    if (!ok)
+      throw InputError(
+          fmt::format("--data {} line {}: {} = {} is out of range; allowed: {}", path, number, name, value, range));
   };
   check(std::isfinite(m.v0) && m.v0 > 0.0, "v0", m.v0, "v0 > 0 m/s");
   check(cell("v0_sigma").empty() || (std::isfinite(m.v0_sigma) && m.v0_sigma > 0.0), "v0_sigma", m.v0_sigma,

@@ -19,12 +19,12 @@ namespace pendular::validation {
 
 struct Measurement {
   std::string series;
-  Case collision;          ///< both spheres from the row; model switches from the default case
-  double v0 = 0.0;         ///< [m/s]
-  double v0_sigma = 0.0;   ///< standard error [m/s]; NaN when not given
+  Case collision;         ///< both spheres from the row; model switches from the default case
+  double v0 = 0.0;        ///< [m/s]
+  double v0_sigma = 0.0;  ///< standard error [m/s]; NaN when not given
   double e = 0.0;
-  double e_sigma = 0.0;    ///< standard error; NaN when not given
-  int line = 0;            ///< line in the file, for messages
+  double e_sigma = 0.0;  ///< standard error; NaN when not given
+  int line = 0;          ///< line in the file, for messages
 };
 
 /// Reads and validates a data file; throws InputError naming the file, line, column and value.

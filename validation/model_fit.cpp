@@ -161,7 +161,8 @@ Eigen::MatrixXd whitened_jacobian(const DataSet& data, const ModelSpec& spec, co
                                   const std::vector<double>& e_at_theta, const std::vector<bool>& used) {
   const std::size_t n = data.points.size();
   const std::size_t S = spec.series_count;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n + 2 * S), static_cast<Eigen::Index>(spec.size()));
+  Eigen::MatrixXd J =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n + 2 * S), static_cast<Eigen::Index>(spec.size()));
   auto column = [&](std::vector<double> shifted, auto&& column_of_point) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!used[i]) continue;
@@ -177,15 +178,18 @@ Eigen::MatrixXd whitened_jacobian(const DataSet& data, const ModelSpec& spec, co
   // every series' viscosity offset at once (each moves only its own points), then the films
   for (int which = 0; which < 2; ++which) {
     auto shifted = theta;
-    for (std::size_t s = 0; s < S; ++s) shifted[which == 0 ? spec.viscosity_index(s) : spec.film_index(s)] += jacobian_step;
+    for (std::size_t s = 0; s < S; ++s)
+      shifted[which == 0 ? spec.viscosity_index(s) : spec.film_index(s)] += jacobian_step;
     column(shifted, [&](std::size_t i) {
       const std::size_t s = data.series_of[i];
       return which == 0 ? spec.viscosity_index(s) : spec.film_index(s);
     });
   }
   for (std::size_t s = 0; s < S; ++s) {
-    J(static_cast<Eigen::Index>(n + 2 * s), static_cast<Eigen::Index>(spec.viscosity_index(s))) = 1.0 / noise.viscosity_offset;
-    J(static_cast<Eigen::Index>(n + 2 * s + 1), static_cast<Eigen::Index>(spec.film_index(s))) = 1.0 / noise.film_offset;
+    J(static_cast<Eigen::Index>(n + 2 * s), static_cast<Eigen::Index>(spec.viscosity_index(s))) =
+        1.0 / noise.viscosity_offset;
+    J(static_cast<Eigen::Index>(n + 2 * s + 1), static_cast<Eigen::Index>(spec.film_index(s))) =
+        1.0 / noise.film_offset;
   }
   return J;
 }

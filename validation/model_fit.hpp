@@ -37,21 +37,21 @@ std::string to_string(FitStop s);
 
 struct Fit {
   ModelSpec spec;
-  std::vector<double> theta;       ///< ln parameters (layout of ModelSpec)
-  std::vector<double> theta_se;    ///< standard errors from (J^T J)^-1
-  std::vector<double> e_model;     ///< per point, at theta
+  std::vector<double> theta;     ///< ln parameters (layout of ModelSpec)
+  std::vector<double> theta_se;  ///< standard errors from (J^T J)^-1
+  std::vector<double> e_model;   ///< per point, at theta
   /// Whitened residuals obs - model: the n point rows (0 for points left out), then the 2S prior
   /// rows (-offset / prior sigma).
   Eigen::VectorXd residual;
-  Eigen::MatrixXd jacobian;        ///< whitened d(model)/d theta, same rows
-  double chi2 = 0.0;               ///< |residual|^2
-  int points = 0;                  ///< points used
-  int dof = 0;                     ///< points - global parameters
+  Eigen::MatrixXd jacobian;  ///< whitened d(model)/d theta, same rows
+  double chi2 = 0.0;         ///< |residual|^2
+  int points = 0;            ///< points used
+  int dof = 0;               ///< points - global parameters
   int iterations = 0;
   FitStop stop = FitStop::converged;  ///< why GSL's iteration ended
-  int failed_trials = 0;           ///< trial steps rejected because their solve failed
-  std::string last_failure;        ///< the solver's diagnosis of the last of them
-  std::vector<bool> used;          ///< points the fit saw
+  int failed_trials = 0;              ///< trial steps rejected because their solve failed
+  std::string last_failure;           ///< the solver's diagnosis of the last of them
+  std::vector<bool> used;             ///< points the fit saw
 };
 
 /// Whitened Jacobian at theta over the rows of `used` points plus the prior rows.

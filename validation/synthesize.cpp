@@ -59,14 +59,21 @@ NoiseDesign read_noise(const toml::table& file) {
   if (const toml::table* t = file["noise"].as_table()) {
     for (const auto& [key, node] : *t) {
       const std::string k(key.str());
-      if (k == "fps") n.fps = number(&node, "noise.fps", 0.0);
-      else if (k == "sigma_x") n.sigma_x = number(&node, "noise.sigma_x", 0.0);
-      else if (k == "window") n.window = static_cast<int>(number(&node, "noise.window", 0.0));
-      else if (k == "viscosity_offset") n.viscosity_offset = number(&node, "noise.viscosity_offset", 0.0);
-      else if (k == "film_offset") n.film_offset = number(&node, "noise.film_offset", 0.0);
+      if (k == "fps")
+        n.fps = number(&node, "noise.fps", 0.0);
+      else if (k == "sigma_x")
+        n.sigma_x = number(&node, "noise.sigma_x", 0.0);
+      else if (k == "window")
+        n.window = static_cast<int>(number(&node, "noise.window", 0.0));
+      else if (k == "viscosity_offset")
+        n.viscosity_offset = number(&node, "noise.viscosity_offset", 0.0);
+      else if (k == "film_offset")
+        n.film_offset = number(&node, "noise.film_offset", 0.0);
       else {
-        throw InputError(fmt::format("design: noise.{} is not a known key; allowed: fps, sigma_x, window, "
-                                     "viscosity_offset, film_offset", k));
+        throw InputError(
+            fmt::format("design: noise.{} is not a known key; allowed: fps, sigma_x, window, "
+                        "viscosity_offset, film_offset",
+                        k));
       }
     }
   }
@@ -113,8 +120,10 @@ SeriesDesign read_series(const toml::node& node, const std::vector<std::string>&
   std::vector<std::string> case_sets;
   if (const toml::array* extra = (*s)["set"].as_array()) {
     for (const toml::node& e : *extra) {
-      if (auto text = e.value<std::string>()) case_sets.push_back(*text);
-      else throw InputError(fmt::format("design: series {}: set entries must be strings table.key=value", sd.name));
+      if (auto text = e.value<std::string>())
+        case_sets.push_back(*text);
+      else
+        throw InputError(fmt::format("design: series {}: set entries must be strings table.key=value", sd.name));
     }
   }
   case_sets.insert(case_sets.begin(), truth.begin(), truth.end());
@@ -133,9 +142,10 @@ SeriesDesign read_series(const toml::node& node, const std::vector<std::string>&
   for (const auto& [key, unused] : *s) {
     const std::string k(key.str());
     if (k != "name" && k != "preset" && k != "set" && k != "v0" && k != "points") {
-      throw InputError(fmt::format("design: series {}: {} is not a known key; allowed: name, preset, set, v0, "
-                                   "points",
-                                   sd.name, k));
+      throw InputError(
+          fmt::format("design: series {}: {} is not a known key; allowed: name, preset, set, v0, "
+                      "points",
+                      sd.name, k));
     }
   }
   return sd;
@@ -218,7 +228,8 @@ void write_measurements(const std::string& path, const std::vector<Measurement>&
            "# model below, with tracking noise on v0 and the rebound speed and hidden per-series offsets in\n"
            "# viscosity and film thickness (the columns give the nominal values). SI units.\n";
     out << "# metadata: " << meta.dump() << '\n';
-    for (const SeriesDesign& s : design.series) out << "# truth " << s.name << ": " << to_json(s.collision)["model"].dump() << '\n';
+    for (const SeriesDesign& s : design.series)
+      out << "# truth " << s.name << ": " << to_json(s.collision)["model"].dump() << '\n';
     bool first = true;
     for (const auto* names : {&measurement_columns(), &optional_measurement_columns()}) {
       for (const std::string& c : *names) {
@@ -229,10 +240,12 @@ void write_measurements(const std::string& path, const std::vector<Measurement>&
     out << '\n';
     for (const Measurement& m : rows) {
       const Case& c = m.collision;
-      out << m.series << fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
-                                     c.striker.radius, c.striker.density, c.striker.youngs_modulus,
-                                     c.striker.poisson_ratio, c.restitution_dry, c.liquid.viscosity,
-                                     c.liquid.film_thickness, c.model.roughness, m.v0, m.v0_sigma, m.e, m.e_sigma)
+      out << m.series
+          << fmt::format(
+                 ",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
+                 c.striker.radius, c.striker.density, c.striker.youngs_modulus, c.striker.poisson_ratio,
+                 c.restitution_dry, c.liquid.viscosity, c.liquid.film_thickness, c.model.roughness, m.v0, m.v0_sigma,
+                 m.e, m.e_sigma)
           << fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g}\n", c.liquid.surface_tension, c.liquid.density,
                          c.model.effects.contact_angle, c.model.effects.bridge_volume);
     }

@@ -23,8 +23,8 @@ namespace pendular::validation {
 
 struct SeriesDesign {
   std::string name;
-  Case collision;            ///< nominal case of the series (truth model switches applied)
-  double v0_min, v0_max;     ///< impact speeds, log-spaced over the points [m/s]
+  Case collision;         ///< nominal case of the series (truth model switches applied)
+  double v0_min, v0_max;  ///< impact speeds, log-spaced over the points [m/s]
   int points;
 };
 

@@ -41,8 +41,10 @@ Track read_track(const std::string& path, std::optional<double> fps) {
       const bool by_time = header.size() == 3 && header[0] == "t";
       const bool by_frame = header.size() == 3 && header[0] == "frame";
       if (!(by_time || by_frame) || header[1] != "x_striker" || header[2] != "x_target") {
-        throw InputError(fmt::format("track {}: header must be 't, x_striker, x_target' or 'frame, x_striker, "
-                                     "x_target' (line {})", path, number));
+        throw InputError(
+            fmt::format("track {}: header must be 't, x_striker, x_target' or 'frame, x_striker, "
+                        "x_target' (line {})",
+                        path, number));
       }
       if (by_frame && !fps) throw InputError(fmt::format("track {}: a frame column needs --fps", path));
       continue;
@@ -52,7 +54,8 @@ Track read_track(const std::string& path, std::optional<double> fps) {
     for (int i = 0; i < 3; ++i) {
       const auto x = io::parse_double(cells[i]);
       if (!x || !std::isfinite(*x)) {
-        throw InputError(fmt::format("track {} line {}: {} = \"{}\" is not a number", path, number, header[i], cells[i]));
+        throw InputError(
+            fmt::format("track {} line {}: {} = \"{}\" is not a number", path, number, header[i], cells[i]));
       }
       v[i] = *x;
     }
@@ -60,7 +63,8 @@ Track read_track(const std::string& path, std::optional<double> fps) {
     track.x_striker.push_back(v[1]);
     track.x_target.push_back(v[2]);
   }
-  if (track.t.size() < 10) throw InputError(fmt::format("track {}: {} frames; at least 10 are needed", path, track.t.size()));
+  if (track.t.size() < 10)
+    throw InputError(fmt::format("track {}: {} frames; at least 10 are needed", path, track.t.size()));
   const double dt = (track.t.back() - track.t.front()) / static_cast<double>(track.t.size() - 1);
   for (std::size_t i = 1; i < track.t.size(); ++i) {
     // 1e-3 dt: times written with six significant digits still pass
@@ -80,7 +84,8 @@ std::vector<double> holoborodko_velocity(const std::vector<double>& x, double dt
 }
 
 TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings& s) {
-  if (s.window < 50) throw InputError(fmt::format("--window = {} is out of range; allowed: window >= 50 frames", s.window));
+  if (s.window < 50)
+    throw InputError(fmt::format("--window = {} is out of range; allowed: window >= 50 frames", s.window));
   if (s.guard < 3) throw InputError(fmt::format("--guard = {} is out of range; allowed: guard >= 3 frames", s.guard));
   if (!(std::isfinite(s.sigma_x) && s.sigma_x > 0.0)) {
     throw InputError(fmt::format("--sigma-x = {} is out of range; allowed: sigma-x > 0 m", s.sigma_x));
@@ -95,7 +100,11 @@ TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings
     double st = 0, sd = 0, stt = 0, std_ = 0, sdd = 0;
     const double m = static_cast<double>(b - a);
     for (std::size_t i = a; i < b; ++i) {
-      st += track.t[i]; sd += d[i]; stt += track.t[i] * track.t[i]; std_ += track.t[i] * d[i]; sdd += d[i] * d[i];
+      st += track.t[i];
+      sd += d[i];
+      stt += track.t[i] * track.t[i];
+      std_ += track.t[i] * d[i];
+      sdd += d[i] * d[i];
     }
     const double var_t = stt - st * st / m, cov = std_ - st * sd / m, var_d = sdd - sd * sd / m;
     return std::pair{var_d - (var_t > 0 ? cov * cov / var_t : 0.0), var_t > 0 ? cov / var_t : 0.0};
@@ -112,15 +121,18 @@ TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings
   const int pre_end = static_cast<int>(best) - s.guard;  // exclusive
   const int pre_begin = pre_end - s.window;
   if (pre_begin < 2) {
-    throw InputError(fmt::format("track: too few frames before the collision: {} before frame {} (t = {} s); "
-                                 "need {} (window {} + guard {} + 2 for Eq. 18)", best, best, track.t[best],
-                                 s.window + s.guard + 2, s.window, s.guard));
+    throw InputError(
+        fmt::format("track: too few frames before the collision: {} before frame {} (t = {} s); "
+                    "need {} (window {} + guard {} + 2 for Eq. 18)",
+                    best, best, track.t[best], s.window + s.guard + 2, s.window, s.guard));
   }
   const int post_begin = static_cast<int>(best) + s.guard;
   const int post_end = std::min(post_begin + s.window, static_cast<int>(n) - 2);
   if (post_end - post_begin < 10) {
-    throw InputError(fmt::format("track: too few frames after the collision: {} usable; need at least 10 beyond "
-                                 "the guard of {}", std::max(0, post_end - post_begin), s.guard));
+    throw InputError(
+        fmt::format("track: too few frames after the collision: {} usable; need at least 10 beyond "
+                    "the guard of {}",
+                    std::max(0, post_end - post_begin), s.guard));
   }
   // Both windows must be free flight: the relative position a straight line to within the
   // noise (its variance is 2 sigma_x^2). A curved window means the guard band is too short
@@ -129,9 +141,11 @@ TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings
     const double sse = line_sse(static_cast<std::size_t>(a), static_cast<std::size_t>(b)).first;
     const double ratio = sse / (b - a - 2) / (2.0 * s.sigma_x * s.sigma_x);
     if (ratio > 2.0) {  // chi2/dof of ~50 frames: 1 +- 0.2, so 2 is five standard deviations
-      throw InputError(fmt::format("track: the {} window (frames {} to {}) is not free flight: its relative position "
-                                   "departs from a line by {:.1f} times the noise; increase --guard (now {}) or check "
-                                   "--sigma-x", which, a, b - 1, std::sqrt(ratio), s.guard));
+      throw InputError(
+          fmt::format("track: the {} window (frames {} to {}) is not free flight: its relative position "
+                      "departs from a line by {:.1f} times the noise; increase --guard (now {}) or check "
+                      "--sigma-x",
+                      which, a, b - 1, std::sqrt(ratio), s.guard));
     }
   };
   check_free_flight(pre_begin - 2, pre_end + 2, "pre-collision");
@@ -152,8 +166,10 @@ TrackResult analyze_track(const Track& track, const Case& c, const TrackSettings
   r.vf = -mean_relative(post_begin, post_end);
   r.vf_sigma = sigma_mean(r.post_frames);
   if (!(r.v0 > 0.0)) {
-    throw InputError(fmt::format("track: the striker does not approach the target before the collision "
-                                 "(relative speed {} m/s); if the striker moves towards -x, negate the positions", r.v0));
+    throw InputError(
+        fmt::format("track: the striker does not approach the target before the collision "
+                    "(relative speed {} m/s); if the striker moves towards -x, negate the positions",
+                    r.v0));
   }
   r.e = r.vf / r.v0;  // not clipped at 0: near e = 0 noise makes it negative, and clipping would bias means
   r.e_sigma = std::sqrt(std::pow(r.vf_sigma / r.v0, 2) + std::pow(r.e * r.v0_sigma / r.v0, 2));

@@ -37,7 +37,7 @@ struct TrackResult {
   double vf = 0.0, vf_sigma = 0.0;  ///< post-collision separation speed [m/s]
   double e = 0.0, e_sigma = 0.0;
   double St = 0.0, St_sigma = 0.0;
-  double t_collision = 0.0;         ///< where the pre- and post-collision lines of the relative position meet [s]
+  double t_collision = 0.0;  ///< where the pre- and post-collision lines of the relative position meet [s]
   int pre_frames = 0, post_frames = 0;
 };
 

@@ -58,8 +58,8 @@ double parameter_for_critical(const Case& base, FitParameter p, double St_c) {
     }
   };
   const double lo = p == FitParameter::glass_transition_pressure ? std::log(1e4) : std::log(1e-9);
-  const double hi = p == FitParameter::glass_transition_pressure ? std::log(1e11)
-                                                                             : std::log(0.999 * base.liquid.film_thickness);
+  const double hi =
+      p == FitParameter::glass_transition_pressure ? std::log(1e11) : std::log(0.999 * base.liquid.film_thickness);
   if (St_c_at(lo) * St_c_at(hi) > 0) return std::nan("");
   return std::exp(gsl::brent_root(St_c_at, lo, hi, 1e-10, 0.0, "parameter for a stated St_c"));
 }
@@ -74,39 +74,47 @@ void introduction(Report& r, const std::string& data) {
   r.json["build"] = io::build_metadata();
   r.json["data"] = data;
   r.md += "# Validation report: the seed's stated measurements against pendular\n\n";
-  r.md += fmt::format("Made by `pendular validate` ({} {}), reference solver at rtol = {:g}, from `{}` and the\n"
-                      "stated values of `validation/data/seed_stated_values.csv`. The seed reports most of its data as\n"
-                      "figures only; these are the numbers it states in its text.\n\n",
-                      r.json["build"]["version"].get<std::string>(), r.json["build"]["git_revision"].get<std::string>(),
-                      SolverSettings{}.rtol, data);
+  r.md += fmt::format(
+      "Made by `pendular validate` ({} {}), reference solver at rtol = {:g}, from `{}` and the\n"
+      "stated values of `validation/data/seed_stated_values.csv`. The seed reports most of its data as\n"
+      "figures only; these are the numbers it states in its text.\n\n",
+      r.json["build"]["version"].get<std::string>(), r.json["build"]["git_revision"].get<std::string>(),
+      SolverSettings{}.rtol, data);
 }
 
 /// 1. measured e against the model with the seed's parameters
 void measured_points(Report& r, const std::vector<Measurement>& points) {
-  r.md += "## 1. Measured restitution against the model\n\n"
-          "| series | v0 [m/s] | St | e measured | e, glass transition 9 MPa | e, constant h_min = Ra |\n"
-          "|---|---|---|---|---|---|\n";
+  r.md +=
+      "## 1. Measured restitution against the model\n\n"
+      "| series | v0 [m/s] | St | e measured | e, glass transition 9 MPa | e, constant h_min = Ra |\n"
+      "|---|---|---|---|---|---|\n";
   r.json["points"] = nlohmann::json::array();
   for (const auto& m : points) {
     const double e_gt = solve_reference(with_criterion(m.collision, MinSeparation::glass_transition), m.v0).e;
     const double e_const = solve_reference(with_criterion(m.collision, MinSeparation::constant), m.v0).e;
     const double St = stokes_number(m.collision, m.v0);
-    r.md += fmt::format("| {} | {:.3f} ± {:.3f} | {:.3f} | {:.3f} | {:.4f} | {:.4f} |\n", m.series, m.v0, m.v0_sigma, St,
-                        m.e, e_gt, e_const);
-    r.json["points"].push_back({{"series", m.series}, {"v0", m.v0}, {"St", St}, {"e", m.e},
-                                {"e_glass_transition_9MPa", e_gt}, {"e_constant_roughness", e_const}});
+    r.md += fmt::format("| {} | {:.3f} ± {:.3f} | {:.3f} | {:.3f} | {:.4f} | {:.4f} |\n", m.series, m.v0, m.v0_sigma,
+                        St, m.e, e_gt, e_const);
+    r.json["points"].push_back({{"series", m.series},
+                                {"v0", m.v0},
+                                {"St", St},
+                                {"e", m.e},
+                                {"e_glass_transition_9MPa", e_gt},
+                                {"e_constant_roughness", e_const}});
   }
-  r.md += "\nThe smooth-steel point is matched by the glass-transition criterion at the seed's P_gt = 9 MPa;\n"
-          "a constant h_min equal to the (sub-micron) roughness makes the smooth spheres stick. For the\n"
-          "32.5 µm spheres both criteria rebound; which is closer is in the table.\n\n";
+  r.md +=
+      "\nThe smooth-steel point is matched by the glass-transition criterion at the seed's P_gt = 9 MPa;\n"
+      "a constant h_min equal to the (sub-micron) roughness makes the smooth spheres stick. For the\n"
+      "32.5 µm spheres both criteria rebound; which is closer is in the table.\n\n";
 }
 
 /// 2. critical Stokes numbers, and the parameter each criterion needs to meet the stated one
 void critical_numbers(Report& r) {
-  r.md += "## 2. Critical Stokes numbers\n\n"
-          "The seed reads St_c off its Fig. 11 (section IV.B) to about half a unit.\n\n"
-          "| preset | stated St_c (read off) | model, glass transition 9 MPa | model, constant h_min = Ra | "
-          "P_gt that gives the stated St_c [MPa] | h_min that gives it [µm] |\n|---|---|---|---|---|---|\n";
+  r.md +=
+      "## 2. Critical Stokes numbers\n\n"
+      "The seed reads St_c off its Fig. 11 (section IV.B) to about half a unit.\n\n"
+      "| preset | stated St_c (read off) | model, glass transition 9 MPa | model, constant h_min = Ra | "
+      "P_gt that gives the stated St_c [MPa] | h_min that gives it [µm] |\n|---|---|---|---|---|---|\n";
   r.json["critical"] = nlohmann::json::array();
   for (const StatedCritical& s : stated_critical) {
     const Case& c = preset(s.preset);
@@ -114,19 +122,25 @@ void critical_numbers(Report& r) {
     const double cst = find_critical(with_criterion(c, MinSeparation::constant), SolverKind::reference).St_c;
     const double P = parameter_for_critical(c, FitParameter::glass_transition_pressure, s.St_c);
     const double h = parameter_for_critical(c, FitParameter::roughness, s.St_c);
-    r.md += fmt::format("| {} | {:.1f} | {:.3f} | {:.3f} | {:.3g} | {:.3g} |\n", s.preset, s.St_c, gt, cst, P / 1e6, h * 1e6);
-    r.json["critical"].push_back({{"preset", s.preset}, {"stated", s.St_c}, {"glass_transition_9MPa", gt},
-                                  {"constant_roughness", cst}, {"P_gt_for_stated", P}, {"h_min_for_stated", h}});
+    r.md += fmt::format("| {} | {:.1f} | {:.3f} | {:.3f} | {:.3g} | {:.3g} |\n", s.preset, s.St_c, gt, cst, P / 1e6,
+                        h * 1e6);
+    r.json["critical"].push_back({{"preset", s.preset},
+                                  {"stated", s.St_c},
+                                  {"glass_transition_9MPa", gt},
+                                  {"constant_roughness", cst},
+                                  {"P_gt_for_stated", P},
+                                  {"h_min_for_stated", h}});
   }
 }
 
 /// 3. both parameters fitted to each measured point; a failed fit is said in the report
 void fitted_parameters(Report& r, const std::vector<Measurement>& points) {
-  r.md += "\n## 3. Parameters fitted to the measured points\n\n"
-          "GSL `multifit_nlinear`, weighted by the error that the stated 5 % St error causes through the slope\n"
-          "of e(St) (no e error is stated). With one point per series the fit is exact (dof = 0), so the\n"
-          "standard error comes from the v0 uncertainty alone.\n\n"
-          "| series | parameter | fitted | standard error |\n|---|---|---|---|\n";
+  r.md +=
+      "\n## 3. Parameters fitted to the measured points\n\n"
+      "GSL `multifit_nlinear`, weighted by the error that the stated 5 % St error causes through the slope\n"
+      "of e(St) (no e error is stated). With one point per series the fit is exact (dof = 0), so the\n"
+      "standard error comes from the v0 uncertainty alone.\n\n"
+      "| series | parameter | fitted | standard error |\n|---|---|---|---|\n";
   r.json["fits"] = nlohmann::json::array();
   for (const auto& m : points) {
     for (auto p : {FitParameter::glass_transition_pressure, FitParameter::roughness}) {
@@ -136,8 +150,8 @@ void fitted_parameters(Report& r, const std::vector<Measurement>& points) {
         r.md += fmt::format("| {} | {} | {:.4g} {} | {:.2g} {} |\n", m.series, to_string(p),
                             pressure ? f.value / 1e6 : f.value * 1e6, pressure ? "MPa" : "µm",
                             pressure ? f.stderr_value / 1e6 : f.stderr_value * 1e6, pressure ? "MPa" : "µm");
-        r.json["fits"].push_back({{"series", m.series}, {"param", to_string(p)}, {"value", f.value},
-                                  {"stderr", f.stderr_value}});
+        r.json["fits"].push_back(
+            {{"series", m.series}, {"param", to_string(p)}, {"value", f.value}, {"stderr", f.stderr_value}});
       } catch (const std::runtime_error& e) {  // NumericalError or InputError: say so in the report
         r.md += fmt::format("| {} | {} | no fit: {} | |\n", m.series, to_string(p), e.what());
       }
@@ -165,7 +179,8 @@ void fit_plot(Report& r, const std::filesystem::path& folder, const std::vector<
 void fig3(Report& r, const std::filesystem::path& folder) {
   {
     std::ofstream fig(folder / "fig3_hgt.csv");
-    fig << "# seed Fig. 3: h_gt = sqrt(3 mu r* v / P_gt) at v = v0(St), P_gt = 400 MPa\n# St, chrome steel (3 Pa s) [m], alumina (1 Pa s) [m]\n";
+    fig << "# seed Fig. 3: h_gt = sqrt(3 mu r* v / P_gt) at v = v0(St), P_gt = 400 MPa\n# St, chrome steel (3 Pa s) "
+           "[m], alumina (1 Pa s) [m]\n";
     const Case& cs = preset("chrome-steel-smooth");
     const Case& al = preset("alumina-smooth");
     for (int k = 1; k <= 200; ++k) {
@@ -183,11 +198,15 @@ void fig3(Report& r, const std::filesystem::path& folder) {
        << "'' using 1:($3*1e6) with lines lw 2 title 'alumina, 1 Pa s'\n";
   }
   io::run_gnuplot(folder, "fig3_hgt.gp");
-  const double h20_cs = kernels::glass_transition_gap(3.0, 12.7e-3 / 2, impact_speed(preset("chrome-steel-smooth"), 20.0), 4e8);
-  const double h20_al = kernels::glass_transition_gap(1.0, 12.7e-3 / 2, impact_speed(preset("alumina-smooth"), 20.0), 4e8);
-  r.md += fmt::format("\n## 4. The seed's Fig. 3, regenerated\n\n![Fig. 3](fig3_hgt.png)\n\n"
-                      "At St = 20, h_gt = {:.1f} µm for chrome steel and {:.1f} µm for alumina (the seed: roughness must "
-                      "exceed about 15 and 5 µm for it to dominate).\n\n", h20_cs * 1e6, h20_al * 1e6);
+  const double h20_cs =
+      kernels::glass_transition_gap(3.0, 12.7e-3 / 2, impact_speed(preset("chrome-steel-smooth"), 20.0), 4e8);
+  const double h20_al =
+      kernels::glass_transition_gap(1.0, 12.7e-3 / 2, impact_speed(preset("alumina-smooth"), 20.0), 4e8);
+  r.md += fmt::format(
+      "\n## 4. The seed's Fig. 3, regenerated\n\n![Fig. 3](fig3_hgt.png)\n\n"
+      "At St = 20, h_gt = {:.1f} µm for chrome steel and {:.1f} µm for alumina (the seed: roughness must "
+      "exceed about 15 and 5 µm for it to dominate).\n\n",
+      h20_cs * 1e6, h20_al * 1e6);
 }
 
 /// 5. what it says about the conclusion, from the numbers of sections 1-3
@@ -220,13 +239,14 @@ void conclusion(Report& r) {
         "  the parameter each criterion needs to meet it. One point with no stated e error cannot separate the\n"
         "  criteria: the seed's conclusion for rough spheres rests on its Fig. 11-12 data, which the text does not\n"
         "  give, and on e_dry = 0.66 here against 0.65 in Table I.\n",
-        e_meas, second["v0"].get<double>(), e_meas < e_gt ? "below" : "above", e_gt,
-        e_meas < e_cst ? "below" : "above", e_cst, constant_closer ? "the" : "not the");
+        e_meas, second["v0"].get<double>(), e_meas < e_gt ? "below" : "above", e_gt, e_meas < e_cst ? "below" : "above",
+        e_cst, constant_closer ? "the" : "not the");
   }
-  r.md += "- The read-off critical Stokes numbers (table 2) are stated only to about ±0.5; the P_gt and h_min that\n"
-          "  reproduce them show how much each criterion must be tuned per roughness class. They are consistent with\n"
-          "  a glass transition for smooth spheres and a roughness-set h_min of the order of the asperity size for rough\n"
-          "  ones, but with these few numbers the evidence is qualitative, not a fit with error bars.\n";
+  r.md +=
+      "- The read-off critical Stokes numbers (table 2) are stated only to about ±0.5; the P_gt and h_min that\n"
+      "  reproduce them show how much each criterion must be tuned per roughness class. They are consistent with\n"
+      "  a glass transition for smooth spheres and a roughness-set h_min of the order of the asperity size for rough\n"
+      "  ones, but with these few numbers the evidence is qualitative, not a fit with error bars.\n";
 }
 
 }  // namespace

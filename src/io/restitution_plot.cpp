@@ -24,8 +24,8 @@ bool plot_restitution(const std::filesystem::path& folder, const std::string& na
     for (const PlotPanel& p : panels) {
       gp << "set title " << gnuplot_quoted(p.title) << "\nplot ";
       for (std::size_t i = 0; i < p.curves.size(); ++i) {
-        gp << (i ? ", \\\n     " : "") << gnuplot_quoted(p.curves[i].csv) << " every ::1 using 1:3 with lines lw 2 title "
-           << gnuplot_quoted(p.curves[i].title);
+        gp << (i ? ", \\\n     " : "") << gnuplot_quoted(p.curves[i].csv)
+           << " every ::1 using 1:3 with lines lw 2 title " << gnuplot_quoted(p.curves[i].title);
       }
       gp << "\n";
     }

@@ -8,7 +8,7 @@
 namespace pendular::io {
 
 struct PlotCurve {
-  std::string csv;    ///< CSV file written by io::write_table, relative to the plot's folder
+  std::string csv;  ///< CSV file written by io::write_table, relative to the plot's folder
   std::string title;
 };
 

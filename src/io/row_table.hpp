@@ -17,7 +17,7 @@ namespace pendular::io {
 template <class Row>
 struct RowColumn {
   std::string name;
-  std::string unit;         ///< "-" for dimensionless
+  std::string unit;  ///< "-" for dimensionless
   std::string description;
   std::variant<double Row::*, std::string Row::*> member;
 };

@@ -16,9 +16,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::string scalar_text(const nlohmann::json& v) {
-  return v.is_string() ? v.get<std::string>() : v.dump();
-}
+std::string scalar_text(const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 
 // ---------------------------------------------------------------- CSV
 
@@ -38,8 +36,10 @@ void write_csv(const std::filesystem::path& path, const Table& t) {
       std::visit(
           [&](const auto& values) {
             using V = std::decay_t<decltype(values)>;
-            if constexpr (std::is_same_v<V, std::vector<double>>) out << fmt::format("{:.17g}", values[r]);
-            else out << values[r];
+            if constexpr (std::is_same_v<V, std::vector<double>>)
+              out << fmt::format("{:.17g}", values[r]);
+            else
+              out << values[r];
           },
           t.columns[i].values);
     }
@@ -117,8 +117,7 @@ void write_string_attribute(hid_t object, const std::string& name, const std::st
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
   check_h5(H5Tset_size(type, value.size() + 1), "H5Tset_size");
   Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
-  Handle attr(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-              "H5Acreate2");
+  Handle attr(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "H5Acreate2");
   check_h5(H5Awrite(attr, type, value.c_str()), "H5Awrite");
 }
 
@@ -141,8 +140,8 @@ void write_hdf5(const std::filesystem::path& path, const Table& t) {
   Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "H5Screate_simple");
   for (const Column& c : t.columns) {
     if (const auto* numbers = std::get_if<std::vector<double>>(&c.values)) {
-      Handle set(H5Dcreate2(file, c.name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
-                            H5P_DEFAULT), H5Dclose, "H5Dcreate2");
+      Handle set(H5Dcreate2(file, c.name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 H5Dclose, "H5Dcreate2");
       check_h5(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, numbers->data()), "H5Dwrite");
       write_string_attribute(set, "unit", c.unit);
       write_string_attribute(set, "description", c.description);
@@ -154,8 +153,8 @@ void write_hdf5(const std::filesystem::path& path, const Table& t) {
       for (std::size_t i = 0; i < text.size(); ++i) buffer.replace(i * width, text[i].size(), text[i]);
       Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
       check_h5(H5Tset_size(type, width), "H5Tset_size");
-      Handle set(H5Dcreate2(file, c.name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                 H5Dclose, "H5Dcreate2");
+      Handle set(H5Dcreate2(file, c.name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+                 "H5Dcreate2");
       check_h5(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "H5Dwrite");
       write_string_attribute(set, "unit", c.unit);
       write_string_attribute(set, "description", c.description);
@@ -210,8 +209,10 @@ TableFormat table_format(const std::string& path) {
 void write_table(const std::string& path, const Table& table) {
   const TableFormat format = table_format(path);
   AtomicFile file(path);
-  if (format == TableFormat::csv) write_csv(file.temp(), table);
-  else write_hdf5(file.temp(), table);
+  if (format == TableFormat::csv)
+    write_csv(file.temp(), table);
+  else
+    write_hdf5(file.temp(), table);
   file.commit();
 }
 

@@ -12,7 +12,7 @@ namespace pendular::io {
 
 struct Column {
   std::string name;
-  std::string unit;         ///< "-" for dimensionless
+  std::string unit;  ///< "-" for dimensionless
   std::string description;
   std::variant<std::vector<double>, std::vector<std::string>> values;
 };

@@ -29,8 +29,7 @@ struct HertzParams {
 /// `overlap_rate` is d(delta)/dt (> 0 while compressing), so the damping opposes it.
 /// Unclipped: near the end of the restitution phase the force turns slightly attractive.
 /// Precondition: overlap >= 0.
-[[nodiscard]] inline double hertz_force(const HertzParams& p, double overlap,
-                                        double overlap_rate) noexcept {
+[[nodiscard]] inline double hertz_force(const HertzParams& p, double overlap, double overlap_rate) noexcept {
   const double root = std::sqrt(p.reduced_radius * overlap);
   const double k_n = 4.0 / 3.0 * p.effective_modulus * root;
   const double s_n = 2.0 * p.effective_modulus * root;
@@ -39,8 +38,7 @@ struct HertzParams {
 }
 
 /// The Hertz force clipped at zero (no tension; LIGGGHTS `limitForce on`).
-[[nodiscard]] inline double hertz_force_limited(const HertzParams& p, double overlap,
-                                                double overlap_rate) noexcept {
+[[nodiscard]] inline double hertz_force_limited(const HertzParams& p, double overlap, double overlap_rate) noexcept {
   return std::max(0.0, hertz_force(p, overlap, overlap_rate));
 }
 

@@ -21,13 +21,13 @@ namespace pendular::kernels {
 /// `barus`: the gap where the Barus film (mu = mu0 exp(alpha p)) locks, h_B = sqrt(3 alpha mu0 r* |v|):
 /// with the reduced pressure q = (1 - exp(-alpha p)) / alpha, which obeys the isoviscous Reynolds
 /// equation (q = 3 mu0 r* v / H^2 for a rigid sphere), p diverges where alpha q = 1.
-[[nodiscard]] inline double barus_gap(double viscosity, double reduced_radius, double speed,
-                                      double alpha) noexcept {
+[[nodiscard]] inline double barus_gap(double viscosity, double reduced_radius, double speed, double alpha) noexcept {
   return std::sqrt(3.0 * alpha * viscosity * reduced_radius * std::abs(speed));
 }
 
-/// `barus`: the rigid-sphere Reynolds force of the Barus film (derived here; both checked against the numerical integral of the pressure over the gap H = h + r^2/(2 r*)
-/// in tests/test_effects.cpp). With the reduced pressure q = +-3 mu0 r* |v| / H^2:
+/// `barus`: the rigid-sphere Reynolds force of the Barus film (derived here; both checked against the numerical
+/// integral of the pressure over the gap H = h + r^2/(2 r*) in tests/test_effects.cpp). With the reduced pressure q =
+/// +-3 mu0 r* |v| / H^2:
 ///  - approach (v > 0, p > 0, mu grows): p = -ln(1 - h_B^2 / H^2) / alpha and, for h > h_B,
 ///      F = (2 pi r* / alpha) [h ln(1 - h_B^2 / h^2) + h_B ln((h + h_B) / (h - h_B))],
 ///    (2 pi r* / alpha) h_B ln 4 at h = h_B, the value it keeps below, where the film is off;
@@ -82,11 +82,12 @@ namespace pendular::kernels {
 }
 
 /// `liquid-inertia`: the fraction of the relative speed lost when the sphere enters the film and
-/// sets the liquid of the wetted cap in motion, c_m rho_l pi r* h0^2 / m* (a phenomenological momentum balance; c_m = O(1)). Clipped to [0, 1].
+/// sets the liquid of the wetted cap in motion, c_m rho_l pi r* h0^2 / m* (a phenomenological momentum balance; c_m =
+/// O(1)). Clipped to [0, 1].
 [[nodiscard]] inline double film_entry_loss(double coefficient, double liquid_density, double reduced_radius,
                                             double film_thickness, double reduced_mass) noexcept {
-  const double loss = coefficient * liquid_density * std::numbers::pi * reduced_radius * film_thickness *
-                      film_thickness / reduced_mass;
+  const double loss =
+      coefficient * liquid_density * std::numbers::pi * reduced_radius * film_thickness * film_thickness / reduced_mass;
   return std::clamp(loss, 0.0, 1.0);
 }
 
@@ -95,8 +96,7 @@ namespace pendular::kernels {
 ///   e_dry(v) = e_dry [1 - c_g (|v|^{1/5} - v_ref^{1/5})], clipped to (0, 1].
 [[nodiscard]] inline double restitution_at_speed(double e_dry, double coefficient, double reference_speed,
                                                  double speed) noexcept {
-  const double e =
-      e_dry * (1.0 - coefficient * (std::pow(std::abs(speed), 0.2) - std::pow(reference_speed, 0.2)));
+  const double e = e_dry * (1.0 - coefficient * (std::pow(std::abs(speed), 0.2) - std::pow(reference_speed, 0.2)));
   return std::clamp(e, 1e-6, 1.0);
 }
 
@@ -135,7 +135,8 @@ namespace pendular::kernels {
 /// Willett's F(0) times 1 + sin(alpha0) sin(theta + alpha0) / cos theta, alpha0^2 = k / R. R = 2 r*
 /// as for Willett; `strength` scales gamma.
 [[nodiscard]] inline double capillary_force_rabinovich(double strength, double surface_tension, double contact_angle,
-                                                       double reduced_radius, double volume, double separation) noexcept {
+                                                       double reduced_radius, double volume,
+                                                       double separation) noexcept {
   const double R = 2.0 * reduced_radius;
   const double H = std::max(separation, 0.0);
   const double k2 = 2.0 * volume / (std::numbers::pi * R);

@@ -25,13 +25,12 @@ namespace pendular::kernels {
 /// step just past h0 sees a smooth force).
 /// Evaluated as 4 c v (h0 - h)^2 / (h (2 h0 - h)^2), the same expression with one division
 /// (the fixed-step DEM evaluates it every step).
-[[nodiscard]] inline double davis_force(double viscosity, double reduced_radius,
-                                        double film_thickness, double gap,
+[[nodiscard]] inline double davis_force(double viscosity, double reduced_radius, double film_thickness, double gap,
                                         double approach_speed) noexcept {
-  const double thinning = film_thickness - gap;      // h0 - h
-  const double outer = 2.0 * film_thickness - gap;   // 2 h0 - h
-  return 4.0 * lubrication_coefficient(viscosity, reduced_radius) * approach_speed * thinning *
-         thinning / (gap * outer * outer);
+  const double thinning = film_thickness - gap;     // h0 - h
+  const double outer = 2.0 * film_thickness - gap;  // 2 h0 - h
+  return 4.0 * lubrication_coefficient(viscosity, reduced_radius) * approach_speed * thinning * thinning /
+         (gap * outer * outer);
 }
 
 /// Reynolds lubrication force between two spheres, F = 6 pi mu r*^2 v / h (Reynolds 1886;
@@ -49,10 +48,9 @@ namespace pendular::kernels {
 /// max(ratio, h/r*) with `minSeparationDistanceRatio` = h_min / r* (a ratio to the reduced
 /// radius), and applies it whenever the liquid bridge exists (here: h < h0), in overlap too,
 /// with no finite-film factor.
-[[nodiscard]] inline double washino_force(double viscosity, double reduced_radius, double gap,
-                                          double min_separation, double approach_speed) noexcept {
-  return lubrication_coefficient(viscosity, reduced_radius) * approach_speed /
-         std::max(gap, min_separation);
+[[nodiscard]] inline double washino_force(double viscosity, double reduced_radius, double gap, double min_separation,
+                                          double approach_speed) noexcept {
+  return lubrication_coefficient(viscosity, reduced_radius) * approach_speed / std::max(gap, min_separation);
 }
 
 /// Reynolds lubrication on a liquid domain truncated at radius R_d (pressure zero there), as an
@@ -60,10 +58,10 @@ namespace pendular::kernels {
 /// integrating p(r) = 3 mu V r* (1/h(r)^2 - 1/h_c^2) over the disk gives
 ///   F = 6 pi mu r*^2 v / h (1 - h/h_c)^2,   h_c = h + R_d^2/(2 r*)  (the gap at the domain edge),
 /// which tends to the Reynolds force as R_d -> infinity (rungs 6 and 7 of the SPH ladder).
-[[nodiscard]] inline double truncated_force(double viscosity, double reduced_radius, double domain_radius,
-                                            double gap, double approach_speed) noexcept {
+[[nodiscard]] inline double truncated_force(double viscosity, double reduced_radius, double domain_radius, double gap,
+                                            double approach_speed) noexcept {
   const double a = domain_radius * domain_radius / (2.0 * reduced_radius);  // h_c - h
-  const double q = a / (gap + a);                                          // 1 - h/h_c
+  const double q = a / (gap + a);                                           // 1 - h/h_c
   return lubrication_coefficient(viscosity, reduced_radius) * approach_speed / gap * q * q;
 }
 

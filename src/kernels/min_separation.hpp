@@ -8,8 +8,8 @@ namespace pendular::kernels {
 /// Glass-transition gap, seed Eq. 7: h_gt = sqrt(3 mu r* |v| / P_gt), with the instantaneous
 /// relative speed |v|: the gap where the central lubrication pressure 3 mu r* v / h^2 reaches
 /// the glass-transition pressure P_gt.
-[[nodiscard]] inline double glass_transition_gap(double viscosity, double reduced_radius,
-                                                 double speed, double pressure) noexcept {
+[[nodiscard]] inline double glass_transition_gap(double viscosity, double reduced_radius, double speed,
+                                                 double pressure) noexcept {
   return std::sqrt(3.0 * viscosity * reduced_radius * std::abs(speed) / pressure);
 }
 
