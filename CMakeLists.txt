@@ -41,13 +41,14 @@ add_subdirectory(sph)
 add_subdirectory(validation)
 add_subdirectory(app)
 
-include(CTest)
-if(BUILD_TESTING)
-  add_subdirectory(tests)
-endif()
-
+# Declared before the tests: the PySPH peer test runs the SPH study built with the benchmarks.
 option(PENDULAR_BUILD_BENCH "Build the Google Benchmark programs" ON)
 if(PENDULAR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
 endif()
