@@ -98,7 +98,8 @@ class CvodeIntegrator {
   const CollisionModel& model_;
   double rtol_;
   long max_steps_;
-  // declaration order is destruction order reversed: CVODE memory goes first, the context last
+  // declaration order is destruction order reversed: the dense-output vector and CVODE memory go
+  // first, the context last
   Integration in_;
   sundials::Context ctx_;
   sundials::NVectorPtr y_;

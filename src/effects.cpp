@@ -8,20 +8,6 @@
 
 namespace pendular {
 
-bool Effects::bridge() const noexcept {
-  for (const EffectSpec& s : effect_specs) {
-    if (s.kind == EffectKind::bridge && this->*s.value > 0.0) return true;
-  }
-  return false;
-}
-
-bool Effects::any() const noexcept {
-  for (const EffectSpec& s : effect_specs) {
-    if (s.is_effect() && this->*s.value > 0.0) return true;
-  }
-  return false;
-}
-
 const EffectSpec* find_effect_key(std::string_view key) noexcept {
   for (const EffectSpec& s : effect_specs) {
     if (s.key == key || (!s.alias.empty() && s.alias == key)) return &s;

@@ -208,6 +208,25 @@ constexpr void for_each_effect_spec(F&& f) {
   (std::make_index_sequence<effect_specs.size()>{});
 }
 
+// Unrolled over the rows (bridge_force asks bridge() in the right-hand side).
+inline bool Effects::bridge() const noexcept {
+  bool on = false;
+  for_each_effect_spec([&]<std::size_t I>() {
+    constexpr const EffectSpec& spec = effect_specs[I];
+    if constexpr (spec.kind == EffectKind::bridge) on = on || this->*spec.value > 0.0;
+  });
+  return on;
+}
+
+inline bool Effects::any() const noexcept {
+  bool on = false;
+  for_each_effect_spec([&]<std::size_t I>() {
+    constexpr const EffectSpec& spec = effect_specs[I];
+    if constexpr (spec.is_effect()) on = on || this->*spec.value > 0.0;
+  });
+  return on;
+}
+
 /// The key of `capillary_form` (an enum, not a number) and its alias.
 inline constexpr std::string_view capillary_form_key = "capillary_form";
 inline constexpr std::string_view capillary_form_alias = "capillary-form";

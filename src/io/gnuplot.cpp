@@ -21,15 +21,17 @@ namespace {
 /// Spawns gnuplot in `folder`: 0 on success, else the errno of the failed spawn.
 int spawn_gnuplot(const std::filesystem::path& folder, const std::string& script_name, pid_t& pid) {
   posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addchdir_np(&actions, folder.c_str());
-  std::string program = "gnuplot";
-  std::string script = script_name;
-  std::vector<char*> argv = {program.data(), script.data(), nullptr};
-  const int status = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
+  if (const int failed = posix_spawn_file_actions_init(&actions)) return failed;
+  int status = posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  if (!status) status = posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  if (!status) status = posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  if (!status) status = posix_spawn_file_actions_addchdir_np(&actions, folder.c_str());  // glibc >= 2.29
+  if (!status) {
+    std::string program = "gnuplot";
+    std::string script = script_name;
+    std::vector<char*> argv = {program.data(), script.data(), nullptr};
+    status = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
+  }
   posix_spawn_file_actions_destroy(&actions);
   return status;
 }
