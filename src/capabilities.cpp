@@ -20,10 +20,8 @@ std::optional<std::string> unsupported(const Case& c, SolverKind solver) {
             name);
       }
       if (!traits(c.model.lubrication).film_integral) {
-        std::string allowed;
-        for (const auto& law : lubrication_laws.rows) {
-          if (law.traits.film_integral) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", law.name);
-        }
+        const std::string allowed =
+            lubrication_laws.allowed_if([](const LubricationTraits& t) { return t.film_integral; });
         return fmt::format(
             "--solver {}: model.lubrication = \"{}\" has no closed form (its viscous force acts in "
             "contact); allowed: {}",

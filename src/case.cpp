@@ -78,10 +78,7 @@ void validate_effects(const Case& c) {
   if (!traits(m.lubrication).film_law) {
     for (const EffectSpec& spec : effect_specs) {
       if (!spec.needs_film_law() || !(e.*spec.value > 0.0)) continue;
-      std::string allowed;
-      for (const auto& law : lubrication_laws.rows) {
-        if (law.traits.film_law) allowed += fmt::format("{}{}", allowed.empty() ? "" : ", ", law.name);
-      }
+      const std::string allowed = lubrication_laws.allowed_if([](const LubricationTraits& t) { return t.film_law; });
       throw InputError(
           fmt::format("model.effects.{} = {} needs a film law; lubrication = {} has none it can "
                       "change (allowed: {})",

@@ -95,6 +95,15 @@ struct ChoiceTable {
     }
     return out;
   }
+  /// "a, b" over the rows whose traits pass `keep` (e.g. the laws with a film integral).
+  template <class Keep>
+  [[nodiscard]] std::string allowed_if(Keep keep) const {
+    std::string out;
+    for (const auto& r : rows) {
+      if (keep(r.traits)) out += fmt::format("{}{}", out.empty() ? "" : ", ", r.name);
+    }
+    return out;
+  }
 };
 
 // clang-format off
