@@ -249,6 +249,7 @@ void register_commands(CLI::App& app) {
   add_verify(app);
   register_validation_commands(app);
   register_sph_command(app);
+  register_sph_study_command(app);
 }
 
 }  // namespace pendular::cli

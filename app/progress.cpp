@@ -10,17 +10,25 @@ namespace pendular::cli {
 ProgressReporter::ProgressReporter(std::string label, bool quiet)
     : label_(std::move(label)), quiet_(quiet), terminal_(isatty(fileno(stderr)) != 0) {}
 
+std::string ProgressReporter::time_left(std::size_t done, std::size_t total) const {
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (done == 0 || done >= total || elapsed < 1.0) return "";
+  const double left = elapsed * static_cast<double>(total - done) / static_cast<double>(done);
+  return left < 120.0 ? fmt::format(", ~{:.0f} s left", left) : fmt::format(", ~{:.1f} min left", left / 60.0);
+}
+
 void ProgressReporter::operator()(std::size_t done, std::size_t total) {
   if (quiet_ || total < 20) return;
   if (terminal_) {
-    fmt::print(stderr, "\r{}: {}/{} ({:.0f} %)", label_, done, total, 100.0 * done / total);
+    fmt::print(stderr, "\r{}: {}/{} ({:.0f} %{})   ", label_, done, total, 100.0 * done / total,
+               time_left(done, total));
     if (done == total) fmt::print(stderr, "\n");
     return;
   }
   const std::size_t decile = 10 * done / total;
   if (decile > last_decile_) {
     last_decile_ = decile;
-    fmt::print(stderr, "{}: {}/{} ({} %)\n", label_, done, total, 10 * decile);
+    fmt::print(stderr, "{}: {}/{} ({} %{})\n", label_, done, total, 10 * decile, time_left(done, total));
   }
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 /// Progress of long runs on stderr (stdout stays clean for --json): a rewritten line on a
-/// terminal, a line every 10 % otherwise.
+/// terminal, a line every 10 % otherwise, each with an estimate of the time left (the elapsed
+/// time scaled by the share still to do).
+#include <chrono>
 #include <cstddef>
 #include <string>
 
@@ -16,6 +18,8 @@ class ProgressReporter {
   bool quiet_;
   bool terminal_;
   std::size_t last_decile_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  [[nodiscard]] std::string time_left(std::size_t done, std::size_t total) const;
 };
 
 }  // namespace pendular::cli

@@ -12,6 +12,7 @@
 #include "app/progress.hpp"
 #include "sph/collision_plan.hpp"
 #include "sph/collision_run.hpp"
+#include "sph/study.hpp"
 #include "src/case_io.hpp"
 #include "src/errors.hpp"
 
@@ -24,19 +25,55 @@ struct SphOptions {
   std::optional<double> v0, St;
   std::string out = "sph-results";
   bool quiet = false, json = false;
+  // sph-study
+  std::vector<double> spacings, c0_factors, density_scales;
+  std::optional<std::string> geometry;
 };
 
-/// The plan from the case file, its [sph] table, the --set overrides and the impact speed.
-sph::SphRun plan_from(const SphOptions& o) {
+struct Planned {
+  Case c;
+  double v0;
+  sph::SphSettings settings;
+};
+
+/// The case, its [sph] settings with the --set overrides, and the impact speed.
+Planned read_inputs(const SphOptions& o) {
   std::vector<std::string> case_sets;
-  const sph::SphSettings settings = sph::read_sph_settings(o.file, o.sets, case_sets);
+  sph::SphSettings settings = sph::read_sph_settings(o.file, o.sets, case_sets);
+  if (o.geometry) settings.geometry = sph::parse_geometry(*o.geometry);
   const Case c = load_case({o.file, std::nullopt, case_sets});
   if (o.St.has_value() == o.v0.has_value()) throw InputError("give exactly one of --St and --v0");
   const double x = o.St ? *o.St : *o.v0;
   if (!(std::isfinite(x) && x > 0.0)) {
     throw InputError(fmt::format("{} = {} is out of range; allowed: finite values > 0", o.St ? "--St" : "--v0", x));
   }
-  return sph::plan(c, o.St ? impact_speed(c, *o.St) : *o.v0, settings);
+  return {c, o.St ? impact_speed(c, *o.St) : *o.v0, settings};
+}
+
+/// The plan from the case file, its [sph] table, the --set overrides and the impact speed.
+sph::SphRun plan_from(const SphOptions& o) {
+  const Planned p = read_inputs(o);
+  return sph::plan(p.c, p.v0, p.settings);
+}
+
+void print_study(const sph::StudyResult& r, const std::string& folder, bool json) {
+  if (json) {
+    fmt::print("{}\n", r.summary.dump());
+    return;
+  }
+  fmt::print("{:>12} {:>8} {:>6} {:>8} {:>13} {:>12} {:>10} {:>8}\n", "spacing[um]", "C0/v0", "k", "e", "outcome",
+             "p_peak[MPa]", "particles", "wall[s]");
+  for (const sph::StudyRow& row : r.rows) {
+    fmt::print("{:>12.4g} {:>8.4g} {:>6.3g} {:>8.4f} {:>13} {:>12.4g} {:>10.0f} {:>8.1f}\n", 1e6 * row.spacing,
+               row.c0_factor, row.density_scale, row.e, row.outcome, 1e-6 * row.peak_pressure, row.particles,
+               row.wall_s);
+  }
+  for (const sph::Extrapolation& x : r.extrapolations) {
+    fmt::print("C0 = {} v0, k = {}: e extrapolated to dx -> 0: {:.4f} +- {:.4f} ({} fits)\n", x.c0_factor,
+               x.density_scale, x.e0, x.sigma, x.fits.size());
+  }
+  fmt::print("results in {}/ (study.csv, study.h5, study.json, sph_e.png, sph_pressure.png, sph_fields.png, runs/)\n",
+             folder);
 }
 
 void print_run(const sph::CollisionRunResult& r, const std::string& folder, bool json) {
@@ -47,6 +84,21 @@ void print_run(const sph::CollisionRunResult& r, const std::string& folder, bool
   const sph::BodyRow& last = r.rows.back();
   fmt::print("sph: {} steps, {} particles ({} fluid), stopped by {} at t = {:.6g} s\n", r.steps, r.particles,
              r.fluid_particles, r.stopped_by, last.t);
+  if (r.collision) {
+    const sph::CollisionReadout& c = *r.collision;
+    fmt::print("e = {:.4f} ({}), peak film pressure {:.4g} MPa at a gap of {:.4g} um, closest gap {:.4g} um\n", c.e,
+               c.rebound ? "rebound" : "agglomerated", 1e-6 * c.peak_pressure, 1e6 * c.peak_pressure_gap,
+               1e6 * c.closest_gap);
+    if (r.summary.contains("reference")) {
+      for (const auto& [name, ref] : r.summary["reference"].items()) {
+        if (ref.contains("e"))
+          fmt::print("  reference, {}: e = {:.4f} ({})\n", name, ref["e"].get<double>(),
+                     ref["outcome"].get<std::string>());
+      }
+    }
+    fmt::print("results in {}/ (body.csv, body.h5, summary.json, particles.pvd, sph.png)\n", folder);
+    return;
+  }
   fmt::print("gap {:.6g} m, approach speed {:.6g} m/s (reference {:.6g}), force {:.6g} N (truncated law {:.6g})\n",
              last.gap, last.approach_speed, last.approach_speed_reference, last.force_sph, last.force_truncated_law);
   fmt::print("results in {}/ (body.csv, body.h5, summary.json, particles.pvd, sph.png)\n", folder);
@@ -68,8 +120,46 @@ void register_sph_command(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print the summary as one JSON object on stdout");
   cmd->callback([o] {
     const sph::SphRun run = plan_from(*o);
+    if (!o->quiet) {
+      fmt::print(stderr, "sph: about {:.3g} particles, {} OpenMP thread{} ({})\n", run.particles, run.threads,
+                 run.threads == 1 ? "" : "s",
+                 run.settings.threads > 0 ? "sph.threads" : "chosen from the cores and the load");
+    }
     ProgressReporter progress("sph", o->quiet);
     print_run(sph::run_collision(run, o->out, std::ref(progress)), o->out, o->json);
+  });
+}
+
+void register_sph_study_command(CLI::App& app) {
+  auto o = std::make_shared<SphOptions>();
+  o->out = "sph-study";
+  CLI::App* cmd = app.add_subcommand("sph-study",
+                                     "SPH collisions over a grid of spacings, C0 and density scales: e extrapolated "
+                                     "to a vanishing spacing, peak pressures, pressure fields, the matched reference");
+  cmd->add_option("case", o->file, "TOML case file with an optional [sph] table")->required();
+  cmd->add_option("--v0", o->v0, "impact speed [m/s]");
+  cmd->add_option("--St", o->St, "Stokes number (instead of --v0)");
+  cmd->add_option("--spacings", o->spacings, "particle spacings [m], comma separated")->required()->delimiter(',');
+  cmd->add_option("--c0-factors", o->c0_factors, "C0 / v0 values (default: the case's sph.c0_factor)")->delimiter(',');
+  cmd->add_option("--density-scales", o->density_scales, "fluid density multipliers k (default: sph.density_scale)")
+      ->delimiter(',');
+  cmd->add_option("--geometry", o->geometry, "sphere-sphere or sphere-plane (default: sph.geometry)");
+  cmd->add_option("--set", o->sets, "override a key, table.key=value (sph.* too; repeatable)");
+  cmd->add_option("--out", o->out, "output folder (default sph-study)");
+  cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->add_flag("--json", o->json, "print study.json on stdout");
+  cmd->callback([o] {
+    const Planned p = read_inputs(*o);
+    std::vector<sph::SphRun> plans =
+        sph::plan_study(p.c, p.v0, p.settings, {o->spacings, o->c0_factors, o->density_scales});
+    if (!o->quiet) {
+      double particles = 0.0;
+      for (const sph::SphRun& r : plans) particles += r.particles;
+      fmt::print(stderr, "sph-study: {} runs, about {:.3g} particles in all, {} OpenMP thread(s) for the largest\n",
+                 plans.size(), particles, plans.back().threads);
+    }
+    ProgressReporter progress("sph-study", o->quiet);
+    print_study(sph::run_study(std::move(plans), o->out, std::ref(progress)), o->out, o->json);
   });
 }
 

@@ -5,5 +5,6 @@
 namespace pendular::cli {
 
 void register_sph_command(CLI::App& app);
+void register_sph_study_command(CLI::App& app);
 
 }  // namespace pendular::cli

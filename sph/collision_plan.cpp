@@ -1,6 +1,14 @@
 #include "sph/collision_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <thread>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -11,18 +19,28 @@
 namespace pendular::sph {
 namespace {
 
-FilmGeometry parse_geometry(const std::string& text) {
-  if (text == "sphere-sphere") return FilmGeometry::sphere_sphere;
-  if (text == "sphere-plane") return FilmGeometry::sphere_plane;
-  if (text == "rough-plane-3d") return FilmGeometry::rough_plane_3d;
-  throw InputError("sph.geometry = \"" + text +
-                   "\" is not allowed; allowed: sphere-sphere, sphere-plane, rough-plane-3d");
-}
-
 SphereMotion parse_motion(const std::string& text) {
   if (text == "free") return SphereMotion::free;
   if (text == "prescribed") return SphereMotion::prescribed;
   throw InputError("sph.motion = \"" + text + "\" is not allowed; allowed: free, prescribed");
+}
+
+SphStage parse_stage(const std::string& text) {
+  if (text == "collision") return SphStage::collision;
+  if (text == "approach") return SphStage::approach;
+  throw InputError("sph.stage = \"" + text + "\" is not allowed; allowed: collision, approach");
+}
+
+FilmStart parse_start(const std::string& text) {
+  if (text == "lubrication") return FilmStart::lubrication;
+  if (text == "rest") return FilmStart::rest;
+  throw InputError("sph.start = \"" + text + "\" is not allowed; allowed: lubrication, rest");
+}
+
+ThinFilm parse_thin_film(const std::string& text) {
+  if (text == "keep") return ThinFilm::keep;
+  if (text == "remove") return ThinFilm::remove;
+  throw InputError("sph.thin_film = \"" + text + "\" is not allowed; allowed: keep, remove");
 }
 
 double number_of(const toml::node& node, const std::string& field, const std::string& range) {
@@ -36,6 +54,14 @@ void require(bool ok, const std::string& field, double value, const std::string&
 
 }  // namespace
 
+FilmGeometry parse_geometry(const std::string& text) {
+  if (text == "sphere-sphere") return FilmGeometry::sphere_sphere;
+  if (text == "sphere-plane") return FilmGeometry::sphere_plane;
+  if (text == "rough-plane-3d") return FilmGeometry::rough_plane_3d;
+  throw InputError("sph.geometry = \"" + text +
+                   "\" is not allowed; allowed: sphere-sphere, sphere-plane, rough-plane-3d");
+}
+
 std::string_view to_string(FilmGeometry g) {
   switch (g) {
     case FilmGeometry::sphere_sphere: return "sphere-sphere";
@@ -46,6 +72,9 @@ std::string_view to_string(FilmGeometry g) {
 }
 
 std::string_view to_string(SphereMotion m) { return m == SphereMotion::free ? "free" : "prescribed"; }
+std::string_view to_string(SphStage s) { return s == SphStage::collision ? "collision" : "approach"; }
+std::string_view to_string(FilmStart s) { return s == FilmStart::lubrication ? "lubrication" : "rest"; }
+std::string_view to_string(ThinFilm t) { return t == ThinFilm::keep ? "keep" : "remove"; }
 
 void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& node) {
   const std::string field = "sph." + key;
@@ -54,12 +83,28 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     throw InputError(fmt::format("{} = {} is not a string; allowed: {}", field, toml_text(node), allowed));
   };
   auto number = [&](const char* range) { return number_of(node, field, range); };
-  if (key == "geometry")
+  if (key == "stage")
+    s.stage = parse_stage(text("collision, approach"));
+  else if (key == "start")
+    s.start = parse_start(text("lubrication, rest"));
+  else if (key == "thin_film")
+    s.thin_film = parse_thin_film(text("keep, remove"));
+  else if (key == "thin_film_gap")
+    s.thin_film_gap = number("0 < thin_film_gap <= 2 [spacings]");
+  else if (key == "cavitation_pressure")
+    s.cavitation_pressure = number("-1e9 <= cavitation_pressure <= 0 [Pa gauge]");
+  else if (key == "threads") {
+    const double n = number("an integer, 0 (automatic) to 1024");
+    require(n >= 0.0 && n <= 1024.0 && n == std::floor(n), field, n, "an integer, 0 (automatic) to 1024");
+    s.threads = static_cast<int>(n);
+  } else if (key == "max_particles")
+    s.max_particles = number("1e3 <= max_particles <= 1e9");
+  else if (key == "geometry")
     s.geometry = parse_geometry(text("sphere-sphere, sphere-plane, rough-plane-3d"));
   else if (key == "motion")
     s.motion = parse_motion(text("free, prescribed"));
   else if (key == "spacing")
-    s.spacing = number("0 < spacing <= a quarter of the gap [m]");
+    s.spacing = number("0 < spacing <= a third of the gap [m]");
   else if (key == "c0_factor")
     s.c0_factor = number(">= 10");
   else if (key == "h_ratio")
@@ -82,9 +127,10 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     s.asperity_pitch = number(">= 2 asperity_radius [m]");
   else {
     throw InputError(
-        fmt::format("{} is not a known key; allowed: geometry, motion, spacing, c0_factor, h_ratio, "
+        fmt::format("{} is not a known key; allowed: stage, geometry, motion, spacing, c0_factor, h_ratio, "
                     "delta, density_scale, domain_radius, end_time, stop_gap, output_interval, "
-                    "asperity_radius, asperity_pitch",
+                    "asperity_radius, asperity_pitch, start, thin_film, thin_film_gap, cavitation_pressure, "
+                    "threads, max_particles",
                     field));
   }
 }
@@ -113,9 +159,20 @@ SphSettings read_sph_settings(const std::string& case_file, const std::vector<st
 }
 
 SphRun plan(const Case& c, double v0, const SphSettings& s) {
-  SphRun run{
-      c,   v0,  s,  {}, {}, s.geometry == FilmGeometry::rough_plane_3d, s.geometry == FilmGeometry::sphere_sphere,
-      0.0, 0.0, 0.0};
+  SphRun run{c,
+             v0,
+             s,
+             {},
+             {},
+             s.geometry == FilmGeometry::rough_plane_3d,
+             s.geometry == FilmGeometry::sphere_sphere,
+             0.0,
+             0.0,
+             0.0,
+             0.0,
+             0.0,
+             1,
+             {}};
   if (run.sphere_sphere && (c.striker.radius != c.target.radius || c.striker.density != c.target.density)) {
     throw InputError(
         fmt::format("sph.geometry = \"sphere-sphere\" needs equal spheres (mid-plane symmetry); "
@@ -126,19 +183,49 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   const double gap = run.sphere_sphere ? 0.5 * H0 : H0;  // sphere to plane or mid-plane
   const double r_star = run.sphere_sphere ? 0.5 * R : R;
   const double dx = s.spacing.value_or(H0 / 16.0);
-  require(std::isfinite(dx) && dx > 0.0 && dx <= gap / 4.0, "sph.spacing", dx,
-          fmt::format("0 < spacing <= {} m (a quarter of the gap to resolve)", gap / 4.0));
+  require(std::isfinite(dx) && dx > 0.0 && dx <= gap / 3.0 * (1.0 + 1e-12), "sph.spacing", dx,
+          fmt::format("0 < spacing <= {} m (three particles across the gap to resolve)", gap / 3.0));
   require(std::isfinite(s.c0_factor) && s.c0_factor >= 10.0, "sph.c0_factor", s.c0_factor, ">= 10");
   require(s.h_ratio >= 1.0 && s.h_ratio <= 2.5, "sph.h_ratio", s.h_ratio, "1 <= h_ratio <= 2.5");
   require(s.delta >= 0.0 && s.delta <= 1.0, "sph.delta", s.delta, "0 <= delta <= 1");
   require(std::isfinite(s.density_scale) && s.density_scale > 0.0, "sph.density_scale", s.density_scale, "> 0");
-  require(std::isfinite(s.stop_gap) && s.stop_gap >= 1.0 && s.stop_gap * dx < gap, "sph.stop_gap", s.stop_gap,
-          fmt::format("1 <= stop_gap < {} (the starting gap in spacings)", gap / dx));
+  const bool collision = s.stage == SphStage::collision;
+  require(collision || (std::isfinite(s.stop_gap) && s.stop_gap >= 1.0 && s.stop_gap * dx < gap), "sph.stop_gap",
+          s.stop_gap, fmt::format("1 <= stop_gap < {} (the starting gap in spacings)", gap / dx));
+  require(std::isfinite(s.thin_film_gap) && s.thin_film_gap > 0.0 && s.thin_film_gap <= 2.0, "sph.thin_film_gap",
+          s.thin_film_gap, "0 < thin_film_gap <= 2 [spacings]");
+  require(std::isfinite(s.cavitation_pressure) && s.cavitation_pressure >= -1e9 && s.cavitation_pressure <= 0.0,
+          "sph.cavitation_pressure", s.cavitation_pressure,
+          "-1e9 <= cavitation_pressure <= 0 [Pa gauge] (-101325: the vapour pressure ~ vacuum)");
+  require(std::isfinite(s.max_particles) && s.max_particles >= 1e3 && s.max_particles <= 1e9, "sph.max_particles",
+          s.max_particles, "1e3 <= max_particles <= 1e9");
+  if (collision && s.motion == SphereMotion::prescribed) {
+    throw InputError(
+        "sph.motion = \"prescribed\" needs sph.stage = \"approach\": a sphere at a prescribed speed cannot "
+        "collide and rebound (allowed with stage = \"collision\": free)");
+  }
+  if (collision && s.geometry == FilmGeometry::rough_plane_3d) {
+    throw InputError(
+        "sph.geometry = \"rough-plane-3d\" runs the approach stage only (the rough sphere's solid contact on "
+        "its asperities is not modelled); allowed with stage = \"collision\": sphere-sphere, sphere-plane");
+  }
+  const FilmStart start =
+      s.start.value_or(s.geometry == FilmGeometry::rough_plane_3d ? FilmStart::rest : FilmStart::lubrication);
+  if (start == FilmStart::lubrication && s.geometry == FilmGeometry::rough_plane_3d) {
+    throw InputError(
+        "sph.start = \"lubrication\" has no film solution over asperities; allowed with "
+        "geometry = \"rough-plane-3d\": rest");
+  }
+  if (collision && c.model.effects.any()) {
+    throw InputError(
+        "[model.effects]: the SPH film resolves the liquid itself and models none of the effects; "
+        "switch them off for pendular sph");
+  }
   const double Rd = s.domain_radius.value_or(c.model.domain_radius.value_or(std::sqrt(2.0 * r_star * H0)));
   require(std::isfinite(Rd) && Rd > 4.0 * dx && Rd < 0.5 * R, "sph.domain_radius", Rd,
           fmt::format("{} < domain_radius < {} m (four spacings to half the sphere radius)", 4.0 * dx, 0.5 * R));
   const double crossing = gap / (run.sphere_sphere ? 0.5 * v0 : v0);
-  run.end_time = s.end_time.value_or(10.0 * crossing);
+  run.end_time = s.end_time.value_or((collision ? 20.0 : 10.0) * crossing);
   require(std::isfinite(run.end_time) && run.end_time > 0.0, "sph.end_time", run.end_time, "> 0 s");
   run.output_interval = s.output_interval.value_or(std::max(crossing / 40.0, run.end_time / 1000.0));
   require(std::isfinite(run.output_interval) && run.output_interval >= run.end_time / 1000.0, "sph.output_interval",
@@ -155,6 +242,9 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   run.spec.speed = run.sphere_sphere ? 0.5 * v0 : v0;
   run.spec.mass = s.motion == SphereMotion::free ? mass(c.striker) : 0.0;
   run.spec.sphere_sphere = run.sphere_sphere;
+  run.spec.lubrication_start = start == FilmStart::lubrication;
+  run.settings.start = start;
+  run.spec.numerics.pressure_floor = s.cavitation_pressure;
   if (!run.spatial && (s.asperity_radius != 0.0 || s.asperity_pitch != 0.0)) {
     throw InputError(
         fmt::format("sph.asperity_radius = {}, sph.asperity_pitch = {}: asperities need "
@@ -179,7 +269,79 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
                                 s.asperity_radius > 0.0 ? s.asperity_pitch : 0.0,
                                 s.motion == SphereMotion::free ? 0.25 * mass(c.striker) : 0.0};
   }
+  const ResourceEstimate need = estimate_resources(run);
+  run.particles = need.particles;
+  run.memory = need.memory;
+  if (need.particles > s.max_particles) {
+    throw InputError(fmt::format(
+        "sph.spacing = {} m, sph.domain_radius = {} m: about {:.3g} particles, above sph.max_particles = {:.3g} "
+        "(raise sph.max_particles to run it anyway; it needs about {:.3g} GB)",
+        dx, Rd, need.particles, s.max_particles, need.memory / 1e9));
+  }
+  const double usable = usable_memory();
+  if (need.memory > 0.8 * usable) {
+    throw InputError(
+        fmt::format("sph.spacing = {} m, sph.domain_radius = {} m: about {:.3g} particles need about {:.3g} GB, "
+                    "above 80 % of the {:.3g} GB this process may use; allowed: a coarser spacing or a smaller domain",
+                    dx, Rd, need.particles, need.memory / 1e9, usable / 1e9));
+  }
+  run.threads = choose_threads(s.threads, need.particles);
   return run;
+}
+
+ResourceEstimate estimate_resources(const SphRun& run) {
+  const SphereGapSpec& g = run.spec;
+  const double dx = g.numerics.spacing, R = g.radius, Rd = g.domain_radius;
+  const double layers = wall_layers(g.numerics);
+  auto local_gap = [&](double r) { return g.gap + R - std::sqrt(R * R - r * r); };
+  constexpr int n = 512;  // midpoint rule over the domain's radius
+  double area = 0.0, volume = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double r = (k + 0.5) * Rd / n;
+    area += local_gap(r) * Rd / n;
+    volume += local_gap(r) * 0.5 * std::numbers::pi * r * Rd / n;  // a quarter of the ring
+  }
+  if (run.spatial) {
+    const double quarter_disk = 0.25 * std::numbers::pi * Rd * Rd;
+    const double particles = volume / (dx * dx * dx) + 2.0 * layers * quarter_disk / (dx * dx);
+    return {particles, particles * 6000.0};  // 3D: ~110 listed pairs per particle, ghosts on two mirrors
+  }
+  const double walls = (run.sphere_sphere ? 1.0 : 2.0) * layers * Rd / dx;
+  const double particles = area / (dx * dx) + walls;
+  return {particles, particles * 1500.0};  // r-z: ~30 listed pairs per particle and the per-point arrays
+}
+
+double usable_memory() {
+  double available = 0.0;
+  if (std::ifstream meminfo("/proc/meminfo"); meminfo) {
+    std::string key;
+    double kib = 0.0;
+    std::string unit;
+    while (meminfo >> key >> kib >> unit) {
+      if (key == "MemAvailable:") {
+        available = kib * 1024.0;
+        break;
+      }
+    }
+  }
+  if (!(available > 0.0)) {
+    available = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  }
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    available = std::min(available, static_cast<double>(limit.rlim_cur));
+  }
+  return available;
+}
+
+int choose_threads(int requested, double particles) {
+  if (requested > 0) return requested;
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (particles < 20000.0) return 1;  // a few thousand particles: the threads' overhead outweighs their share
+  double load = 0.0;
+  if (getloadavg(&load, 1) != 1) load = 0.0;
+  const int idle = cores - static_cast<int>(std::lround(load));
+  return std::clamp(idle, 1, cores);
 }
 
 nlohmann::json settings_json(const SphRun& r) {
@@ -198,6 +360,14 @@ nlohmann::json settings_json(const SphRun& r) {
           {"output_interval", r.output_interval},
           {"asperity_radius", r.settings.asperity_radius},
           {"asperity_pitch", r.settings.asperity_pitch},
+          {"stage", std::string(to_string(r.settings.stage))},
+          {"start", std::string(to_string(r.settings.start.value_or(FilmStart::rest)))},
+          {"thin_film", std::string(to_string(r.settings.thin_film))},
+          {"thin_film_gap", r.settings.thin_film_gap},
+          {"cavitation_pressure", r.settings.cavitation_pressure},
+          {"threads", r.threads},
+          {"estimated_particles", r.particles},
+          {"estimated_memory_bytes", r.memory},
           {"time_step", "min(cfl h/(c_max+|v|max), 0.125 h^2/nu, 0.25 sqrt(h/|a|max)), cfl 0.25"}};
 }
 

@@ -21,10 +21,25 @@ namespace pendular::sph {
 enum class FilmGeometry { sphere_sphere, sphere_plane, rough_plane_3d };
 /// The sphere starts at v0 and the film slows it (free) or it keeps v0 (prescribed).
 enum class SphereMotion { free, prescribed };
+/// What a run follows: the whole collision, from film contact through solid contact and rebound
+/// until the spheres separate (e read at the film's exit), or the approach only, until the gap
+/// is stop_gap spacings (a force-gap check of the lubrication law).
+enum class SphStage { collision, approach };
+/// The fluid at t = 0: the Reynolds film of the impact speed (sph/setups.hpp, LubricationField),
+/// or at rest at p = 0 under the moving sphere (which rings acoustically for ~100 us).
+enum class FilmStart { lubrication, rest };
+/// The liquid left in a gap narrower than thin_film_gap spacings: kept (compressed by the equation
+/// of state; it must not enter the walls), or removed from the model (a film the particles cannot
+/// resolve; its mass is reported).
+enum class ThinFilm { keep, remove };
 std::string_view to_string(FilmGeometry g);
 std::string_view to_string(SphereMotion m);
+std::string_view to_string(SphStage s);
+std::string_view to_string(FilmStart s);
+std::string_view to_string(ThinFilm t);
 
 struct SphSettings {
+  SphStage stage = SphStage::collision;
   FilmGeometry geometry = FilmGeometry::sphere_sphere;
   SphereMotion motion = SphereMotion::free;
   std::optional<double> spacing;  ///< dx [m]; default: a sixteenth of the film
@@ -38,7 +53,16 @@ struct SphSettings {
   std::optional<double> output_interval;  ///< [s] between particle snapshots; default 1/40 of h0 / v0
   double asperity_radius = 0.0;           ///< rough-plane-3d: hemispherical asperities [m] (0: smooth)
   double asperity_pitch = 0.0;            ///< rough-plane-3d: their square grid's pitch [m]
+  std::optional<FilmStart> start;  ///< default: lubrication in r-z, rest in 3D (no film solution over asperities)
+  ThinFilm thin_film = ThinFilm::remove;
+  double thin_film_gap = 0.5;  ///< [spacings] local gap (sphere to mid-plane or plane) below which the film is thin
+  double cavitation_pressure = -101325.0;  ///< [Pa] gauge: the fluid's pressure floor (-1 atm: vacuum)
+  int threads = 0;                         ///< OpenMP threads; 0: chosen from the cores and the load
+  double max_particles = 3e6;              ///< refuse a run of more particles (override: raise it)
 };
+
+/// "sphere-sphere", "sphere-plane" or "rough-plane-3d"; InputError naming sph.geometry otherwise.
+FilmGeometry parse_geometry(const std::string& text);
 
 /// Sets `key` of the [sph] table (geometry and motion parsed to their enums here, once).
 void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& node);
@@ -57,10 +81,30 @@ struct SphRun {
   RoughSphereSpec spec3;
   bool spatial;  ///< rough-plane-3d
   bool sphere_sphere;
-  double stop_gap;         ///< [m], sphere to plane / mid-plane
+  double stop_gap;         ///< [m], sphere to plane / mid-plane (approach stage)
   double end_time;         ///< [s]
   double output_interval;  ///< [s]
+  double particles;        ///< estimated particle count (fluid and walls)
+  double memory;           ///< estimated memory [bytes]
+  int threads;             ///< OpenMP threads the run uses
+  /// Times [s] at which the particles are also written as frame_K.csv (r, z, pressure, owner):
+  /// the pressure-field pictures of a study. Empty: none.
+  std::vector<double> frame_times;
 };
+
+/// The particles of a plan before any is made: fluid by the gap's area (r-z) or volume (3D) over
+/// the lattice cell, walls by the layers over the surfaces' extent; and the memory they take.
+struct ResourceEstimate {
+  double particles;
+  double memory;  ///< [bytes]
+};
+ResourceEstimate estimate_resources(const SphRun& run);
+/// The memory this process may use [bytes]: the smaller of the available memory and the address
+/// space limit (ulimit -v).
+double usable_memory();
+/// OpenMP threads for a run of `particles` when asked for `requested` (0: automatic: one per core
+/// not busy by the 1-minute load average, one for runs too small to share, at least one).
+int choose_threads(int requested, double particles);
 
 /// The run of case `c` at impact speed `v0` with settings `s`.
 SphRun plan(const Case& c, double v0, const SphSettings& s);

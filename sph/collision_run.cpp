@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -11,7 +12,12 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
+
+#include "reference/reference_solver.hpp"
 #include "sph/crosscheck.hpp"
+#include "src/collision_model.hpp"
+#include "src/outcome.hpp"
 #include "sph/vtk_output.hpp"
 #include "src/case_io.hpp"
 #include "src/errors.hpp"
@@ -31,33 +37,82 @@ struct CrossCheck {
   FreeSphereCase free_sphere;
 };
 
+/// The case with the film the SPH resolves: the truncated law at the run's domain radius, the
+/// rest of the model (contact law, damping, minimum separation) the case's own.
+Case matched_case(const SphRun& run) {
+  Case ref = run.c;
+  ref.model.lubrication = Lubrication::truncated;
+  ref.model.domain_radius = run.spec.domain_radius;
+  validate(ref);
+  return ref;
+}
+
 CrossCheck cross_check(const SphRun& run) {
   CrossCheck x{std::nullopt, FreeSphereCase{run.spec, run.v0, run.c.striker.density, run.end_time}};
-  if (run.sphere_sphere && run.spec.mass > 0.0) {
-    Case ref = run.c;
-    ref.model.lubrication = Lubrication::truncated;
-    ref.model.domain_radius = run.spec.domain_radius;
-    validate(ref);
-    x.reference = ref;
-  }
+  if (run.sphere_sphere && run.spec.mass > 0.0) x.reference = matched_case(run);
   return x;
+}
+
+bool collision_stage(const SphRun& run) { return run.settings.stage == SphStage::collision; }
+
+/// Surface gap per sphere-to-plane gap: 2 between two spheres (the mid-plane halves it), else 1.
+double gap_factor(const SphRun& run) { return run.sphere_sphere ? 2.0 : 1.0; }
+
+/// The collision stage's additions to the set-up: the case's solid contact on the sphere (Hertz
+/// through the reference's kernels, for the overlap of the two surfaces and its rate; the
+/// instantaneous rebound is applied in the run's loop) and, with thin_film = "remove", the fluid
+/// in a local gap below thin_film_gap spacings taken out.
+template <int D>
+void add_collision_physics(const SphRun& run, System<D>& system, const std::shared_ptr<long>& thin_removed) {
+  constexpr int axis = D - 1;
+  if (!collision_stage(run)) return;
+  const double factor = gap_factor(run), gap0 = run.spec.gap;
+  if (run.c.model.contact == ContactLaw::hertz) {
+    auto model = std::make_shared<const CollisionModel>(run.c, run.v0);
+    system.bodies[0].contact = [model, factor, gap0](const Vec<D>& displacement, const Vec<D>& velocity) {
+      Vec<D> f = Vec<D>::Zero();
+      const double overlap = -factor * (gap0 + displacement[axis]);
+      if (overlap > 0.0) f[axis] = model->contact_force(overlap, -factor * velocity[axis]);
+      return f;
+    };
+  }
+  if (run.settings.thin_film == ThinFilm::remove) {
+    const double R = run.spec.radius, thin = run.settings.thin_film_gap * run.spec.numerics.spacing;
+    system.keep_fluid = [outer = system.keep_fluid, R, gap0, thin, thin_removed](
+                            const Vec<D>& x, const std::vector<RigidBody<D>>& bodies) {
+      if (!outer(x, bodies)) return false;
+      const double r = x[0];
+      if (r >= R || gap0 + bodies[0].displacement[axis] + R - std::sqrt(R * R - r * r) > thin) return true;
+      ++*thin_removed;
+      return false;
+    };
+  }
 }
 
 /// The solver of the plan; the set-up's own exceptions become InputError (it refuses the plan)
 /// and NumericalError (the initial state is not finite).
 template <int D>
-Solver<D> build_solver(const SphRun& run) {
+Solver<D> build_solver(const SphRun& run, const std::shared_ptr<long>& thin_removed) {
   try {
     if constexpr (D == 3) {
       return Solver<D>(sphere_gap_3d(run.spec3));
     } else {
-      return Solver<D>(sphere_gap(run.spec));
+      System<2> system = sphere_gap(run.spec);
+      add_collision_physics(run, system, thin_removed);
+      return Solver<D>(std::move(system));
     }
   } catch (const std::invalid_argument& e) {
     throw InputError(fmt::format("[sph]: {}", e.what()));
   } catch (const std::runtime_error& e) {
     throw NumericalError(fmt::format("SPH at the start: {}", e.what()));
   }
+}
+
+template <int D>
+double max_fluid_pressure(const Solver<D>& s) {
+  double p = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < s.fluid_count(); ++i) p = std::max(p, s.pressure(i));
+  return p;
 }
 
 /// The sphere now, with the truncated law (the reference columns are filled after the run).
@@ -75,6 +130,8 @@ BodyRow body_row(const SphRun& run, const Solver<D>& s) {
   const double h_c = row.gap + run.spec.domain_radius * run.spec.domain_radius / (2.0 * r_star);
   const double cut = row.gap < h_c ? 1.0 - row.gap / h_c : 0.0;
   row.force_sph = quarters * sphere.fluid_force[axis];
+  row.force_contact = quarters * sphere.contact_force[axis];
+  row.max_pressure = max_fluid_pressure(s);
   row.force_truncated_law =
       6.0 * pi * run.c.liquid.viscosity * r_star * r_star * row.approach_speed / row.gap * cut * cut;
   row.gap_reference = row.approach_speed_reference = std::numeric_limits<double>::quiet_NaN();
@@ -100,6 +157,35 @@ void fill_reference(const CrossCheck& x, std::vector<BodyRow>& rows) {
   }
 }
 
+/// One particle of a pressure-field frame.
+struct FrameRow {
+  double r, z, pressure, owner;
+};
+
+/// The particles now as frame_K.csv, for the frames whose time has come (next: the next frame),
+/// or for all that are left.
+template <int D>
+void write_due_frames(const SphRun& run, const std::filesystem::path& folder, const Solver<D>& s, std::size_t& next,
+                      bool all_left = false) {
+  static const io::RowSchema<FrameRow> schema = {
+      {"r", "m", "radial position (3D: x)", &FrameRow::r},
+      {"z", "m", "axial position above the mid-plane or plane", &FrameRow::z},
+      {"pressure", "Pa", "gauge pressure (boundary particles: the wall's extrapolated pressure)", &FrameRow::pressure},
+      {"owner", "-", "-1 fluid, else the body (0 the sphere, 1 the plane)", &FrameRow::owner}};
+  while (next < run.frame_times.size() && (all_left || s.time() >= run.frame_times[next])) {
+    std::vector<FrameRow> rows;
+    rows.reserve(s.particle_count());
+    for (std::size_t i = 0; i < s.particle_count(); ++i) {
+      rows.push_back({s.position(i)[0], s.position(i)[D - 1], s.pressure(i), static_cast<double>(s.owner(i))});
+    }
+    const double gap = gap_factor(run) * (run.spec.gap + s.body(0).displacement[D - 1]);
+    const nlohmann::json meta = {
+        {"t", s.time()}, {"gap", gap}, {"frame", next}, {"spacing", run.spec.numerics.spacing}};
+    io::write_table((folder / fmt::format("frame_{}.csv", next)).string(), io::row_table(rows, schema, meta));
+    ++next;
+  }
+}
+
 /// The particles now, as one more snapshot of the series.
 template <int D>
 void snapshot(const std::filesystem::path& folder, const Solver<D>& s,
@@ -109,12 +195,34 @@ void snapshot(const std::filesystem::path& folder, const Solver<D>& s,
   snapshots.emplace_back(s.time(), name);
 }
 
+/// Fails the run if a fluid particle is inside a wall deeper than half a spacing: in the sphere
+/// (r-z), or below the plane of a sphere-plane run (the mid-plane is a mirror: nothing crosses it).
+void check_penetration(const SphRun& run, const Solver<2>& s) {
+  const double R = run.spec.radius, dx = run.spec.numerics.spacing;
+  const Vec<2> centre(0.0, run.spec.gap + R + s.body(0).displacement[1]);
+  for (std::size_t i = 0; i < s.fluid_count(); ++i) {
+    const Vec<2>& x = s.position(i);
+    const double into_sphere = R - (x - centre).norm(), into_plane = run.sphere_sphere ? 0.0 : -x[1];
+    const double depth = std::max(into_sphere, into_plane);
+    if (depth > 0.5 * dx) {
+      throw NumericalError(fmt::format(
+          "SPH: fluid particle {} at (r, z) = ({:.4g}, {:.4g}) um is {:.3g} um inside the {} at t = {:.6g} s (gap "
+          "{:.4g} um, step {}): the fluid's pressure did not keep it out of the wall, so the run has no e; raise "
+          "sph.c0_factor (now {}) or use a finer sph.spacing",
+          i, 1e6 * x[0], 1e6 * x[1], 1e6 * depth, into_sphere >= into_plane ? "sphere" : "plane", s.time(),
+          1e6 * gap_factor(run) * (run.spec.gap + s.body(0).displacement[1]), s.statistics().steps,
+          run.settings.c0_factor));
+    }
+  }
+}
+void check_penetration(const SphRun&, const Solver<3>&) {}  // 3D: the approach stage, far from contact
+
 /// Steps to the end time, recording every tenth of an output interval and snapshotting every
 /// interval, until the gap reaches the stop gap or a free sphere stops. Returns what stopped it.
 template <int D>
 std::string advance(const SphRun& run, const std::filesystem::path& folder, Solver<D>& solver,
                     std::vector<BodyRow>& rows, std::vector<std::pair<double, std::string>>& snapshots,
-                    const RunProgress& progress) {
+                    std::size_t& next_frame, const RunProgress& progress) {
   constexpr int axis = D - 1;
   const double start_gap = run.spec.gap;
   double next_row = run.output_interval / 10.0, next_snapshot = run.output_interval;
@@ -124,6 +232,7 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
     } catch (const std::runtime_error& e) {
       throw NumericalError(fmt::format("SPH after {} steps: {}", solver.statistics().steps, e.what()));
     }
+    check_penetration(run, solver);
     const double g = run.spec.gap + solver.body(0).displacement[axis];
     if (solver.time() >= next_row) {
       rows.push_back(body_row(run, solver));
@@ -133,10 +242,74 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
       snapshot(folder, solver, snapshots);
       next_snapshot += run.output_interval;
     }
+    write_due_frames(run, folder, solver, next_frame);
     const double done = std::max(solver.time() / run.end_time, (start_gap - g) / (start_gap - run.stop_gap));
     if (progress) progress(static_cast<std::size_t>(1000.0 * std::min(done, 1.0)), 1000);
     if (g <= run.stop_gap) return "stop_gap";
     if (solver.body(0).velocity[axis] >= 0.0 && run.spec.mass > 0.0) return "sphere stopped";
+  }
+  return "end_time";
+}
+
+/// The collision stage: steps from film contact through solid contact and rebound until the gap
+/// is back at h0 (rebound: e from the separation speed there, interpolated between the steps
+/// around it), the separation arrests (the relative speed below 1e-3 v0 after it exceeded it:
+/// agglomerated) or end_time (agglomerated). Records rows and snapshots as advance() does.
+std::string advance_collision(const SphRun& run, const std::filesystem::path& folder, Solver<2>& solver,
+                              std::vector<BodyRow>& rows, std::vector<std::pair<double, std::string>>& snapshots,
+                              std::size_t& next_frame, const RunProgress& progress, CollisionReadout& out) {
+  const double factor = gap_factor(run), h0 = run.c.liquid.film_thickness, v0 = run.v0;
+  const double arrest = 1e-3 * v0;
+  const bool instantaneous = run.c.model.contact == ContactLaw::instantaneous;
+  auto gap_now = [&] { return factor * (run.spec.gap + solver.body(0).displacement[1]); };
+  auto separation_speed = [&] { return factor * solver.body(0).velocity[1]; };
+  double next_row = run.output_interval / 10.0, next_snapshot = run.output_interval, shown = 0.0;
+  bool separating = false;
+  out.closest_gap = gap_now();
+  out.peak_pressure = -std::numeric_limits<double>::infinity();
+  while (solver.time() < run.end_time) {
+    const double t_before = solver.time(), h_before = gap_now(), v_before = separation_speed();
+    try {
+      solver.step(run.end_time);
+    } catch (const std::runtime_error& e) {
+      throw NumericalError(fmt::format("SPH after {} steps: {}", solver.statistics().steps, e.what()));
+    }
+    check_penetration(run, solver);
+    const double h = gap_now();
+    if (instantaneous && h <= 0.0 && separation_speed() < 0.0) {
+      const Vec<2> v = solver.body(0).velocity;
+      solver.set_body_velocity(0, Vec<2>(0.0, -run.c.restitution_dry * v[1]));
+    }
+    const double v_sep = separation_speed(), p_max = max_fluid_pressure(solver);
+    if (p_max > out.peak_pressure) {
+      out.peak_pressure = p_max;
+      out.peak_pressure_gap = h;
+      out.peak_pressure_time = solver.time();
+    }
+    out.closest_gap = std::min(out.closest_gap, h);
+    if (h < 0.0) out.contact_duration += solver.time() - t_before;
+    if (solver.time() >= next_row) {
+      rows.push_back(body_row(run, solver));
+      next_row += run.output_interval / 10.0;
+    }
+    if (solver.time() >= next_snapshot) {
+      snapshot(folder, solver, snapshots);
+      next_snapshot += run.output_interval;
+    }
+    write_due_frames(run, folder, solver, next_frame);
+    if (v_sep > arrest) separating = true;
+    // a half for the approach (to contact), a half for the separation (back to h0), or the time
+    const double done = std::max(solver.time() / run.end_time,
+                                 separating ? 0.5 + 0.5 * std::clamp(h / h0, 0.0, 1.0) : 0.5 * (1.0 - h / h0));
+    shown = std::max(shown, std::min(done, 1.0));
+    if (progress) progress(static_cast<std::size_t>(1000.0 * shown), 1000);
+    if (separating && h >= h0) {
+      const double w = (h0 - h_before) / (h - h_before);
+      out.e = (v_before + w * (v_sep - v_before)) / v0;
+      out.rebound = true;
+      return "film exit";
+    }
+    if (separating && v_sep <= arrest) return "arrest";
   }
   return "end_time";
 }
@@ -184,22 +357,121 @@ void write_results(const std::filesystem::path& folder, CollisionRunResult& r) {
   f.commit();
 }
 
-/// The film force against the gap and the approach speed against time, SPH and the laws.
-void plot_run(const std::filesystem::path& folder) {
+/// The approach (force against gap, speed against time, SPH and the laws) or the collision (gap
+/// and the forces against time, SPH and the reference on the matched model; the peak pressure).
+void plot_run(const std::filesystem::path& folder, bool collision) {
   {
     std::ofstream gp(folder / "sph.gp");
     gp << "# SPH film force and approach, written by pendular sph; run: gnuplot sph.gp\n"
-          "set datafile separator ','\nset datafile commentschars '#'\n"
-          "set terminal pngcairo size 1200,500\nset output 'sph.png'\nset multiplot layout 1,2\n"
-          "set xlabel 'gap [um]'\nset ylabel 'force on the sphere [N]'\nset logscale y\nset key top right\n"
-          "plot 'body.csv' every ::1 using ($2*1e6):4 with lines title 'SPH', "
-          "'' every ::1 using ($2*1e6):5 with lines dt 2 title 'truncated lubrication law'\n"
-          "unset logscale y\nset xlabel 'time [ms]'\nset ylabel 'approach speed [m/s]'\n"
-          "plot 'body.csv' every ::1 using ($1*1e3):3 with lines title 'SPH', "
-          "'' every ::1 using ($1*1e3):7 with lines dt 2 title 'reference solver (truncated law)'\n"
-          "unset multiplot\n";
+          "set datafile separator ','\nset datafile commentschars '#'\n";
+    if (!collision) {
+      gp << "set terminal pngcairo size 1200,500\nset output 'sph.png'\nset multiplot layout 1,2\n"
+            "set xlabel 'gap [um]'\nset ylabel 'force on the sphere [N]'\nset logscale y\nset key top right\n"
+            "plot 'body.csv' every ::1 using ($2*1e6):4 with lines title 'SPH', "
+            "'' every ::1 using ($2*1e6):5 with lines dt 2 title 'truncated lubrication law'\n"
+            "unset logscale y\nset xlabel 'time [ms]'\nset ylabel 'approach speed [m/s]'\n"
+            "plot 'body.csv' every ::1 using ($1*1e3):3 with lines title 'SPH', "
+            "'' every ::1 using ($1*1e3):7 with lines dt 2 title 'reference solver (truncated law)'\n"
+            "unset multiplot\n";
+    } else {
+      gp << "set terminal pngcairo size 1500,450\nset output 'sph.png'\nset multiplot layout 1,3\n"
+            "set xlabel 'time [ms]'\nset key top right\n"
+            "set ylabel 'gap [um]'\n"
+            "plot 'body.csv' every ::1 using ($1*1e3):($2*1e6) with lines title 'SPH', "
+            "'' every ::1 using ($1*1e3):($6*1e6) with lines dt 2 title 'reference (matched model)'\n"
+            "set ylabel 'force on the sphere [N]'\n"
+            "plot 'body.csv' every ::1 using ($1*1e3):4 with lines title 'SPH film', "
+            "'' every ::1 using ($1*1e3):9 with lines title 'solid contact'\n"
+            "set ylabel 'largest film pressure [MPa]'\n"
+            "plot 'body.csv' every ::1 using ($1*1e3):($8*1e-6) with lines title 'SPH'\n"
+            "unset multiplot\n";
+    }
   }
   io::run_gnuplot(folder, "sph.gp");
+}
+
+/// Where the SPH force on the approach first falls 10 % below the truncated law, below half the
+/// starting gap (above it the start-up and the law's O(h / r) terms dominate); NaN if it never does.
+double force_departure_gap(const std::vector<BodyRow>& rows, double h0) {
+  for (const BodyRow& row : rows) {
+    if (row.approach_speed <= 0.0) break;  // the approach is over
+    if (row.gap < 0.5 * h0 && row.force_sph < 0.9 * row.force_truncated_law) return row.gap;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// The reference solver on the matched models: the case's own minimum separation; the glass
+/// transition at the SPH's peak pressure; a constant h_min where the SPH force left the law;
+/// none (h_min 1 nm, the rigid incompressible film); and the case's with the cavitation effect at
+/// the SPH's floor.
+nlohmann::json matched_references(const SphRun& run, const CollisionReadout& o) {
+  nlohmann::json out = nlohmann::json::object();
+  const Case base = matched_case(run);
+  auto solve = [&](const std::string& name, const std::string& what, Case c) {
+    try {
+      validate(c);
+      const Outcome ref = solve_reference(c, run.v0);
+      out[name] = {{"model", what},
+                   {"e", ref.e},
+                   {"outcome", outcome_label(ref)},
+                   {"closest_gap", ref.closest_gap},
+                   {"min_separation", std::string(to_string(c.model.min_separation))},
+                   {"glass_transition_pressure", c.model.glass_transition_pressure},
+                   {"roughness", c.model.roughness}};
+    } catch (const std::exception& e) {
+      out[name] = {{"model", what}, {"error", e.what()}};
+    }
+  };
+  solve("case", "truncated law at the SPH domain radius, the case's contact and minimum separation", base);
+  if (o.peak_pressure > 0.0) {
+    Case gt = base;
+    gt.model.min_separation = MinSeparation::glass_transition;
+    gt.model.glass_transition_pressure = o.peak_pressure;
+    solve("glass_transition_at_peak_pressure", "glass transition with P_gt = the SPH's peak film pressure", gt);
+  }
+  if (std::isfinite(o.force_departure_gap) && o.force_departure_gap < run.c.liquid.film_thickness) {
+    Case hm = base;
+    hm.model.min_separation = MinSeparation::constant;
+    hm.model.roughness = o.force_departure_gap;
+    solve("constant_at_force_departure", "constant h_min = the gap where the SPH force fell 10 % below the law", hm);
+  }
+  if (run.settings.thin_film == ThinFilm::remove) {
+    Case thin = base;
+    thin.model.min_separation = MinSeparation::constant;
+    thin.model.roughness = gap_factor(run) * run.settings.thin_film_gap * run.spec.numerics.spacing;
+    solve("constant_at_thin_film_gap", "constant h_min = the gap below which the SPH removes the film", thin);
+    if (run.settings.cavitation_pressure < 0.0) {
+      thin.model.effects.cavitation = -1.0 / run.settings.cavitation_pressure;
+      solve("constant_at_thin_film_gap_with_cavitation",
+            "constant h_min = the SPH's thin-film gap, and the cavitation effect at the SPH's floor", thin);
+    }
+  }
+  Case none = base;
+  none.model.min_separation = MinSeparation::constant;
+  none.model.roughness = 1e-9;
+  solve("rigid_film", "no minimum separation (h_min = 1 nm): the rigid incompressible film", none);
+  if (run.settings.cavitation_pressure < 0.0) {
+    Case cav = base;
+    cav.model.effects.cavitation = -1.0 / run.settings.cavitation_pressure;
+    solve("case_with_cavitation", "the case's model with the cavitation effect at p_c = the SPH's floor", cav);
+  }
+  return out;
+}
+
+/// The collision stage's keys of the summary.
+void add_collision_summary(const SphRun& run, const CollisionReadout& o, nlohmann::json& summary) {
+  summary["e"] = o.e;
+  summary["outcome"] = o.rebound ? "rebound" : "agglomerated";
+  summary["peak_pressure"] = o.peak_pressure;
+  summary["peak_pressure_gap"] = o.peak_pressure_gap;
+  summary["peak_pressure_time"] = o.peak_pressure_time;
+  summary["closest_gap"] = o.closest_gap;
+  summary["max_overlap"] = o.max_overlap;
+  summary["contact_duration"] = o.contact_duration;
+  summary["removed_thin_film"] = o.removed_thin_film;
+  summary["force_departure_gap"] = number_or_null(o.force_departure_gap);
+  summary["readout"] = "e = separation speed at the film's exit (gap back at h0) / v0, as the reference solver";
+  if (run.sphere_sphere) summary["reference"] = matched_references(run, o);
 }
 
 /// The run in D dimensions: r-z (D = 2) or the 3D quarter domain (D = 3, forces times four).
@@ -207,23 +479,40 @@ template <int D>
 CollisionRunResult run_in(const SphRun& run, const std::filesystem::path& folder, const RunProgress& progress) {
   // everything that can refuse the input, before anything is written
   const CrossCheck x = cross_check(run);
-  Solver<D> solver = build_solver<D>(run);
+  auto thin_removed = std::make_shared<long>(0);
+  omp_set_num_threads(run.threads);
+  Solver<D> solver = build_solver<D>(run, thin_removed);
   io::make_output_folder(folder);
   CollisionRunResult r;
   std::vector<std::pair<double, std::string>> snapshots;
+  std::size_t next_frame = 0;
   r.rows.push_back(body_row(run, solver));
   snapshot(folder, solver, snapshots);
-  r.stopped_by = advance(run, folder, solver, r.rows, snapshots, progress);
+  if constexpr (D == 2) {
+    if (collision_stage(run)) {
+      CollisionReadout o;
+      r.stopped_by = advance_collision(run, folder, solver, r.rows, snapshots, next_frame, progress, o);
+      o.max_overlap = std::max(0.0, -o.closest_gap);
+      o.removed_thin_film = static_cast<double>(*thin_removed);
+      r.collision = o;
+    }
+  }
+  if (!r.collision) r.stopped_by = advance(run, folder, solver, r.rows, snapshots, next_frame, progress);
   r.rows.push_back(body_row(run, solver));
   snapshot(folder, solver, snapshots);
+  write_due_frames(run, folder, solver, next_frame, true);  // frames the run stopped before: its final state
   fill_reference(x, r.rows);
   write_pvd(folder / "particles.pvd", snapshots);
   r.summary = summary_json(run, solver, r.stopped_by);
+  if (r.collision) {
+    r.collision->force_departure_gap = force_departure_gap(r.rows, run.c.liquid.film_thickness);
+    add_collision_summary(run, *r.collision, r.summary);
+  }
   r.steps = solver.statistics().steps;
   r.particles = solver.particle_count();
   r.fluid_particles = solver.fluid_count();
   write_results(folder, r);
-  plot_run(folder);
+  plot_run(folder, r.collision.has_value());
   return r;
 }
 
@@ -239,7 +528,11 @@ const io::RowSchema<BodyRow>& body_schema() {
        &BodyRow::force_truncated_law},
       {"gap_reference", "m", "reference solver, truncated law, same case (free sphere-sphere only)",
        &BodyRow::gap_reference},
-      {"approach_speed_reference", "m/s", "reference solver, as gap_reference", &BodyRow::approach_speed_reference}};
+      {"approach_speed_reference", "m/s", "reference solver, as gap_reference (after its end: its final state)",
+       &BodyRow::approach_speed_reference},
+      {"max_pressure", "Pa", "the largest fluid pressure now (gauge)", &BodyRow::max_pressure},
+      {"force_contact", "N", "solid contact force on the sphere along the axis (the case's contact law)",
+       &BodyRow::force_contact}};
   return schema;
 }
 

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ namespace pendular::sph {
 
 /// The sphere at one instant.
 struct BodyRow {
+  // (the fields after approach_speed_reference were added with the collision stage)
   double t = 0.0;                         ///< [s] since the start at the film's edge
   double gap = 0.0;                       ///< [m] surface gap (sphere-sphere: between the spheres)
   double approach_speed = 0.0;            ///< [m/s] relative
@@ -26,12 +28,32 @@ struct BodyRow {
   double force_truncated_law = 0.0;       ///< [N] the truncated lubrication law at this gap and speed
   double gap_reference = 0.0;             ///< [m] reference solver (free sphere-sphere only, else NaN)
   double approach_speed_reference = 0.0;  ///< [m/s] as gap_reference
+  double max_pressure = 0.0;              ///< [Pa] the largest fluid pressure now
+  double force_contact = 0.0;             ///< [N] solid contact force on the sphere along the axis
 };
 const io::RowSchema<BodyRow>& body_schema();
 
+/// What the collision stage reads from a run, as the reference solver reads a collision.
+struct CollisionReadout {
+  double e = 0.0;  ///< separation speed at the film's exit (gap back at h0) over v0; 0 when agglomerated
+  bool rebound = false;
+  double peak_pressure = 0.0;       ///< [Pa] the largest fluid pressure of the run
+  double peak_pressure_gap = 0.0;   ///< [m] the gap then
+  double peak_pressure_time = 0.0;  ///< [s]
+  double closest_gap = 0.0;         ///< [m] the smallest gap (negative: solid overlap)
+  double max_overlap = 0.0;         ///< [m]
+  double contact_duration = 0.0;    ///< [s] time in solid contact
+  double removed_thin_film = 0.0;   ///< fluid particles removed from a gap below thin_film_gap
+  /// Where the SPH force first fell 10 % below the truncated law on the approach (the film no
+  /// longer resolved) [m]; NaN if it never did.
+  double force_departure_gap = 0.0;
+};
+
 struct CollisionRunResult {
   std::vector<BodyRow> rows;
-  std::string stopped_by;  ///< end_time | stop_gap | sphere stopped
+  /// approach: end_time | stop_gap | sphere stopped; collision: film exit | arrest | end_time
+  std::string stopped_by;
+  std::optional<CollisionReadout> collision;  ///< the collision stage's read-out
   /// The run's summary: build, case, settings, solver statistics, stopped_by and the final row
   /// (summary.json, and what `pendular sph --json` prints).
   nlohmann::json summary;
@@ -44,7 +66,9 @@ using RunProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 /// Runs the plan (r-z, or the 3D quarter domain for rough-plane-3d) and writes its results into
 /// `folder`: body.csv, body.h5, summary.json, particles.pvd with its snapshots, sph.gp and (with
-/// gnuplot) sph.png. The folder is created only once the set-up has accepted the plan.
+/// gnuplot) sph.png. The folder is created only once the set-up has accepted the plan. A fluid
+/// particle inside a wall (deeper than half a spacing) fails the run with NumericalError: the
+/// speed of sound is too low to keep the fluid out, and the e would be meaningless.
 CollisionRunResult run_collision(const SphRun& run, const std::filesystem::path& folder,
                                  const RunProgress& progress = {});
 

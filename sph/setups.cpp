@@ -1,5 +1,6 @@
 #include "sph/setups.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -122,7 +123,7 @@ System<2> disks(const DisksSpec& spec) {
     }
   }
   const double limit = spec.radius + 3.0 * s.smoothing_length();
-  s.keep_fluid = [limit](const Vec<2>& x) { return x[0] < limit; };
+  s.keep_fluid = [limit](const Vec<2>& x, const std::vector<RigidBody<2>>&) { return x[0] < limit; };
   return s;
 }
 
@@ -172,9 +173,61 @@ System<2> sphere_gap(const SphereGapSpec& spec) {
     }
   }
   const double limit = Rd + 3.0 * s.smoothing_length();
-  s.keep_fluid = [limit](const Vec<2>& x) { return x[0] < limit; };
+  s.keep_fluid = [limit](const Vec<2>& x, const std::vector<RigidBody<2>>&) { return x[0] < limit; };
   s.pressure_outlet = [Rd](const Vec<2>& x) { return x[0] > Rd; };
+  if (spec.lubrication_start) {
+    const LubricationField film(spec);
+    const TaitEquation eos = s.eos();
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (s.body[i] >= 0) continue;
+      const FilmFlow f = film.at(s.x[i][0], s.x[i][1]);
+      s.v[i] = f.velocity;
+      s.rho[i] = eos.density(f.pressure);
+      s.mass[i] *= s.rho[i] / s.fluid.density;  // the same volume at the film's density
+    }
+  }
   return s;
+}
+
+namespace {
+constexpr int film_grid = 4000;
+}
+
+LubricationField::LubricationField(const SphereGapSpec& spec) : spec_(spec), pressure_(film_grid + 1, 0.0) {
+  const double C = (spec.sphere_sphere ? 1.5 : 6.0) * spec.fluid.viscosity * spec.speed;
+  const double dr = spec.domain_radius / film_grid;
+  auto slope = [&](double r) {
+    const double h = gap(r);
+    return C * r / (h * h * h);
+  };
+  for (int k = film_grid - 1; k >= 0; --k) {
+    pressure_[k] = pressure_[k + 1] + 0.5 * dr * (slope(k * dr) + slope((k + 1) * dr));
+  }
+}
+
+double LubricationField::gap(double r) const {
+  const double R = spec_.radius;
+  return spec_.gap + R - std::sqrt(R * R - r * r);
+}
+
+FilmFlow LubricationField::at(double r, double z) const {
+  const double R = spec_.radius, V = spec_.speed;
+  const double h = gap(r), slope = r / std::sqrt(R * R - r * r);
+  const double zeta = std::clamp(z / h, 0.0, 1.0);
+  Vec<2> u;
+  if (spec_.sphere_sphere) {
+    const double f = zeta - zeta * zeta * zeta / 3.0;
+    u = Vec<2>(0.75 * r * V * (1.0 - zeta * zeta) / h,
+               -0.75 * V * (2.0 * f - r * zeta * (1.0 - zeta * zeta) * slope / h));
+  } else {
+    const double g = 0.5 * zeta * zeta - zeta * zeta * zeta / 3.0;
+    u = Vec<2>(3.0 * r * V * zeta * (1.0 - zeta) / h,
+               -3.0 * V * (2.0 * g - r * zeta * zeta * (1.0 - zeta) * slope / h));
+  }
+  const double x = std::clamp(r / spec_.domain_radius, 0.0, 1.0) * film_grid;
+  const int k = std::min(static_cast<int>(x), film_grid - 1);
+  const double p = pressure_[k] + (x - k) * (pressure_[k + 1] - pressure_[k]);
+  return {u, p};
 }
 
 }  // namespace pendular::sph
@@ -248,7 +301,7 @@ System<3> sphere_gap_3d(const RoughSphereSpec& spec) {
     }
   }
   const double limit = Rd + 3.0 * s.smoothing_length();
-  s.keep_fluid = [limit](const Vec<3>& x) { return std::hypot(x[0], x[1]) < limit; };
+  s.keep_fluid = [limit](const Vec<3>& x, const std::vector<RigidBody<3>>&) { return std::hypot(x[0], x[1]) < limit; };
   s.pressure_outlet = [Rd](const Vec<3>& x) { return std::hypot(x[0], x[1]) > Rd; };
   return s;
 }

@@ -2,6 +2,8 @@
 /// The set-ups of the SPH verification ladder and of the collision film. Each fills a
 /// System with fluid on a lattice of spacing dx and boundary particles in layers that cover the
 /// kernel support (ceil(2h/dx) layers), the first half a spacing behind the wall surface.
+#include <vector>
+
 #include "sph/system.hpp"
 
 namespace pendular::sph {
@@ -63,8 +65,36 @@ struct SphereGapSpec {
   double speed;          ///< approach speed of the sphere [m/s]
   double mass = 0.0;     ///< > 0: free sphere of this mass [kg]
   bool sphere_sphere = false;
+  /// The fluid starts in the Reynolds film of the sphere's speed (velocity and pressure, see
+  /// lubrication_start below) instead of at rest at p = 0 under a moving sphere.
+  bool lubrication_start = false;
 };
 System<2> sphere_gap(const SphereGapSpec& spec);
+
+/// The Reynolds (thin-film) squeeze flow under the sphere of `spec` moving at `spec.speed`, at
+/// meridian point (r, z) inside the gap: with h(r) the local gap, zeta = z / h, V the speed and
+/// h' = dh/dr, volume balance gives the mean radial speed r V / (2 h); on the film's profile
+/// (no slip on the sphere; no slip on the plane or free slip on the mid-plane)
+///   no-slip plane:  u_r = 3 r V zeta (1 - zeta) / h,      u_z = -3 V [2 g - r zeta^2 (1 - zeta) h' / h],
+///                   g = zeta^2 / 2 - zeta^3 / 3;
+///   mid-plane:      u_r = 3 r V (1 - zeta^2) / (4 h),     u_z = -(3/4) V [2 f - r zeta (1 - zeta^2) h' / h],
+///                   f = zeta - zeta^3 / 3,
+/// (u_z from continuity, -V on the sphere and 0 on the plane), and the pressure from
+/// dp/dr = -C r V / h^3 (C = 6 mu no slip, 3 mu / 2 on the mid-plane) with p(R_d) = 0.
+struct FilmFlow {
+  Vec<2> velocity;
+  double pressure;  ///< [Pa] gauge
+};
+class LubricationField {
+ public:
+  explicit LubricationField(const SphereGapSpec& spec);
+  [[nodiscard]] FilmFlow at(double r, double z) const;
+  [[nodiscard]] double gap(double r) const;  ///< h(r), sphere surface to the plane [m]
+
+ private:
+  SphereGapSpec spec_;
+  std::vector<double> pressure_;  ///< on a uniform grid in r over [0, R_d]
+};
 
 }  // namespace pendular::sph
 

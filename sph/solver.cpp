@@ -137,6 +137,16 @@ Vec<D> Solver<D>::body_velocity(int k, double t) const {
 }
 
 template <int D>
+void Solver<D>::set_body_velocity(std::size_t k, const Vec<D>& v) {
+  RigidBody<D>& b = s_.bodies.at(k);
+  if (!b.is_free()) throw std::invalid_argument("set_body_velocity: body " + b.name + " is not free");
+  b.velocity = v;
+  for (std::size_t i = nf_; i < n_real_; ++i) {
+    if (kind_[i] == static_cast<int>(k)) u_[i] = v;
+  }
+}
+
+template <int D>
 double Solver<D>::max_fluid_speed() const {
   double v = 0.0;
   for (std::size_t i = 0; i < nf_; ++i) v = std::max(v, u_[i].norm());
@@ -167,7 +177,7 @@ void Solver<D>::remove_and_reflect() {
   if (!s_.keep_fluid) return;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n_real_; ++i) {
-    if (i < nf_ && !s_.keep_fluid(x_[i])) continue;
+    if (i < nf_ && !s_.keep_fluid(x_[i], s_.bodies)) continue;
     x_[kept] = x_[i];
     u_[kept] = u_[i];
     rho_[kept] = rho_[i];
@@ -317,12 +327,16 @@ template <int D>
 void Solver<D>::evaluate(double t) {
   const TaitEquation eos = s_.eos();
   const bool rz = s_.axisymmetric();
+  const double p_floor = s_.numerics.pressure_floor;
+  for (RigidBody<D>& b : s_.bodies) {
+    if (b.contact && b.is_free()) b.contact_force = b.contact(b.displacement, b.velocity);
+  }
   for (std::size_t i = 0; i < n_real_; ++i) {
     const double ring = rz ? 2.0 * std::numbers::pi * x_[i][0] : 1.0;
     w_[i] = rz ? x_[i][0] : 1.0;
     if (i < nf_) {
       if (s_.pressure_outlet && s_.pressure_outlet(x_[i])) rho_[i] = s_.fluid.density;
-      p_[i] = eos.pressure(rho_[i]);
+      p_[i] = std::max(eos.pressure(rho_[i]), p_floor);
       vol_[i] = mass_[i] / (ring * rho_[i]);
     } else {
       vol_[i] = mass_[i] / (ring * s_.fluid.density);
@@ -335,7 +349,7 @@ void Solver<D>::evaluate(double t) {
       body_acc_[k] =
           (b.prescribed_velocity(t + e) - b.prescribed_velocity(std::max(t - e, 0.0))) / (t + e - std::max(t - e, 0.0));
     } else if (b.is_free()) {
-      body_acc_[k] = b.fluid_force.cwiseProduct(b.free_axes) / b.mass;
+      body_acc_[k] = b.acceleration();
     } else {
       body_acc_[k].setZero();
     }
@@ -353,6 +367,7 @@ void Solver<D>::wall_pressure() {
   const WendlandC2<D> W{s_.smoothing_length()};
   const double support2 = W.support_squared();
   const TaitEquation eos = s_.eos();
+  const double p_floor = s_.numerics.pressure_floor;
   const std::vector<Periodic>& periodic = s_.periodic;
 #pragma omp parallel for schedule(static)
   for (std::size_t w = nf_; w < n_real_; ++w) {
@@ -368,7 +383,7 @@ void Solver<D>::wall_pressure() {
       sum_w += wf;
       sum_p += (p_[f] + rho_[f] * g.dot(x_wf)) * wf;
     }
-    p_[w] = sum_w > 0.0 ? sum_p / sum_w : 0.0;
+    p_[w] = std::max(sum_w > 0.0 ? sum_p / sum_w : 0.0, p_floor);
     rho_[w] = eos.density(p_[w]);
   }
 }
@@ -496,7 +511,7 @@ void Solver<D>::choose_time_step() {
   for (const RigidBody<D>& b : s_.bodies) {
     finite = finite && b.velocity.allFinite() && b.fluid_force.allFinite();
     v_max = std::max(v_max, b.velocity.norm());
-    if (b.is_free()) a_max = std::max(a_max, b.fluid_force.cwiseProduct(b.free_axes).norm() / b.mass);
+    if (b.is_free()) a_max = std::max(a_max, b.acceleration().norm());
   }
   if (!finite) {
     throw std::runtime_error(fmt_time("the fluid or body state is not finite", t_, stats_.steps));
@@ -516,17 +531,20 @@ void Solver<D>::step(double not_after) {
   double dt = dt_next_;
   if (t_ + dt > not_after) dt = not_after - t_;
   const double half = 0.5 * dt;
+  // a cavitating particle keeps the density of the pressure floor (the cavity opens between
+  // particles instead): continuity would otherwise drive its density to zero and below
+  const double rho_floor = s_.eos().density(s_.numerics.pressure_floor);
   // kick and drift the fluid; keep the half-step state
   std::vector<Vec<D>> u_half(nf_);
   std::vector<double> rho_half(nf_);
   for (std::size_t a = 0; a < nf_; ++a) {
     u_half[a] = u_[a] + half * acc_[a];
     u_half[a][0] -= half * hoop_rate_[a] * u_[a][0];
-    rho_half[a] = rho_[a] + half * drho_[a];
+    rho_half[a] = std::max(rho_[a] + half * drho_[a], rho_floor);
     x_[a] += dt * u_half[a];
     u_[a] = u_half[a] + half * acc_[a];  // predicted velocity for the evaluation
     u_[a][0] /= 1.0 + half * hoop_rate_[a];
-    rho_[a] += dt * drho_[a];  // predicted density
+    rho_[a] = std::max(rho_[a] + dt * drho_[a], rho_floor);  // predicted density
   }
   // bodies: kinematic at the midpoint velocity, free by the same kick-drift-kick
   std::vector<Vec<D>> body_half(s_.bodies.size());
@@ -537,7 +555,7 @@ void Solver<D>::step(double not_after) {
       shift[k] = dt * b.prescribed_velocity(t_ + half);
       b.velocity = b.prescribed_velocity(t_ + dt);
     } else if (b.is_free()) {
-      const Vec<D> a = b.fluid_force.cwiseProduct(b.free_axes) / b.mass;
+      const Vec<D> a = b.acceleration();
       body_half[k] = b.velocity + half * a;
       shift[k] = dt * body_half[k];
       b.velocity += dt * a;
@@ -567,12 +585,12 @@ void Solver<D>::step(double not_after) {
   for (std::size_t a = 0; a < nf_; ++a) {
     u_[a] = u_half[a] + half * acc_[a];
     u_[a][0] /= 1.0 + half * hoop_rate_[a];  // Crank-Nicolson for the stiff r-z hoop term
-    rho_[a] = rho_half[a] + half * drho_[a];
+    rho_[a] = std::max(rho_half[a] + half * drho_[a], rho_floor);
   }
   for (std::size_t k = 0; k < s_.bodies.size(); ++k) {
     RigidBody<D>& b = s_.bodies[k];
     if (!b.prescribed_velocity && b.is_free()) {
-      b.velocity = body_half[k] + half * b.fluid_force.cwiseProduct(b.free_axes) / b.mass;
+      b.velocity = body_half[k] + half * b.acceleration();
     }
   }
   for (std::size_t i = nf_; i < n_real_; ++i) u_[i] = s_.bodies[static_cast<std::size_t>(kind_[i])].velocity;

@@ -33,6 +33,10 @@
 ///    density from the inverse Tait law;
 ///  - the force on a body is the exact reaction of the fluid-wall pair terms, -sum m_a a_ab
 ///    (in r-z m_a is the ring mass, so F_z = sum f_z 2 pi r);
+///  - cavitation: p = max(p_Tait(rho), p_floor) (Numerics::pressure_floor), and a particle's density
+///    not below the floor's, rho >= p_Tait^-1(p_floor): the liquid holds no more tension than p_floor
+///    and a separating film opens cavities between particles (without the floor WCSPH's
+///    tensile instability clumps them, and continuity drives a stretched particle's density to 0);
 ///  - time step dt = min(cfl h / (c_max + |v|_max), 0.125 (2/D) h^2 / nu, 0.25 sqrt(h / |a|_max)),
 ///    |a|_max over the fluid and the free bodies, with
 ///    the local Tait sound speed, and a kick-drift-kick step with one evaluation per step.
@@ -90,6 +94,8 @@ class Solver {
   /// -1 for fluid, else the index of the body the particle belongs to.
   [[nodiscard]] int owner(std::size_t i) const { return kind_[i]; }
   [[nodiscard]] const SolverStatistics& statistics() const noexcept { return stats_; }
+  /// Sets free body k's velocity (an instantaneous rebound); the next step starts from it.
+  void set_body_velocity(std::size_t k, const Vec<D>& v);
   /// Largest fluid speed [m/s].
   [[nodiscard]] double max_fluid_speed() const;
 

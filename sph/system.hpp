@@ -7,6 +7,7 @@
 /// (the areal mass m / (2 pi r) of Garcia-Senz et al. 2009 and of Spheral's RZ hydro).
 #include <array>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,8 +31,13 @@ struct RigidBody {
   /// Axes a free body may move along (r-z: only z, or axisymmetry breaks).
   Vec<D> free_axes = Vec<D>::Ones();
   Vec<D> fluid_force = Vec<D>::Zero();  ///< force of the fluid on the body, last evaluation [N]
+  /// A free body's solid contact: the force on it for its displacement and velocity (empty: none).
+  std::function<Vec<D>(const Vec<D>& displacement, const Vec<D>& velocity)> contact;
+  Vec<D> contact_force = Vec<D>::Zero();  ///< the contact's force, last evaluation [N]
 
   [[nodiscard]] bool is_free() const { return !prescribed_velocity && mass > 0.0; }
+  /// A free body's acceleration from the fluid and its contact, along its free axes.
+  [[nodiscard]] Vec<D> acceleration() const { return (fluid_force + contact_force).cwiseProduct(free_axes) / mass; }
 };
 
 /// A symmetry plane x[axis] = position: particles near it are mirrored (normal velocity
@@ -68,6 +74,9 @@ struct Numerics {
   /// No slip: the wall particle b takes u_b = v_w - (d_b / d_a)(u_a - v_w) for fluid particle a
   /// (Morris, Fox & Zhu 1997), the factor 1 + d_b / d_a capped at this (2: the plain mirror).
   double no_slip_cap = 4.0;
+  /// The fluid's pressure is not below this [Pa] (cavitation: a liquid holds at most this
+  /// tension; WCSPH's tensile instability is kept out of a separating film with it). -inf: none.
+  double pressure_floor = -std::numeric_limits<double>::infinity();
   /// Scale the Morris viscous term by its discrete response to a quadratic (see sph/solver.hpp).
   bool normalise_laplacian = true;
 };
@@ -83,8 +92,9 @@ struct System {
   std::vector<Periodic> periodic;
   std::vector<RigidBody<D>> bodies;
   /// Fluid particles for which this is false are removed at the next neighbour-list build
-  /// (outflow past the truncated domain). Empty: none removed.
-  std::function<bool(const Vec<D>&)> keep_fluid;
+  /// (outflow past the truncated domain, liquid squeezed below what the particles resolve); it
+  /// sees the bodies as they are then. Empty: none removed.
+  std::function<bool(const Vec<D>&, const std::vector<RigidBody<D>>&)> keep_fluid;
   /// Open boundary: fluid particles where this is true are held at p = 0 (rho = rho0), so the
   /// pressure vanishes at the edge of a truncated domain as the lubrication law assumes.
   std::function<bool(const Vec<D>&)> pressure_outlet;

@@ -193,13 +193,15 @@ TEST(Cli, BadInputExitsTwoNamesTheFieldAndWritesNothing) {
   EXPECT_NE(run("collide --St 5 --solver dem --dt 0").out.find("--dt = 0"), std::string::npos);
 }
 
-// `pendular sph`: a coarse run writes its folder (ParaView files, body table, summary with the
-// reference cross-check); bad [sph] input exits 2 naming the field and writes nothing.
+// `pendular sph`: a coarse run of the approach writes its folder (ParaView files, body table,
+// summary with the reference cross-check); bad [sph] input exits 2 naming the field and writes
+// nothing.
 TEST(Cli, SphRunAndBadInput) {
   const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph").string();
   std::filesystem::remove_all(folder);  // a folder: temp_path's remove() refuses a full one
   const std::string base = std::string("sph ") + PENDULAR_SOURCE_DIR + "/cases/sph-seed.toml --v0 0.205 --quiet";
-  const Result r = run(base + " --set sph.spacing=21e-6 --set sph.stop_gap=3 --json --out " + folder, false);
+  const Result r = run(
+      base + " --set sph.stage=approach --set sph.spacing=21e-6 --set sph.stop_gap=3 --json --out " + folder, false);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"case", "sph", "statistics", "final", "version", "stopped_by"})
@@ -218,7 +220,7 @@ TEST(Cli, SphRunAndBadInput) {
   const Result r3 = run(base +
                             " --set sph.geometry=rough-plane-3d --set sph.spacing=21e-6 --set sph.domain_radius=0.3e-3"
                             " --set sph.asperity_radius=30e-6 --set sph.asperity_pitch=120e-6 --set sph.stop_gap=7.5"
-                            " --set sph.motion=prescribed --json --out " +
+                            " --set sph.motion=prescribed --set sph.stage=approach --json --out " +
                             folder3,
                         false);
   ASSERT_EQ(r3.status, 0) << r3.out;
@@ -237,11 +239,84 @@ TEST(Cli, SphRunAndBadInput) {
         Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=2", "sph.c0_factor = 2"},
         Bad{"target.radius=0.01", "equal spheres"},
         Bad{"sph.asperity_radius=2e-5", "rough-plane-3d"},  // asperities need the 3D geometry
-        Bad{"sph.geometry=rough-plane-3d --set sph.asperity_radius=1e-3", "sph.asperity_radius = 0.001"}}) {
+        Bad{"sph.geometry=rough-plane-3d --set sph.stage=approach --set sph.asperity_radius=1e-3",
+            "sph.asperity_radius = 0.001"},
+        Bad{"sph.stage=bounce", "sph.stage"}, Bad{"sph.thin_film_gap=3", "sph.thin_film_gap = 3"},
+        Bad{"sph.cavitation_pressure=5", "sph.cavitation_pressure = 5"}, Bad{"sph.threads=-1", "sph.threads = -1"},
+        Bad{"sph.motion=prescribed", "sph.stage"}, Bad{"sph.end_time=-1", "sph.end_time = -1"},
+        Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
+        // resources are estimated and refused before anything is allocated
+        Bad{"sph.spacing=1e-7", "sph.max_particles"}, Bad{"sph.spacing=1e-12", "particles"}}) {
     const Result bad = run(base + " --set " + b.set + " --out " + bad_folder);
     EXPECT_EQ(bad.status, 2) << b.set << "\n" << bad.out;
     EXPECT_NE(bad.out.find(b.needle), std::string::npos) << b.set << "\n" << bad.out;
     EXPECT_FALSE(std::filesystem::exists(bad_folder)) << b.set;
+  }
+}
+
+// `pendular sph` through the whole collision (the default stage) at a coarse spacing: the sphere
+// reaches solid contact and rebounds, e is read at the film's exit, and the reference solver on the
+// matched models is reported beside it. Figures at 28 um: e = 0.430, peak 45.6 MPa.
+TEST(Cli, SphCollisionGivesE) {
+  const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_collision").string();
+  std::filesystem::remove_all(folder);
+  const Result r = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
+                           "/cases/sph-seed.toml --v0 0.205 --quiet --json --set sph.spacing=28e-6 --out " + folder,
+                       false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "rebound");
+  EXPECT_EQ(j["stopped_by"], "film exit");
+  const double e = j["e"];
+  EXPECT_GT(e, 0.2);                                 // the film took energy: below e_dry = 0.9 ...
+  EXPECT_LT(e, 0.9);                                 // ... and the sphere came back
+  EXPECT_GT(j["peak_pressure"].get<double>(), 1e6);  // MPa in the squeezed film
+  EXPECT_LT(j["closest_gap"].get<double>(), 0.0);    // solid contact (Hertz overlap)
+  EXPECT_GT(j["removed_thin_film"].get<double>(), 0.0);
+  for (const char* model : {"case", "rigid_film", "constant_at_thin_film_gap", "glass_transition_at_peak_pressure"}) {
+    EXPECT_TRUE(j["reference"].contains(model)) << model;
+  }
+  EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated");  // the incompressible film stops it
+  // the fluid entering a wall is detected and fails the run (exit 1) rather than giving an e
+  const Result keep = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
+                          "/cases/sph-seed.toml --v0 0.205 --quiet --set sph.spacing=28e-6 --set sph.thin_film=keep "
+                          "--out " +
+                          folder + "_keep");
+  EXPECT_EQ(keep.status, 1) << keep.out;
+  EXPECT_NE(keep.out.find("inside the sphere"), std::string::npos) << keep.out;
+}
+
+// `pendular sph-study`: two spacings, the table, the extrapolation and the plots.
+TEST(Cli, SphStudy) {
+  const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_study").string();
+  std::filesystem::remove_all(folder);
+  const std::string base = std::string("sph-study ") + PENDULAR_SOURCE_DIR + "/cases/sph-seed.toml --v0 0.205 --quiet";
+  const Result r = run(base + " --spacings 28e-6,25e-6 --json --out " + folder, false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["runs"].size(), 2u);
+  for (const auto& run : j["runs"]) {
+    for (const char* key : {"spacing", "c0_factor", "density_scale", "e", "outcome", "peak_pressure", "wall_s"}) {
+      EXPECT_TRUE(run.contains(key)) << key;
+    }
+    EXPECT_EQ(run["outcome"], "rebound");
+  }
+  // e falls as the film is resolved further (0.430 at 28 um, 0.400 at 25 um)
+  EXPECT_LT(j["runs"][1]["e"].get<double>(), j["runs"][0]["e"].get<double>());
+  ASSERT_TRUE(j["e_extrapolated"].is_number());
+  EXPECT_GT(j["e_extrapolated_sigma"].get<double>(), 0.0);
+  EXPECT_TRUE(j["reference"].contains("case"));
+  for (const char* f : {"study.csv", "study.h5", "study.json", "sph_e.gp", "sph_pressure.gp", "sph_fields.gp",
+                        "runs/sph_dx28um_c600_k10/frame_4.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(folder) / f)) << f;
+  }
+  const std::string bad_folder = folder + "_bad";
+  std::filesystem::remove_all(bad_folder);
+  for (const std::string bad : {" --spacings 28e-6,28e-6", " --spacings 1e-3", " --spacings 28e-6 --c0-factors 2",
+                                " --spacings 28e-6 --density-scales -1", " --spacings 28e-6 --geometry cube"}) {
+    const Result b = run(base + bad + " --out " + bad_folder);
+    EXPECT_EQ(b.status, 2) << bad << "\n" << b.out;
+    EXPECT_FALSE(std::filesystem::exists(bad_folder)) << bad;
   }
 }
 

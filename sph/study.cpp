@@ -1,0 +1,495 @@
+#include "sph/study.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "reference/reference_solver.hpp"
+#include "src/case_io.hpp"
+#include "src/errors.hpp"
+#include "src/io/atomic_file.hpp"
+#include "src/io/gnuplot.hpp"
+#include "src/io/metadata.hpp"
+
+namespace pendular::sph {
+namespace {
+
+constexpr std::size_t max_runs = 200;
+
+/// Least squares of e on the columns of A (rows: points); e0 is the first coefficient. Its
+/// standard error from the residuals when there are more points than coefficients, else 0.
+ExtrapolationFit least_squares(std::string name, std::string assumption, const std::vector<double>& dx,
+                               const std::vector<double>& e, const std::vector<double>& powers) {
+  const auto n = static_cast<Eigen::Index>(dx.size()), m = static_cast<Eigen::Index>(powers.size());
+  Eigen::MatrixXd A(n, m);
+  Eigen::VectorXd y(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < m; ++j) A(i, j) = std::pow(dx[i], powers[j]);
+    y(i) = e[i];
+  }
+  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
+  ExtrapolationFit fit;
+  fit.name = std::move(name);
+  fit.assumption = std::move(assumption);
+  fit.spacings = dx;
+  fit.e0 = c(0);
+  fit.rms_residual = std::sqrt((A * c - y).squaredNorm() / static_cast<double>(n));
+  for (Eigen::Index j = 0; j < m; ++j) fit.coefficients.push_back(c(j));
+  if (n > m) {
+    const double s2 = (A * c - y).squaredNorm() / static_cast<double>(n - m);
+    const Eigen::MatrixXd cov = s2 * (A.transpose() * A).inverse();
+    fit.standard_error = std::sqrt(std::max(cov(0, 0), 0.0));
+  }
+  return fit;
+}
+
+/// The finest k points (smallest spacings) of a series sorted coarse to fine.
+std::pair<std::vector<double>, std::vector<double>> finest(const std::vector<double>& dx, const std::vector<double>& e,
+                                                           std::size_t k) {
+  const std::size_t from = dx.size() - std::min(k, dx.size());
+  return {std::vector<double>(dx.begin() + static_cast<std::ptrdiff_t>(from), dx.end()),
+          std::vector<double>(e.begin() + static_cast<std::ptrdiff_t>(from), e.end())};
+}
+
+nlohmann::json fit_json(const ExtrapolationFit& f) {
+  return {{"name", f.name},
+          {"assumption", f.assumption},
+          {"spacings", f.spacings},
+          {"e0", f.e0},
+          {"standard_error", f.standard_error},
+          {"rms_residual", f.rms_residual},
+          {"defensible", f.defensible},
+          {"coefficients", f.coefficients}};
+}
+
+std::string run_name(const SphRun& r) {
+  return fmt::format("sph_dx{:.4g}um_c{:.4g}_k{:.4g}", 1e6 * r.spec.numerics.spacing, r.settings.c0_factor,
+                     r.settings.density_scale);
+}
+
+/// The work of a run in particle-steps: its particles times its steps, the steps as four film
+/// crossings (a collision's usual length, measured) over the acoustic or viscous step.
+double estimated_work(const SphRun& r) {
+  const double h = r.spec.numerics.h_ratio * r.spec.numerics.spacing;
+  const double nu = r.spec.fluid.viscosity / r.spec.fluid.density;
+  const double dt = std::min(0.25 * h / (1.1 * r.spec.fluid.sound_speed), 0.125 * h * h / nu);
+  const double crossing = r.spec.gap / r.spec.speed;
+  return r.particles * std::min(4.0 * crossing, r.end_time) / dt;
+}
+
+/// Five moments of the collision for the pressure-field pictures, from the reference solver on
+/// the matched model with h_min at the thin-film gap of the finest run and its cavitation floor
+/// (what the SPH does most nearly): halfway to contact, just before it, in contact, and two on the way out. Fractions
+/// of the end time when that reference does not rebound.
+std::vector<double> frame_times(const SphRun& finest_run) {
+  Case c = finest_run.c;
+  c.model.lubrication = Lubrication::truncated;
+  c.model.domain_radius = finest_run.spec.domain_radius;
+  c.model.min_separation = MinSeparation::constant;
+  c.model.roughness =
+      (finest_run.sphere_sphere ? 2.0 : 1.0) * finest_run.settings.thin_film_gap * finest_run.spec.numerics.spacing;
+  if (finest_run.settings.cavitation_pressure < 0.0)
+    c.model.effects.cavitation = -1.0 / finest_run.settings.cavitation_pressure;
+  try {
+    validate(c);
+    const Outcome o = solve_reference(c, finest_run.v0);
+    double contact = std::numeric_limits<double>::quiet_NaN(), end = std::numeric_limits<double>::quiet_NaN();
+    for (const EventRecord& ev : o.events) {
+      if ((ev.kind == EventKind::solid_contact || ev.kind == EventKind::switch_off) && std::isnan(contact)) {
+        contact = ev.t;
+      }
+      if (ev.kind == EventKind::contact_end) end = ev.t;
+    }
+    if (o.rebound && std::isfinite(contact) && std::isfinite(end)) {
+      const double out = o.t_final - end;
+      return {0.5 * contact, 0.9 * contact, 0.5 * (contact + end), end + 0.2 * out, end + 0.6 * out};
+    }
+  } catch (const std::exception&) {
+    // the fallback below
+  }
+  const double T = finest_run.end_time;
+  return {0.05 * T, 0.1 * T, 0.15 * T, 0.25 * T, 0.4 * T};
+}
+
+/// The extrapolation of each (C0, k) series with two or more rebounds.
+std::vector<Extrapolation> extrapolate_series(const std::vector<StudyRow>& rows) {
+  std::map<std::pair<double, double>, std::vector<const StudyRow*>> series;
+  for (const StudyRow& r : rows) {
+    if (r.outcome == "rebound") series[{r.c0_factor, r.density_scale}].push_back(&r);
+  }
+  std::vector<Extrapolation> out;
+  for (auto& [key, points] : series) {
+    std::sort(points.begin(), points.end(),
+              [](const StudyRow* a, const StudyRow* b) { return a->spacing > b->spacing; });
+    std::vector<double> dx, e;
+    for (const StudyRow* r : points) {
+      if (!dx.empty() && dx.back() == r->spacing) continue;
+      dx.push_back(r->spacing);
+      e.push_back(r->e);
+    }
+    if (dx.size() < 2) continue;
+    Extrapolation x = extrapolate(dx, e);
+    x.c0_factor = key.first;
+    x.density_scale = key.second;
+    out.push_back(std::move(x));
+  }
+  return out;
+}
+
+/// The series the headline figures come from: the most points, then the largest C0, then k = 1.
+const Extrapolation* headline(const std::vector<Extrapolation>& xs) {
+  const Extrapolation* best = nullptr;
+  for (const Extrapolation& x : xs) {
+    auto rank = [](const Extrapolation& y) {
+      return std::make_tuple(y.fits.front().spacings.size(), -std::abs(y.density_scale - 1.0), y.c0_factor);
+    };
+    if (!best || rank(x) > rank(*best)) best = &x;
+  }
+  return best;
+}
+
+/// The largest fluid pressure in the frames (the pictures' common colour scale) [Pa], at least 1 Pa.
+double frames_peak_pressure(const std::filesystem::path& folder, const std::vector<std::string>& frame_folders) {
+  double p = 1.0;
+  for (const std::string& f : frame_folders) {
+    for (int k = 0; k < 5; ++k) {
+      const std::filesystem::path file = folder / f / fmt::format("frame_{}.csv", k);
+      if (!std::filesystem::exists(file)) continue;
+      const io::Table t = io::read_table(file.string());
+      const auto& pressure = std::get<std::vector<double>>(t.columns.at(2).values);
+      const auto& owner = std::get<std::vector<double>>(t.columns.at(3).values);
+      for (std::size_t i = 0; i < pressure.size(); ++i) {
+        if (owner[i] < 0.0) p = std::max(p, pressure[i]);
+      }
+    }
+  }
+  return p;
+}
+
+void write_plots(const std::filesystem::path& folder, const StudyResult& r, const std::vector<SphRun>& plans,
+                 const std::vector<std::string>& frame_folders) {
+  // e against the spacing per series, with each series' first-order extrapolation
+  {
+    std::ofstream gp(folder / "sph_e.gp");
+    gp << "# e against the SPH spacing per (C0, k) with the extrapolation to dx -> 0; written by pendular sph-study\n"
+          "set datafile separator ','\nset datafile commentschars '#'\n"
+          "set terminal pngcairo size 900,600\nset output 'sph_e.png'\n"
+          "set xlabel 'SPH particle spacing [um]'\nset ylabel 'coefficient of restitution e'\nset key top left\n"
+          "set xrange [-1:*]\nset yrange [0:*]\n";
+    std::string plot = "plot ";
+    for (const Extrapolation& x : r.extrapolations) {
+      const ExtrapolationFit& f = x.fits.front();  // the first-order line (the headline may be another fit)
+      plot += fmt::format(
+          "'study.csv' using ($2 == {0} && $3 == {1} && $4 >= 0 ? $1*1e6 : 1/0):4 with points pt 7 ps 1.3 "
+          "title 'C0 = {0} v0, k = {1}', {2} + {3}*x*1e-6 with lines dt 2 notitle, "
+          "'-' using 1:2:3 with yerrorbars pt 5 ps 1.5 title 'extrapolated, C0 = {0} v0: {2:.3f} +- {4:.3f}', ",
+          x.c0_factor, x.density_scale, f.e0, f.coefficients.at(1), x.sigma);
+    }
+    if (r.extrapolations.empty()) {
+      plot += "'study.csv' using ($1*1e6):4 with points pt 7 title 'SPH', ";
+    }
+    plot.resize(plot.size() - 2);
+    gp << plot << "\n";
+    for (const Extrapolation& x : r.extrapolations) gp << fmt::format("0,{},{}\ne\n", x.e0, x.sigma);
+  }
+  io::run_gnuplot(folder, "sph_e.gp");
+  // the peak film pressure against the spacing, beside the case's P_gt
+  {
+    const double p_gt = plans.front().c.model.glass_transition_pressure;
+    std::ofstream gp(folder / "sph_pressure.gp");
+    gp << "# the SPH's peak film pressure against its spacing, beside the case's glass-transition pressure\n"
+          "set datafile separator ','\nset datafile commentschars '#'\n"
+          "set terminal pngcairo size 900,600\nset output 'sph_pressure.png'\n"
+          "set xlabel 'SPH particle spacing [um]'\nset ylabel 'peak film pressure [MPa]'\nset key top right\n"
+          "set xrange [0:*]\nset yrange [0:*]\n"
+       << fmt::format(
+              "plot 'study.csv' using ($1*1e6):($6 > 0 ? $6*1e-6 : 1/0) with points pt 7 ps 1.3 title 'SPH', "
+              "{} with lines dt 2 title 'P_gt of the case ({:.3g} MPa)'\n",
+              p_gt * 1e-6, p_gt * 1e-6);
+  }
+  io::run_gnuplot(folder, "sph_pressure.gp");
+  // pressure fields at five moments for two resolutions (rows), particles coloured by pressure
+  if (frame_folders.empty()) return;
+  const SphRun& any = plans.front();
+  const double zoom = std::min(any.spec.domain_radius, 8.0 * std::sqrt(any.spec.radius * any.c.liquid.film_thickness));
+  std::ofstream gp(folder / "sph_fields.gp");
+  gp << "# pressure fields at five moments of the collision, coarse (top) and fine (bottom); the mirror image\n"
+        "# below z = 0 is the other sphere's half. Written by pendular sph-study\n"
+        "set datafile separator ','\nset datafile commentschars '#'\n"
+        "set terminal pngcairo noenhanced size 2000,"
+     << 260 * frame_folders.size() + 60 << "\nset output 'sph_fields.png'\n"
+     << fmt::format("set multiplot layout {},5\nset palette rgbformulae 33,13,10\nset cblabel 'p [MPa]'\n",
+                    frame_folders.size())
+     << fmt::format("set xrange [0:{}]\nset yrange [{}:{}]\nset xlabel 'r [um]'\nset ylabel 'z [um]'\nunset key\n",
+                    1e6 * zoom, -0.6e6 * any.c.liquid.film_thickness, 0.6e6 * any.c.liquid.film_thickness)
+     << fmt::format("set cbrange [0:{}]\n", 1e-6 * frames_peak_pressure(folder, frame_folders));
+  for (const std::string& f : frame_folders) {
+    for (int k = 0; k < 5; ++k) {
+      const std::string file = f + fmt::format("/frame_{}.csv", k);
+      std::string title = file;
+      if (std::filesystem::exists(folder / file)) {
+        const io::Table t = io::read_table((folder / file).string());
+        title = fmt::format("dx = {:.3g} um, t = {:.3f} ms, gap = {:.3g} um", 1e6 * t.metadata.value("spacing", 0.0),
+                            1e3 * t.metadata.value("t", 0.0), 1e6 * t.metadata.value("gap", 0.0));
+      }
+      gp << fmt::format(
+          "set title '{}'\n"
+          "plot '{}' using ($4 < 0 ? $1*1e6 : 1/0):($2*1e6):($3*1e-6) with points pt 7 ps 0.4 palette, "
+          "'' using ($4 < 0 ? $1*1e6 : 1/0):(-$2*1e6):($3*1e-6) with points pt 7 ps 0.4 palette, "
+          "'' using ($4 >= 0 ? $1*1e6 : 1/0):($2*1e6) with points pt 7 ps 0.3 lc rgb 'gray', "
+          "'' using ($4 >= 0 ? $1*1e6 : 1/0):(-$2*1e6) with points pt 7 ps 0.3 lc rgb 'gray'\n",
+          title, file);
+    }
+  }
+  gp << "unset multiplot\n";
+  gp.close();
+  io::run_gnuplot(folder, "sph_fields.gp");
+}
+
+}  // namespace
+
+const io::RowSchema<StudyRow>& study_schema() {
+  static const io::RowSchema<StudyRow> schema = {
+      {"spacing", "m", "SPH particle spacing", &StudyRow::spacing},
+      {"c0_factor", "-", "artificial speed of sound over v0", &StudyRow::c0_factor},
+      {"density_scale", "-", "fluid density multiplier k", &StudyRow::density_scale},
+      {"e", "-", "coefficient of restitution (film-exit read-out); NaN when the run failed", &StudyRow::e},
+      {"outcome", "-", "rebound, agglomerated or failed", &StudyRow::outcome},
+      {"peak_pressure", "Pa", "largest fluid pressure of the run", &StudyRow::peak_pressure},
+      {"peak_pressure_gap", "m", "the gap at the peak pressure", &StudyRow::peak_pressure_gap},
+      {"closest_gap", "m", "smallest gap (negative: solid overlap)", &StudyRow::closest_gap},
+      {"particles", "-", "particles at the end (fluid and walls)", &StudyRow::particles},
+      {"steps", "-", "time steps", &StudyRow::steps},
+      {"wall_s", "s", "wall-clock time of the run", &StudyRow::wall_s},
+      {"folder", "-", "the run's results, relative to the study's folder", &StudyRow::folder}};
+  return schema;
+}
+
+Extrapolation extrapolate(const std::vector<double>& spacings, const std::vector<double>& e) {
+  if (spacings.size() != e.size() || spacings.size() < 2) {
+    throw std::invalid_argument("extrapolate: two or more points, as many spacings as values");
+  }
+  std::vector<std::size_t> order(spacings.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return spacings[a] > spacings[b]; });
+  std::vector<double> dx, y;
+  for (std::size_t i : order) {
+    dx.push_back(spacings[i]);
+    y.push_back(e[i]);
+  }
+  for (std::size_t i = 1; i < dx.size(); ++i) {
+    if (!(dx[i] < dx[i - 1])) throw std::invalid_argument("extrapolate: the spacings must differ");
+  }
+  Extrapolation x;
+  x.fits.push_back(least_squares("linear, all points", "first order in dx: e = e0 + a dx", dx, y, {0.0, 1.0}));
+  x.fits.push_back(least_squares("second order, all points", "e = e0 + b dx^2", dx, y, {0.0, 2.0}));
+  if (dx.size() >= 3) {
+    auto [d2, e2] = finest(dx, y, 2);
+    x.fits.push_back(least_squares("linear, finest two", "first order in dx, nearest the limit", d2, e2, {0.0, 1.0}));
+  }
+  if (dx.size() >= 4) {
+    auto [d3, e3] = finest(dx, y, 3);
+    x.fits.push_back(least_squares("linear, finest three", "first order in dx, nearest the limit", d3, e3, {0.0, 1.0}));
+    x.fits.push_back(least_squares("quadratic, all points", "e = e0 + a dx + b dx^2", dx, y, {0.0, 1.0, 2.0}));
+  }
+  constexpr double reproducibility = 0.002;  // an SPH e's run-to-run spread (start-up fields, measured)
+  double best = std::numeric_limits<double>::infinity();
+  for (ExtrapolationFit& f : x.fits) {
+    f.all_points = f.spacings.size() == dx.size();
+    if (f.all_points && f.spacings.size() > f.coefficients.size()) best = std::min(best, f.rms_residual);
+  }
+  const ExtrapolationFit* headline = nullptr;
+  for (ExtrapolationFit& f : x.fits) {
+    f.defensible = !f.all_points || f.rms_residual <= std::max(2.0 * best, reproducibility);
+    if (f.all_points && f.defensible &&
+        (!headline || (headline != &x.fits.front() && f.rms_residual < headline->rms_residual))) {
+      headline = &f;
+    }
+  }
+  if (x.fits.front().defensible) headline = &x.fits.front();
+  x.e0 = headline->e0;
+  x.sigma = headline->standard_error;
+  for (const ExtrapolationFit& f : x.fits) {
+    if (f.defensible) x.sigma = std::max(x.sigma, std::abs(f.e0 - x.e0));
+  }
+  x.headline = headline->name;
+  return x;
+}
+
+std::vector<SphRun> plan_study(const Case& c, double v0, const SphSettings& base, const StudyGrid& grid) {
+  if (grid.spacings.empty()) throw InputError("--spacings is empty; allowed: one spacing or more [m]");
+  const std::vector<double> c0s = grid.c0_factors.empty() ? std::vector<double>{base.c0_factor} : grid.c0_factors;
+  const std::vector<double> ks =
+      grid.density_scales.empty() ? std::vector<double>{base.density_scale} : grid.density_scales;
+  const std::size_t runs = grid.spacings.size() * c0s.size() * ks.size();
+  if (runs > max_runs) {
+    throw InputError(
+        fmt::format("--spacings x --c0-factors x --density-scales = {} runs; allowed: at most {}", runs, max_runs));
+  }
+  std::vector<double> spacings = grid.spacings;
+  std::sort(spacings.begin(), spacings.end(), std::greater<>());
+  if (std::adjacent_find(spacings.begin(), spacings.end()) != spacings.end()) {
+    throw InputError("--spacings repeats a value; allowed: distinct spacings");
+  }
+  std::vector<SphRun> plans;
+  for (double k : ks) {
+    for (double c0 : c0s) {
+      for (double dx : spacings) {
+        SphSettings s = base;
+        s.stage = SphStage::collision;
+        s.spacing = dx;
+        s.c0_factor = c0;
+        s.density_scale = k;
+        plans.push_back(plan(c, v0, s));
+      }
+    }
+  }
+  return plans;
+}
+
+StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& folder, const StudyProgress& progress) {
+  io::make_output_folder(folder);
+  std::filesystem::create_directories(folder / "runs");
+  // frames for the coarsest and the finest run of the first series
+  const double coarsest = plans.front().spec.numerics.spacing;
+  double finest_dx = coarsest;
+  for (const SphRun& p : plans) finest_dx = std::min(finest_dx, p.spec.numerics.spacing);
+  std::vector<std::string> frame_folders;
+  std::vector<double> times;
+  for (SphRun& p : plans) {
+    if (p.settings.c0_factor == plans.front().settings.c0_factor &&
+        p.settings.density_scale == plans.front().settings.density_scale && p.spec.numerics.spacing == finest_dx) {
+      times = frame_times(p);
+    }
+  }
+  double total = 0.0;
+  for (const SphRun& p : plans) total += estimated_work(p);
+  double done = 0.0;
+  StudyResult result;
+  double peak_max = 0.0;
+  for (SphRun& p : plans) {
+    const std::string name = run_name(p);
+    const bool first_series = p.settings.c0_factor == plans.front().settings.c0_factor &&
+                              p.settings.density_scale == plans.front().settings.density_scale;
+    if (first_series && (p.spec.numerics.spacing == coarsest || p.spec.numerics.spacing == finest_dx)) {
+      p.frame_times = times;
+      if (std::find(frame_folders.begin(), frame_folders.end(), "runs/" + name) == frame_folders.end()) {
+        frame_folders.push_back("runs/" + name);
+      }
+    }
+    StudyRow row;
+    row.spacing = p.spec.numerics.spacing;
+    row.c0_factor = p.settings.c0_factor;
+    row.density_scale = p.settings.density_scale;
+    row.folder = "runs/" + name;
+    const double work = estimated_work(p);
+    const auto start = std::chrono::steady_clock::now();
+    auto inner = [&](std::size_t d, std::size_t t) {
+      if (progress) progress(static_cast<std::size_t>(1000.0 * (done + work * d / t) / total), 1000);
+    };
+    try {
+      const CollisionRunResult r = run_collision(p, folder / "runs" / name, inner);
+      const CollisionReadout& o = *r.collision;
+      row.e = o.e;
+      row.outcome = o.rebound ? "rebound" : "agglomerated";
+      row.peak_pressure = o.peak_pressure;
+      row.peak_pressure_gap = o.peak_pressure_gap;
+      row.closest_gap = o.closest_gap;
+      row.particles = static_cast<double>(r.particles);
+      row.steps = static_cast<double>(r.steps);
+      peak_max = std::max(peak_max, o.peak_pressure);
+      result.summary["reference_by_run"][name] = r.summary.value("reference", nlohmann::json::object());
+    } catch (const NumericalError& e) {
+      row.e = std::numeric_limits<double>::quiet_NaN();
+      row.outcome = "failed";
+      row.particles = p.particles;
+      result.summary["failures"][name] = e.what();
+    }
+    row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    done += work;
+    result.rows.push_back(row);
+  }
+  if (progress) progress(1000, 1000);
+  result.extrapolations = extrapolate_series(result.rows);
+  // the summary: runs, the headline extrapolation, every series' fits, the reference on the matched models
+  nlohmann::json& s = result.summary;
+  const nlohmann::json meta = io::build_metadata();
+  for (const auto& [k, v] : meta.items()) s[k] = v;
+  s["command"] = "pendular sph-study";
+  s["case"] = to_json(plans.front().c);
+  s["v0"] = plans.front().v0;
+  s["St"] = stokes_number(plans.front().c, plans.front().v0);
+  s["sph"] = settings_json(plans.front());
+  s["peak_pressure_max"] = peak_max;
+  s["runs"] = nlohmann::json::array();
+  for (const StudyRow& r : result.rows) {
+    s["runs"].push_back({{"spacing", r.spacing},
+                         {"c0_factor", r.c0_factor},
+                         {"density_scale", r.density_scale},
+                         {"e", std::isnan(r.e) ? nlohmann::json() : nlohmann::json(r.e)},
+                         {"outcome", r.outcome},
+                         {"peak_pressure", r.peak_pressure},
+                         {"peak_pressure_gap", r.peak_pressure_gap},
+                         {"closest_gap", r.closest_gap},
+                         {"particles", r.particles},
+                         {"steps", r.steps},
+                         {"wall_s", r.wall_s},
+                         {"folder", r.folder}});
+  }
+  s["extrapolations"] = nlohmann::json::array();
+  for (const Extrapolation& x : result.extrapolations) {
+    nlohmann::json fits = nlohmann::json::array();
+    for (const ExtrapolationFit& f : x.fits) fits.push_back(fit_json(f));
+    s["extrapolations"].push_back({{"c0_factor", x.c0_factor},
+                                   {"density_scale", x.density_scale},
+                                   {"e0", x.e0},
+                                   {"sigma", x.sigma},
+                                   {"from_fit", x.headline},
+                                   {"fits", fits}});
+  }
+  s["extrapolation_rule"] =
+      "per (C0, k) series of rebounds: e0 of the first-order fit on all points if defensible (rms residual at most "
+      "twice the best all-points fit's, or below 0.002), else of the defensible all-points fit with the smallest "
+      "residual; sigma = max(its standard error, the largest distance of a defensible fit's e0 from it); the fits "
+      "on the finest points are always defensible";
+  if (const Extrapolation* best = headline(result.extrapolations)) {
+    const Extrapolation* h = best;
+    s["e_extrapolated"] = h->e0;
+    s["e_extrapolated_sigma"] = h->sigma;
+    s["e_extrapolated_series"] = {{"c0_factor", h->c0_factor}, {"density_scale", h->density_scale}};
+  } else {
+    s["e_extrapolated"] = nullptr;
+    s["e_extrapolated_sigma"] = nullptr;
+  }
+  // the reference on the matched models of the finest rebound of the headline series
+  s["reference"] = nlohmann::json::object();
+  const Extrapolation* h = headline(result.extrapolations);
+  double finest_rebound = std::numeric_limits<double>::infinity();
+  for (const StudyRow& r : result.rows) {
+    const std::string name = r.folder.substr(5);
+    const bool in_series = !h || (r.c0_factor == h->c0_factor && r.density_scale == h->density_scale);
+    if (in_series && r.outcome != "failed" && r.spacing < finest_rebound && s["reference_by_run"].contains(name)) {
+      finest_rebound = r.spacing;
+      s["reference"] = s["reference_by_run"][name];
+      s["reference_run"] = name;
+    }
+  }
+  io::write_table((folder / "study.csv").string(), io::row_table(result.rows, study_schema(), s));
+  io::write_table((folder / "study.h5").string(), io::row_table(result.rows, study_schema(), s));
+  {
+    io::AtomicFile f(folder / "study.json");
+    std::ofstream(f.temp()) << s.dump(2) << '\n';
+    f.commit();
+  }
+  write_plots(folder, result, plans, frame_folders);
+  return result;
+}
+
+}  // namespace pendular::sph

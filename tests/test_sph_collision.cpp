@@ -1,0 +1,102 @@
+// The SPH collision stage's parts that have closed forms: the Reynolds film it starts from, and
+// the extrapolation of e to a vanishing spacing.
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sph/setups.hpp"
+#include "sph/study.hpp"
+
+namespace {
+
+using namespace pendular::sph;
+
+SphereGapSpec film_spec(bool sphere_sphere) {
+  SphereGapSpec s{};
+  s.fluid = {970.0, 3.0, 100.0};
+  s.numerics.spacing = 5e-6;
+  s.radius = 12.7e-3;
+  s.gap = 84e-6;
+  s.domain_radius = 2e-3;
+  s.speed = 0.1;
+  s.sphere_sphere = sphere_sphere;
+  return s;
+}
+
+// Volume balance: the film's flux through the cylinder of radius r is the volume the sphere
+// sweeps inside it, pi r^2 V; the velocity is -V on the sphere and 0 (no slip) or free slip on
+// the plane.
+TEST(SphLubricationStart, FluxAndBoundaryValues) {
+  for (bool mid_plane : {false, true}) {
+    const SphereGapSpec spec = film_spec(mid_plane);
+    const LubricationField film(spec);
+    for (double r : {1e-4, 5e-4, 1.5e-3}) {
+      const double h = film.gap(r);
+      constexpr int n = 2000;  // midpoint rule: exact to ~1e-7 for the cubic profile
+      double flux = 0.0;
+      for (int k = 0; k < n; ++k) flux += film.at(r, (k + 0.5) * h / n).velocity[0] * h / n;
+      EXPECT_NEAR(2.0 * std::numbers::pi * r * flux, std::numbers::pi * r * r * spec.speed,
+                  1e-6 * std::numbers::pi * r * r * spec.speed)
+          << "mid-plane " << mid_plane << " r " << r;
+      EXPECT_NEAR(film.at(r, h).velocity[1], -spec.speed, 1e-12);  // moves with the sphere
+      EXPECT_NEAR(film.at(r, h).velocity[0], 0.0, 1e-12);          // no slip on the sphere
+      EXPECT_NEAR(film.at(r, 0.0).velocity[1], 0.0, 1e-12);        // the plane does not move
+    }
+  }
+}
+
+// The film's pressure integrates to the truncated Reynolds force 6 pi mu r*^2 V / H (1 - H/H_c)^2
+// of the relative speed (two spheres: r* = R/2, H = 2h, relative speed 2V; sphere on a plane:
+// r* = R, H = h), to the parabolic gap's O((R_d / R)^2) and the quadrature's error.
+TEST(SphLubricationStart, PressureIntegratesToTheTruncatedLaw) {
+  for (bool mid_plane : {false, true}) {
+    const SphereGapSpec spec = film_spec(mid_plane);
+    const LubricationField film(spec);
+    constexpr int n = 4000;
+    double force = 0.0;
+    const double dr = spec.domain_radius / n;
+    for (int k = 0; k < n; ++k) {
+      const double r = (k + 0.5) * dr;
+      force += film.at(r, 0.0).pressure * 2.0 * std::numbers::pi * r * dr;
+    }
+    const double r_star = mid_plane ? 0.5 * spec.radius : spec.radius;
+    const double H = (mid_plane ? 2.0 : 1.0) * spec.gap, v = (mid_plane ? 2.0 : 1.0) * spec.speed;
+    const double Hc = H + spec.domain_radius * spec.domain_radius / (2.0 * r_star);
+    const double law =
+        6.0 * std::numbers::pi * spec.fluid.viscosity * r_star * r_star * v / H * std::pow(1.0 - H / Hc, 2);
+    EXPECT_NEAR(force / law, 1.0, 0.01) << "mid-plane " << mid_plane;  // the sphere's h(r) against the parabola
+  }
+}
+
+// Data exactly first order in dx extrapolate to their intercept with no spread; a second-order
+// series gives the linear fit an error that the spread of the fits must cover.
+TEST(SphStudy, ExtrapolationOfExactSeries) {
+  const std::vector<double> dx = {20e-6, 15e-6, 10e-6, 7.5e-6, 5e-6};
+  std::vector<double> linear, quadratic;
+  for (double d : dx) {
+    linear.push_back(0.40 - 3000.0 * d);
+    quadratic.push_back(0.40 - 2e8 * d * d);
+  }
+  const Extrapolation a = extrapolate(dx, linear);
+  EXPECT_NEAR(a.e0, 0.40, 1e-12);
+  EXPECT_LT(a.sigma, 1e-10);
+  EXPECT_EQ(a.fits.size(), 5u);
+  const Extrapolation b = extrapolate(dx, quadratic);
+  EXPECT_GT(std::abs(b.fits.front().e0 - 0.40), 0.02);  // the first-order fit is wrong on these data,
+  EXPECT_FALSE(b.fits.front().defensible);              // its residual says so,
+  EXPECT_NEAR(b.e0, 0.40, 1e-9);                        // the second-order fit takes over
+  EXPECT_GT(b.sigma, 0.005);  // and the asymptotic fits on the finest points widen the uncertainty
+  // a first-order series with noise below the reproducibility floor keeps the first-order fit
+  std::vector<double> noisy = linear;
+  noisy[2] += 0.001;
+  const Extrapolation c = extrapolate(dx, noisy);
+  EXPECT_EQ(c.headline, "linear, all points");
+  EXPECT_NEAR(c.e0, 0.40, 0.002);
+  EXPECT_LT(std::abs(c.e0 - 0.40), c.sigma);
+  EXPECT_THROW(extrapolate({1e-5}, {0.3}), std::invalid_argument);
+  EXPECT_THROW(extrapolate({1e-5, 1e-5}, {0.3, 0.4}), std::invalid_argument);
+}
+
+}  // namespace
