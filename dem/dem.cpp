@@ -116,7 +116,8 @@ PlainSetup plain_setup(const Case& c, const CollisionModel& model) {
           v0,
           std::max(model.arrest_speed(), dem_arrest_fraction * v0),
           law,
-          StateForce{model, h0, !law.has_force, law.acts_below_min_separation, c.model.contact == ContactLaw::hertz},
+          StateForce{model, h0, !law.has_force, law.acts_below_min_separation,
+                     traits(c.model.contact).has_contact_phase},
           t0,
           model.gap(model.initial_state()),
           static_cast<long>(std::ceil((s.t_end - t0) / s.dt))};
@@ -188,7 +189,7 @@ struct PlainEvents {
   }
   ev.was_viscous = viscous_on;
   const bool contact_now =
-      h < 0.0 && c.model.contact == ContactLaw::hertz && (c.model.damping == Damping::liggghts || parts.contact > 0.0);
+      h < 0.0 && traits(c.model.contact).has_contact_phase && (c.model.damping == Damping::liggghts || parts.contact > 0.0);
   if (contact_now && !ev.in_contact && !ev.touched) {
     record(out, model, EventKind::solid_contact, t, p);
     ev.touched = ev.in_contact = true;

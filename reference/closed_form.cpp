@@ -10,6 +10,7 @@
 #include <gsl/gsl_min.h>
 
 #include "src/capabilities.hpp"
+#include "src/damping_calibration.hpp"
 #include "src/errors.hpp"
 #include "src/gsl_raii.hpp"
 #include "src/kernels/lubrication.hpp"
@@ -173,7 +174,7 @@ Outcome solve_closed_form(const Case& c, double v0) {
     const double v_in = d.approach_speed(*u_in);
     event(EventKind::switch_off, *u_in, v_in);
     event(EventKind::solid_contact, 0.0, v_in);
-    const double w_out = c.restitution_dry * v_in;  // receding speed after contact
+    const double w_out = contact_restitution(c, v_in * v0) * v_in;  // receding speed after contact
     event(EventKind::contact_end, 0.0, -w_out);
     out.closest_gap = *u_in * h0;
     out.energy.contact_work = 0.5 * reduced * v0 * v0 * (v_in * v_in - w_out * w_out);

@@ -58,8 +58,8 @@ bool collision_stage(const SphRun& run) { return run.settings.stage == SphStage:
 /// Surface gap per sphere-to-plane gap: 2 between two spheres (the mid-plane halves it), else 1.
 double gap_factor(const SphRun& run) { return run.sphere_sphere ? 2.0 : 1.0; }
 
-/// The collision stage's additions to the set-up: the case's solid contact on the sphere (Hertz
-/// through the reference's kernels, for the overlap of the two surfaces and its rate; the
+/// The collision stage's additions to the set-up: the case's solid contact on the sphere (Hertz or
+/// Kuwabara-Kono through the reference's kernels, for the overlap of the two surfaces and its rate; the
 /// instantaneous rebound is applied in the run's loop) and, with thin_film = "remove", the fluid
 /// in a local gap below thin_film_gap spacings taken out.
 template <int D>
@@ -67,7 +67,7 @@ void add_collision_physics(const SphRun& run, System<D>& system, const std::shar
   constexpr int axis = D - 1;
   if (!collision_stage(run)) return;
   const double factor = gap_factor(run), gap0 = run.spec.gap;
-  if (run.c.model.contact == ContactLaw::hertz) {
+  if (traits(run.c.model.contact).has_contact_phase) {
     auto model = std::make_shared<const CollisionModel>(run.c, run.v0);
     system.bodies[0].contact = [model, factor, gap0](const Vec<D>& displacement, const Vec<D>& velocity) {
       Vec<D> f = Vec<D>::Zero();

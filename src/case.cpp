@@ -68,6 +68,14 @@ void validate_model(const Case& c) {
   if (m.time_limit) {
     require(positive_finite(*m.time_limit), "model.time_limit", *m.time_limit, "time_limit > 0 s");
   }
+  require(positive_finite(m.kuwabara_kono_speed) && m.kuwabara_kono_speed <= 100.0, "model.kuwabara_kono_speed",
+          m.kuwabara_kono_speed, "0 < kuwabara_kono_speed <= 100 m/s");
+  if (m.contact == ContactLaw::kuwabara_kono && m.effects.edry_velocity > 0.0) {
+    throw InputError(fmt::format(
+        "model.effects.edry_velocity = {} with contact = \"kuwabara-kono\": that law has its own speed-dependent "
+        "restitution; allowed with kuwabara-kono: edry_velocity = 0",
+        m.effects.edry_velocity));
+  }
 }
 
 void validate_effects(const Case& c) {

@@ -35,6 +35,9 @@ struct Model {
   MinSeparation min_separation = MinSeparation::glass_transition;
   double glass_transition_pressure = 9e6;  ///< P_gt [Pa] (Eq. 7); seed's best fit, smooth steel
   double roughness = 1e-6;                 ///< Ra [m], the constant h_min
+  /// contact = "kuwabara-kono": the impact speed at which its dissipation realises e_dry [m/s]
+  /// (its restitution falls with speed as 1 - e ~ v^{1/5}: e_dry holds at this speed only).
+  double kuwabara_kono_speed = 0.2;
   /// Radius of the liquid domain for `lubrication = "truncated"` (the SPH cross-check) [m].
   std::optional<double> domain_radius;
   /// Optional stop at this time after film contact [s] (the seed's DEM used 0.2 s). Unset: the

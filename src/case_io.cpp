@@ -96,6 +96,8 @@ void apply_model_key(Model& m, const std::string& key, const toml::node& node) {
     m.glass_transition_pressure = number(node, field);
   } else if (key == "roughness") {
     m.roughness = number(node, field);
+  } else if (key == "kuwabara_kono_speed") {
+    m.kuwabara_kono_speed = number(node, field);
   } else if (key == "time_limit") {
     m.time_limit = number(node, field);
   } else if (key == "domain_radius") {
@@ -215,6 +217,7 @@ nlohmann::json to_json(const Case& c) {
                 {"roughness", c.model.roughness}};
   j["model"]["time_limit"] = c.model.time_limit ? nlohmann::json(*c.model.time_limit) : nullptr;
   j["model"]["domain_radius"] = c.model.domain_radius ? nlohmann::json(*c.model.domain_radius) : nullptr;
+  j["model"]["kuwabara_kono_speed"] = c.model.kuwabara_kono_speed;
   const Effects& e = c.model.effects;
   nlohmann::json effects;
   for (const EffectSpec& spec : effect_specs) effects[std::string(spec.key)] = e.*spec.value;

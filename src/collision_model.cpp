@@ -93,6 +93,14 @@ CollisionModel::CollisionModel(const Case& c, double v0, std::optional<double> s
                                                : kernels::liggghts_beta(c.restitution_dry);
   }
   hertz_ = kernels::HertzParams{effective_modulus(c), r_star_, reduced_mass(c), beta};
+  if (c.model.contact == ContactLaw::kuwabara_kono) {
+    // A from e_dry at the stated speed, in that speed's Hertz time (damping_calibration.hpp)
+    const double K = 4.0 / 3.0 * hertz_.effective_modulus * std::sqrt(r_star_);
+    const double T = std::pow(hertz_.reduced_mass / (K * std::sqrt(c.model.kuwabara_kono_speed)), 0.4);
+    kuwabara_kono_ = kernels::KuwabaraKonoParams{
+        hertz_.effective_modulus, r_star_,
+        kuwabara_kono_dissipation(c.restitution_dry, c.model.damping == Damping::limited, T)};
+  }
   effects_on_ = c.model.effects.any();
   effect_context_ = EffectContext{c.liquid.viscosity, r_star_, hertz_.effective_modulus};
   viscous_below_min_ = traits(c.model.lubrication).acts_below_min_separation;
@@ -266,8 +274,8 @@ double CollisionModel::event_value(Phase p, EventKind k, double t, std::span<con
       // Unclipped Hertz: the contact lasts while the spheres overlap. Clipped: it ends when the
       // force reaches zero (it cannot turn positive again, see README); before that, at the
       // start of contact, the force is positive.
-      if (case_.model.damping == Damping::limited && case_.model.contact == ContactLaw::hertz) {
-        return h < 0.0 ? kernels::hertz_force(hertz_, -h, v) : h;
+      if (case_.model.damping == Damping::limited && traits(case_.model.contact).has_contact_phase) {
+        return h < 0.0 ? unclipped_contact_force(hertz_, -h, v) : h;
       }
       return -h;
     case EventKind::switch_on: return h - min_separation(v);
@@ -308,7 +316,7 @@ Phase CollisionModel::next_phase(Phase p, EventKind k, std::span<double> y) cons
     }
     case EventKind::switch_off: return Phase::cutoff_approach;
     case EventKind::solid_contact: {
-      if (case_.model.contact == ContactLaw::hertz) return Phase::contact;
+      if (traits(case_.model.contact).has_contact_phase) return Phase::contact;
       // Instantaneous rebound: momentum conserved, relative velocity reversed and scaled.
       const double v = approach_speed(y);
       const double v_after = kernels::instantaneous_rebound(restitution_at(v), v);
@@ -383,7 +391,7 @@ void CollisionModel::contact_rhs(const ContactFrame& f, std::span<const double> 
   // Unclipped even in `limited` mode: the phase ends where the force reaches zero, and a trial
   // step past that end must see a smooth force.
   const double overlap = q > 0.0 ? q * q * q * q : 0.0;
-  const double f_contact = q > 0.0 ? kernels::hertz_force(f.hertz, overlap, v) : 0.0;
+  const double f_contact = q > 0.0 ? unclipped_contact_force(f.hertz, overlap, v) : 0.0;
   double f_visc = viscous_acts(Phase::contact) ? viscous_force(-overlap, v) : 0.0;
   if (effects_on_) f_visc += bridge_force(Phase::contact, -overlap, v);
   const double force = f_contact + f_visc;
@@ -401,10 +409,11 @@ double CollisionModel::contact_event_value(const ContactFrame& f, EventKind k,
   const double v = approach_speed(y);
   if (k == EventKind::max_overlap) return v;
   if (k == EventKind::arrest) return -v - arrest_speed();
-  // contact_end: the overlap back to zero (q = 0), or, clipped, the force back to zero; F/q is
-  // smooth and starts at gamma_0 v > 0.
+  // contact_end: the overlap back to zero (q = 0), or, clipped, the force back to zero; F/q
+  // (Kuwabara-Kono: F/q^2) is smooth and starts positive (gamma_0 v, 3/2 K A v).
   if (case_.model.damping == Damping::limited) {
-    return q > 0.0 ? kernels::hertz_force(f.hertz, q * q * q * q, v) / q : v;
+    const double scale = case_.model.contact == ContactLaw::kuwabara_kono ? q * q : q;
+    return q > 0.0 ? unclipped_contact_force(f.hertz, q * q * q * q, v) / scale : v;
   }
   return q;
 }

@@ -141,9 +141,13 @@ class CollisionModel {
   [[nodiscard]] double capture_margin(double gap, double speed) const noexcept;
   /// The gap at which a rebound is read: the rupture distance with a bridge, else h0 [m].
   [[nodiscard]] double readout_gap() const noexcept;
-  /// Solid contact force for an overlap (Hertz, by the damping mode).
+  /// Solid contact force for an overlap (Hertz or Kuwabara-Kono, clipped at zero with `limited`).
   [[nodiscard]] double contact_force(double overlap, double overlap_rate) const noexcept;
   [[nodiscard]] const kernels::HertzParams& hertz() const noexcept { return hertz_; }
+  [[nodiscard]] const kernels::KuwabaraKonoParams& kuwabara_kono() const noexcept { return kuwabara_kono_; }
+  /// The contact law's force, unclipped (Hertz with `hertz`'s damping, or Kuwabara-Kono).
+  [[nodiscard]] double unclipped_contact_force(const kernels::HertzParams& hertz, double overlap,
+                                               double overlap_rate) const noexcept;
 
   /// dy/dt in a phase. Never throws.
   void rhs(Phase p, std::span<const double> y, std::span<double> ydot) const noexcept;
@@ -170,7 +174,7 @@ class CollisionModel {
                                            std::span<const double> y) const noexcept;
   /// Whether phase p runs in contact coordinates (Hertz contact).
   [[nodiscard]] bool uses_contact_coordinates(Phase p) const noexcept {
-    return p == Phase::contact && case_.model.contact == ContactLaw::hertz;
+    return p == Phase::contact && traits(case_.model.contact).has_contact_phase;
   }
 
   /// Whether entering phase p at state y switches on at once (zero-length phase), e.g. a film
@@ -188,6 +192,7 @@ class CollisionModel {
   double m_striker_, m_target_;
   double start_gap_;
   kernels::HertzParams hertz_;
+  kernels::KuwabaraKonoParams kuwabara_kono_{};  ///< contact = kuwabara-kono: A calibrated to e_dry
   bool effects_on_;               ///< any of [model.effects] switched on
   EffectContext effect_context_;  ///< what the effects' hooks read
   bool viscous_below_min_;        ///< the law acts below h_min and in contact (washino)
@@ -255,10 +260,17 @@ inline double CollisionModel::law_force(double h, double v) const noexcept {
   return 0.0;
 }
 
+inline double CollisionModel::unclipped_contact_force(const kernels::HertzParams& hertz, double overlap,
+                                                      double overlap_rate) const noexcept {
+  return case_.model.contact == ContactLaw::kuwabara_kono
+             ? kernels::kuwabara_kono_force(kuwabara_kono_, overlap, overlap_rate)
+             : kernels::hertz_force(hertz, overlap, overlap_rate);
+}
+
 inline double CollisionModel::contact_force(double overlap, double overlap_rate) const noexcept {
   if (overlap <= 0.0) return 0.0;
-  return case_.model.damping == Damping::limited ? kernels::hertz_force_limited(hertz_, overlap, overlap_rate)
-                                                 : kernels::hertz_force(hertz_, overlap, overlap_rate);
+  const double f = unclipped_contact_force(hertz_, overlap, overlap_rate);
+  return case_.model.damping == Damping::limited ? std::max(0.0, f) : f;
 }
 
 }  // namespace pendular

@@ -17,19 +17,22 @@ namespace pendular {
 namespace {
 
 struct DryParams {
-  double damping;  ///< sqrt(5) |beta|
+  double damping;  ///< Hertz: sqrt(5) |beta|; Kuwabara-Kono: b
+  int power;       ///< the damping term is damping q^power x' (Hertz: x^{1/4} x', Kuwabara-Kono: x^{1/2} x')
 };
 
 /// Dimensionless dry Hertz contact in the smooth coordinates of ContactFrame (L = T = 1):
 /// y = (q, x'), x = q^4, dtau/dsigma = q^3/(q^3 + 1), dq/dsigma = x'/(4 (q^3 + 1)), and the
-/// force x^{3/2} + c x^{1/4} x' = q^6 + c q x' is a polynomial, smooth at both ends.
+/// force x^{3/2} + c x^{1/4} x' = q^6 + c q x' (Kuwabara-Kono: + c x^{1/2} x' = q^6 + c q^2 x') is
+/// a polynomial, smooth at both ends.
 int dry_rhs(double /*sigma*/, const double y[], double dydt[], void* params) {
   const auto* p = static_cast<const DryParams*>(params);
   const double q = y[0];
   const double r3 = std::abs(q) * q * q;
   const double blend = 1.0 / (r3 + 1.0);
   // Unclipped: the clipped contact ends where this reaches zero (located by `ended` below).
-  const double force = q > 0.0 ? q * q * q * q * q * q + p->damping * q * y[1] : 0.0;
+  const double damping = p->power == 1 ? q : q * q;
+  const double force = q > 0.0 ? q * q * q * q * q * q + p->damping * damping * y[1] : 0.0;
   dydt[0] = 0.25 * y[1] * blend;
   dydt[1] = -force * r3 * blend;
   return GSL_SUCCESS;
@@ -39,11 +42,11 @@ struct DriverDeleter {
   void operator()(gsl_odeiv2_driver* d) const noexcept { gsl_odeiv2_driver_free(d); }
 };
 
-}  // namespace
 
-double realised_restitution(double beta, bool limited) {
+/// The dry contact of `params` from x' = 1 to its end (q back to 0, or the clipped force back to 0);
+/// returns the realised restitution.
+double dry_restitution(DryParams params, bool limited) {
   gsl_set_error_handler_off();
-  DryParams params{std::sqrt(5.0) * std::abs(beta)};
   gsl_odeiv2_system sys{dry_rhs, nullptr, 2, &params};
   std::unique_ptr<gsl_odeiv2_driver, DriverDeleter> driver(
       gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-4, 1e-14, 1e-14));
@@ -54,9 +57,10 @@ double realised_restitution(double beta, bool limited) {
   double y[2] = {0.0, 1.0};
   double tau = 0.0;
   const double dtau = 1e-2;
-  auto ended = [&](const double* s) {
+  auto ended = [&](const double* s) {  // F / q^power = q^(6 - power) + c x' <= 0
     if (s[0] <= 0.0) return true;
-    return limited && s[0] * s[0] * s[0] * s[0] * s[0] + params.damping * s[1] <= 0.0;
+    const double elastic = params.power == 1 ? s[0] * s[0] * s[0] * s[0] * s[0] : s[0] * s[0] * s[0] * s[0];
+    return limited && elastic + params.damping * s[1] <= 0.0;
   };
   for (int i = 0; i < 100000; ++i) {
     double trial[2] = {y[0], y[1]};
@@ -87,6 +91,47 @@ double realised_restitution(double beta, bool limited) {
     tau = t;
   }
   throw NumericalError("dry Hertz contact did not end within 1000 contact time units");
+}
+
+}  // namespace
+
+double realised_restitution(double beta, bool limited) {
+  return dry_restitution(DryParams{std::sqrt(5.0) * std::abs(beta), 1}, limited);
+}
+
+double kuwabara_kono_restitution(double b, bool limited) { return dry_restitution(DryParams{b, 2}, limited); }
+
+double kuwabara_kono_dissipation(double e_dry, bool limited, double hertz_time) {
+  static std::mutex mutex;
+  static std::map<std::pair<double, bool>, double> cache;
+  double b = 0.0;
+  {
+    std::lock_guard lock(mutex);
+    if (auto it = cache.find({e_dry, limited}); it != cache.end()) b = it->second;
+  }
+  if (b == 0.0 && e_dry < 1.0) {
+    double hi = 1e-3;  // e ~ 1 - 1.15 b: restitution above e_dry here unless e_dry is within 1e-3 of 1
+    while (kuwabara_kono_restitution(hi, limited) < e_dry && hi > 1e-12) hi *= 0.1;
+    double lo = 1.0;
+    while (kuwabara_kono_restitution(lo, limited) > e_dry) {
+      lo *= 2.0;
+      if (lo > 1e4) throw NumericalError(fmt::format("kuwabara-kono: no dissipation realises e_dry = {}", e_dry));
+    }
+    b = gsl::brent_root([&](double x) { return kuwabara_kono_restitution(x, limited) - e_dry; }, hi, lo, 1e-15,
+                        1e-14, "kuwabara-kono calibration");
+    std::lock_guard lock(mutex);
+    cache.emplace(std::make_pair(e_dry, limited), b);
+  }
+  return 2.0 / 3.0 * b * hertz_time;
+}
+
+double contact_restitution(const Case& c, double speed) {
+  if (c.model.contact != ContactLaw::kuwabara_kono) return c.restitution_dry;
+  const double K = 4.0 / 3.0 * effective_modulus(c) * std::sqrt(reduced_radius(c));
+  auto hertz_time = [&](double v) { return std::pow(reduced_mass(c) / (K * std::sqrt(v)), 0.4); };
+  const bool limited = c.model.damping == Damping::limited;
+  const double A = kuwabara_kono_dissipation(c.restitution_dry, limited, hertz_time(c.model.kuwabara_kono_speed));
+  return kuwabara_kono_restitution(1.5 * A / hertz_time(speed), limited);
 }
 
 double limited_beta(double e_dry) {

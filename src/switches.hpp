@@ -18,7 +18,7 @@
 
 namespace pendular {
 
-enum class ContactLaw { hertz, instantaneous };
+enum class ContactLaw { hertz, kuwabara_kono, instantaneous };
 enum class Damping { liggghts, limited };
 enum class Lubrication { davis, reynolds, washino, truncated, none };
 enum class MinSeparation { constant, glass_transition, max };
@@ -107,8 +107,9 @@ struct ChoiceTable {
 };
 
 // clang-format off
-inline constexpr ChoiceTable<ContactLaw, ContactTraits, 2> contact_laws{"contact law", {{
+inline constexpr ChoiceTable<ContactLaw, ContactTraits, 3> contact_laws{"contact law", {{
     {"hertz",         ContactLaw::hertz,         {.has_contact_phase = true}},
+    {"kuwabara-kono", ContactLaw::kuwabara_kono, {.has_contact_phase = true}},
     {"instantaneous", ContactLaw::instantaneous, {.has_contact_phase = false}},
 }}};
 

@@ -69,6 +69,10 @@ const Combination combinations[] = {
     {"stainless-steel-smooth", Lubrication::truncated, MinSeparation::glass_transition, ContactLaw::hertz,
      Damping::liggghts},
     {"alumina-44um", Lubrication::truncated, MinSeparation::constant, ContactLaw::hertz, Damping::limited},
+    // the Kuwabara-Kono contact (its restitution depends on the contact speed)
+    {"stainless-steel-smooth", Lubrication::davis, MinSeparation::glass_transition, ContactLaw::kuwabara_kono,
+     Damping::liggghts},
+    {"alumina-44um", Lubrication::reynolds, MinSeparation::constant, ContactLaw::kuwabara_kono, Damping::limited},
 };
 
 std::string combination_name(const ::testing::TestParamInfo<Combination>& info) {

@@ -95,6 +95,8 @@ const Combination combinations[] = {
     {Lubrication::davis, MinSeparation::constant, ContactLaw::hertz, Damping::liggghts},
     {Lubrication::davis, MinSeparation::max, ContactLaw::hertz, Damping::limited},
     {Lubrication::davis, MinSeparation::glass_transition, ContactLaw::instantaneous, Damping::liggghts},
+    {Lubrication::davis, MinSeparation::glass_transition, ContactLaw::kuwabara_kono, Damping::liggghts},
+    {Lubrication::reynolds, MinSeparation::constant, ContactLaw::kuwabara_kono, Damping::limited},
     {Lubrication::reynolds, MinSeparation::glass_transition, ContactLaw::hertz, Damping::limited},
     {Lubrication::reynolds, MinSeparation::constant, ContactLaw::instantaneous, Damping::liggghts},
     {Lubrication::reynolds, MinSeparation::max, ContactLaw::hertz, Damping::liggghts},

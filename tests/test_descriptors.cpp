@@ -32,7 +32,7 @@ void expect_complete(const ChoiceTable<Enum, Traits, N>& table, int count) {
 }  // namespace
 
 TEST(Descriptors, EverySwitchValueHasOneRowAndParsesBack) {
-  expect_complete(contact_laws, 2);
+  expect_complete(contact_laws, 3);
   expect_complete(damping_modes, 2);
   expect_complete(lubrication_laws, 5);
   expect_complete(min_separation_criteria, 3);

@@ -42,6 +42,25 @@ struct HertzParams {
   return std::max(0.0, hertz_force(p, overlap, overlap_rate));
 }
 
+/// Parameters of the Kuwabara-Kono viscoelastic Hertz contact.
+struct KuwabaraKonoParams {
+  double effective_modulus;  ///< Y* [Pa]
+  double reduced_radius;     ///< R* [m]
+  double dissipation;        ///< A [s], the material's dissipative constant
+};
+
+/// Repulsive normal force of the Kuwabara & Kono (1987, Jpn. J. Appl. Phys. 26, 1230) contact in
+/// the form of Brilliantov, Spahn, Hertzsch & Poeschel (1996, Phys. Rev. E 53, 5382, Eq. 29):
+///   F = K (delta^{3/2} + (3/2) A delta^{1/2} d(delta)/dt),  K = 4/3 Y* sqrt(R*),
+/// the elastic Hertz force and the dissipation of a viscoelastic sphere, whose restitution falls
+/// with the impact speed as 1 - e ~ (A v^{1/5}) (Schwager & Poeschel 1998). Unclipped: the
+/// damping term turns it attractive near the end of the restitution phase.
+[[nodiscard]] inline double kuwabara_kono_force(const KuwabaraKonoParams& p, double overlap,
+                                                double overlap_rate) noexcept {
+  const double K = 4.0 / 3.0 * p.effective_modulus * std::sqrt(p.reduced_radius);
+  return K * std::sqrt(overlap) * (overlap + 1.5 * p.dissipation * overlap_rate);
+}
+
 /// Instantaneous hard-sphere contact: the approach speed v turns into -e_dry v at h = 0
 /// (Davis, Serayssol & Hinch 1986). Returns the new approach speed.
 [[nodiscard]] inline double instantaneous_rebound(double e_dry, double approach_speed) noexcept {
