@@ -28,6 +28,7 @@ struct SphOptions {
   // sph-study
   std::vector<double> spacings, c0_factors, density_scales;
   std::optional<std::string> geometry;
+  std::optional<std::string> reanalyse;
 };
 
 struct Planned {
@@ -69,8 +70,10 @@ void print_study(const sph::StudyResult& r, const std::string& folder, bool json
                row.wall_s);
   }
   for (const sph::Extrapolation& x : r.extrapolations) {
-    fmt::print("C0 = {} v0, k = {}: e extrapolated to dx -> 0: {:.4f} +- {:.4f} ({} fits)\n", x.c0_factor,
-               x.density_scale, x.e0, x.sigma, x.fits.size());
+    fmt::print("C0 = {} v0, k = {}: e extrapolated to dx -> 0: {:.4f} +- {:.4f} (from {}, {} fits)", x.c0_factor,
+               x.density_scale, x.e0, x.sigma, x.headline, x.fits.size());
+    if (std::isfinite(x.spacing_at_zero)) fmt::print("; e vanishes below dx = {:.3g} um", 1e6 * x.spacing_at_zero);
+    fmt::print("\n");
   }
   fmt::print("results in {}/ (study.csv, study.h5, study.json, sph_e.png, sph_pressure.png, sph_fields.png, runs/)\n",
              folder);
@@ -136,10 +139,12 @@ void register_sph_study_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("sph-study",
                                      "SPH collisions over a grid of spacings, C0 and density scales: e extrapolated "
                                      "to a vanishing spacing, peak pressures, pressure fields, the matched reference");
-  cmd->add_option("case", o->file, "TOML case file with an optional [sph] table")->required();
+  cmd->add_option("case", o->file, "TOML case file with an optional [sph] table");
   cmd->add_option("--v0", o->v0, "impact speed [m/s]");
   cmd->add_option("--St", o->St, "Stokes number (instead of --v0)");
-  cmd->add_option("--spacings", o->spacings, "particle spacings [m], comma separated")->required()->delimiter(',');
+  cmd->add_option("--spacings", o->spacings, "particle spacings [m], comma separated")->delimiter(',');
+  cmd->add_option("--reanalyse", o->reanalyse,
+                  "analyse the study in this folder again (extrapolation, summary, plots) without rerunning it");
   cmd->add_option("--c0-factors", o->c0_factors, "C0 / v0 values (default: the case's sph.c0_factor)")->delimiter(',');
   cmd->add_option("--density-scales", o->density_scales, "fluid density multipliers k (default: sph.density_scale)")
       ->delimiter(',');
@@ -149,6 +154,16 @@ void register_sph_study_command(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->add_flag("--json", o->json, "print study.json on stdout");
   cmd->callback([o] {
+    if (o->reanalyse) {
+      if (!o->file.empty() || !o->spacings.empty()) {
+        throw InputError("--reanalyse DIR takes no case file and no --spacings (it reads the study's own)");
+      }
+      print_study(sph::reanalyse_study(*o->reanalyse), *o->reanalyse, o->json);
+      return;
+    }
+    if (o->file.empty()) throw InputError("sph-study: the case file is missing (or give --reanalyse DIR)");
+    if (o->spacings.empty())
+      throw InputError("--spacings is missing; allowed: one spacing or more [m], comma separated");
     const Planned p = read_inputs(*o);
     std::vector<sph::SphRun> plans =
         sph::plan_study(p.c, p.v0, p.settings, {o->spacings, o->c0_factors, o->density_scales});

@@ -105,22 +105,22 @@ PlainSetup plain_setup(const Case& c, const CollisionModel& model) {
   const double v0 = model.v0();
   const LubricationTraits& law = traits(c.model.lubrication);
   const double t0 = model.initial_time();
-  return {c,
-          s,
-          m_i,
-          m_j,
-          0.5 * s.dt / m_i,
-          0.5 * s.dt / m_j,
-          h0,
-          s.dt,
-          v0,
-          std::max(model.arrest_speed(), dem_arrest_fraction * v0),
-          law,
-          StateForce{model, h0, !law.has_force, law.acts_below_min_separation,
-                     traits(c.model.contact).has_contact_phase},
-          t0,
-          model.gap(model.initial_state()),
-          static_cast<long>(std::ceil((s.t_end - t0) / s.dt))};
+  return {
+      c,
+      s,
+      m_i,
+      m_j,
+      0.5 * s.dt / m_i,
+      0.5 * s.dt / m_j,
+      h0,
+      s.dt,
+      v0,
+      std::max(model.arrest_speed(), dem_arrest_fraction * v0),
+      law,
+      StateForce{model, h0, !law.has_force, law.acts_below_min_separation, traits(c.model.contact).has_contact_phase},
+      t0,
+      model.gap(model.initial_state()),
+      static_cast<long>(std::ceil((s.t_end - t0) / s.dt))};
 }
 
 /// One step from the pair p under force f (on j; on i: -f) [N]: v += dt/2 a; x += dt v;
@@ -188,8 +188,8 @@ struct PlainEvents {
     record(out, model, viscous_on ? EventKind::switch_on : EventKind::switch_off, t, p);
   }
   ev.was_viscous = viscous_on;
-  const bool contact_now =
-      h < 0.0 && traits(c.model.contact).has_contact_phase && (c.model.damping == Damping::liggghts || parts.contact > 0.0);
+  const bool contact_now = h < 0.0 && traits(c.model.contact).has_contact_phase &&
+                           (c.model.damping == Damping::liggghts || parts.contact > 0.0);
   if (contact_now && !ev.in_contact && !ev.touched) {
     record(out, model, EventKind::solid_contact, t, p);
     ev.touched = ev.in_contact = true;

@@ -125,12 +125,16 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     s.asperity_radius = number(">= 0 m");
   else if (key == "asperity_pitch")
     s.asperity_pitch = number(">= 2 asperity_radius [m]");
+  else if (key == "ring_radius")
+    s.ring_radius = number(">= 0 m, below the gap");
+  else if (key == "ring_pitch")
+    s.ring_pitch = number(">= 2 ring_radius [m]");
   else {
     throw InputError(
         fmt::format("{} is not a known key; allowed: stage, geometry, motion, spacing, c0_factor, h_ratio, "
                     "delta, density_scale, domain_radius, end_time, stop_gap, output_interval, "
-                    "asperity_radius, asperity_pitch, start, thin_film, thin_film_gap, cavitation_pressure, "
-                    "threads, max_particles",
+                    "asperity_radius, asperity_pitch, ring_radius, ring_pitch, start, thin_film, thin_film_gap, "
+                    "cavitation_pressure, threads, max_particles",
                     field));
   }
 }
@@ -204,18 +208,13 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
         "sph.motion = \"prescribed\" needs sph.stage = \"approach\": a sphere at a prescribed speed cannot "
         "collide and rebound (allowed with stage = \"collision\": free)");
   }
-  if (collision && s.geometry == FilmGeometry::rough_plane_3d) {
-    throw InputError(
-        "sph.geometry = \"rough-plane-3d\" runs the approach stage only (the rough sphere's solid contact on "
-        "its asperities is not modelled); allowed with stage = \"collision\": sphere-sphere, sphere-plane");
+  if (collision && s.geometry != FilmGeometry::sphere_sphere) {
+    throw InputError(fmt::format(
+        "sph.geometry = \"{}\" runs the approach stage only (the collision is the case's pair: its contact law, "
+        "reduced mass and read-out); allowed with stage = \"collision\": sphere-sphere",
+        to_string(s.geometry)));
   }
-  const FilmStart start =
-      s.start.value_or(s.geometry == FilmGeometry::rough_plane_3d ? FilmStart::rest : FilmStart::lubrication);
-  if (start == FilmStart::lubrication && s.geometry == FilmGeometry::rough_plane_3d) {
-    throw InputError(
-        "sph.start = \"lubrication\" has no film solution over asperities; allowed with "
-        "geometry = \"rough-plane-3d\": rest");
-  }
+
   if (collision && c.model.effects.any()) {
     throw InputError(
         "[model.effects]: the SPH film resolves the liquid itself and models none of the effects; "
@@ -224,6 +223,22 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   const double Rd = s.domain_radius.value_or(c.model.domain_radius.value_or(std::sqrt(2.0 * r_star * H0)));
   require(std::isfinite(Rd) && Rd > 4.0 * dx && Rd < 0.5 * R, "sph.domain_radius", Rd,
           fmt::format("{} < domain_radius < {} m (four spacings to half the sphere radius)", 4.0 * dx, 0.5 * R));
+  const bool rings = s.ring_radius != 0.0 || s.ring_pitch != 0.0;
+  if (rings) {
+    require(run.sphere_sphere, "sph.ring_radius", s.ring_radius, "0 unless geometry = \"sphere-sphere\"");
+    require(std::isfinite(s.ring_radius) && s.ring_radius >= 2.0 * dx && s.ring_radius < 0.5 * gap, "sph.ring_radius",
+            s.ring_radius, fmt::format("{} <= ring_radius < {} m (two spacings to half the gap)", 2.0 * dx, 0.5 * gap));
+    require(std::isfinite(s.ring_pitch) && s.ring_pitch >= 2.0 * s.ring_radius && s.ring_pitch < 0.5 * Rd,
+            "sph.ring_pitch", s.ring_pitch,
+            fmt::format("{} <= ring_pitch < {} m (2 ring_radius to half the domain radius)", 2.0 * s.ring_radius,
+                        0.5 * Rd));
+  }
+  const bool rough = s.geometry == FilmGeometry::rough_plane_3d || rings;
+  const FilmStart start = s.start.value_or(rough ? FilmStart::rest : FilmStart::lubrication);
+  if (start == FilmStart::lubrication && rough) {
+    throw InputError(
+        "sph.start = \"lubrication\" has no film solution over asperities or rings; allowed with roughness: rest");
+  }
   const double crossing = gap / (run.sphere_sphere ? 0.5 * v0 : v0);
   run.end_time = s.end_time.value_or((collision ? 20.0 : 10.0) * crossing);
   require(std::isfinite(run.end_time) && run.end_time > 0.0, "sph.end_time", run.end_time, "> 0 s");
@@ -243,6 +258,8 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   run.spec.mass = s.motion == SphereMotion::free ? mass(c.striker) : 0.0;
   run.spec.sphere_sphere = run.sphere_sphere;
   run.spec.lubrication_start = start == FilmStart::lubrication;
+  run.spec.ring_radius = rings ? s.ring_radius : 0.0;
+  run.spec.ring_pitch = rings ? s.ring_pitch : 0.0;
   run.settings.start = start;
   run.spec.numerics.pressure_floor = s.cavitation_pressure;
   if (!run.spatial && (s.asperity_radius != 0.0 || s.asperity_pitch != 0.0)) {
@@ -360,6 +377,8 @@ nlohmann::json settings_json(const SphRun& r) {
           {"output_interval", r.output_interval},
           {"asperity_radius", r.settings.asperity_radius},
           {"asperity_pitch", r.settings.asperity_pitch},
+          {"ring_radius", r.settings.ring_radius},
+          {"ring_pitch", r.settings.ring_pitch},
           {"stage", std::string(to_string(r.settings.stage))},
           {"start", std::string(to_string(r.settings.start.value_or(FilmStart::rest)))},
           {"thin_film", std::string(to_string(r.settings.thin_film))},

@@ -53,6 +53,8 @@ struct SphSettings {
   std::optional<double> output_interval;  ///< [s] between particle snapshots; default 1/40 of h0 / v0
   double asperity_radius = 0.0;           ///< rough-plane-3d: hemispherical asperities [m] (0: smooth)
   double asperity_pitch = 0.0;            ///< rough-plane-3d: their square grid's pitch [m]
+  double ring_radius = 0.0;               ///< sphere-sphere (r-z): ring roughness, semicircular ridges [m] (0: smooth)
+  double ring_pitch = 0.0;                ///< their spacing along the sphere's surface [m]
   std::optional<FilmStart> start;  ///< default: lubrication in r-z, rest in 3D (no film solution over asperities)
   ThinFilm thin_film = ThinFilm::remove;
   double thin_film_gap = 0.5;  ///< [spacings] local gap (sphere to mid-plane or plane) below which the film is thin

@@ -58,31 +58,35 @@ bool collision_stage(const SphRun& run) { return run.settings.stage == SphStage:
 /// Surface gap per sphere-to-plane gap: 2 between two spheres (the mid-plane halves it), else 1.
 double gap_factor(const SphRun& run) { return run.sphere_sphere ? 2.0 : 1.0; }
 
+/// The gap at which the solid surfaces touch: the surface gap less the rings' height on both
+/// spheres (tip on tip), for the sphere's displacement dz along the axis.
+double contact_gap(const SphRun& run, double dz) {
+  return gap_factor(run) * (run.spec.gap + dz - run.spec.ring_radius);
+}
+
 /// The collision stage's additions to the set-up: the case's solid contact on the sphere (Hertz or
-/// Kuwabara-Kono through the reference's kernels, for the overlap of the two surfaces and its rate; the
-/// instantaneous rebound is applied in the run's loop) and, with thin_film = "remove", the fluid
-/// in a local gap below thin_film_gap spacings taken out.
-template <int D>
-void add_collision_physics(const SphRun& run, System<D>& system, const std::shared_ptr<long>& thin_removed) {
-  constexpr int axis = D - 1;
+/// Kuwabara-Kono through the reference's kernels, for the overlap of the two surfaces, or of the
+/// ring tips, and its rate; the instantaneous rebound is applied in the run's loop) and, with
+/// thin_film = "remove", the fluid in a local gap below thin_film_gap spacings taken out.
+void add_collision_physics(const SphRun& run, System<2>& system, const std::shared_ptr<long>& thin_removed) {
   if (!collision_stage(run)) return;
-  const double factor = gap_factor(run), gap0 = run.spec.gap;
+  const double factor = gap_factor(run);
   if (traits(run.c.model.contact).has_contact_phase) {
     auto model = std::make_shared<const CollisionModel>(run.c, run.v0);
-    system.bodies[0].contact = [model, factor, gap0](const Vec<D>& displacement, const Vec<D>& velocity) {
-      Vec<D> f = Vec<D>::Zero();
-      const double overlap = -factor * (gap0 + displacement[axis]);
-      if (overlap > 0.0) f[axis] = model->contact_force(overlap, -factor * velocity[axis]);
+    system.bodies[0].contact = [model, factor, run](const Vec<2>& displacement, const Vec<2>& velocity) {
+      Vec<2> f = Vec<2>::Zero();
+      const double overlap = -contact_gap(run, displacement[1]);
+      if (overlap > 0.0) f[1] = model->contact_force(overlap, -factor * velocity[1]);
       return f;
     };
   }
   if (run.settings.thin_film == ThinFilm::remove) {
-    const double R = run.spec.radius, thin = run.settings.thin_film_gap * run.spec.numerics.spacing;
-    system.keep_fluid = [outer = system.keep_fluid, R, gap0, thin, thin_removed](
-                            const Vec<D>& x, const std::vector<RigidBody<D>>& bodies) {
+    const double thin = run.settings.thin_film_gap * run.spec.numerics.spacing;
+    auto body = std::make_shared<const RingedSphere>(run.spec);
+    system.keep_fluid = [outer = system.keep_fluid, body, thin, thin_removed](const Vec<2>& x,
+                                                                              const std::vector<RigidBody<2>>& bodies) {
       if (!outer(x, bodies)) return false;
-      const double r = x[0];
-      if (r >= R || gap0 + bodies[0].displacement[axis] + R - std::sqrt(R * R - r * r) > thin) return true;
+      if (body->surface_height(x[0], bodies[0].displacement[1]) > thin) return true;
       ++*thin_removed;
       return false;
     };
@@ -195,14 +199,15 @@ void snapshot(const std::filesystem::path& folder, const Solver<D>& s,
   snapshots.emplace_back(s.time(), name);
 }
 
-/// Fails the run if a fluid particle is inside a wall deeper than half a spacing: in the sphere
-/// (r-z), or below the plane of a sphere-plane run (the mid-plane is a mirror: nothing crosses it).
-void check_penetration(const SphRun& run, const Solver<2>& s) {
-  const double R = run.spec.radius, dx = run.spec.numerics.spacing;
-  const Vec<2> centre(0.0, run.spec.gap + R + s.body(0).displacement[1]);
+/// Fails the run if a fluid particle within the domain radius (where the walls are) is inside a
+/// wall deeper than half a spacing: in the sphere and its rings (r-z), or below the plane of a
+/// sphere-plane run (the mid-plane is a mirror: nothing crosses it).
+void check_penetration(const SphRun& run, const RingedSphere& body, const Solver<2>& s) {
+  const double dx = run.spec.numerics.spacing, dz = s.body(0).displacement[1];
   for (std::size_t i = 0; i < s.fluid_count(); ++i) {
     const Vec<2>& x = s.position(i);
-    const double into_sphere = R - (x - centre).norm(), into_plane = run.sphere_sphere ? 0.0 : -x[1];
+    if (x[0] > run.spec.domain_radius) continue;  // the outflow past the walls' edge, removed at R_d + 3h
+    const double into_sphere = -body.signed_distance(x, dz), into_plane = run.sphere_sphere ? 0.0 : -x[1];
     const double depth = std::max(into_sphere, into_plane);
     if (depth > 0.5 * dx) {
       throw NumericalError(fmt::format(
@@ -215,7 +220,7 @@ void check_penetration(const SphRun& run, const Solver<2>& s) {
     }
   }
 }
-void check_penetration(const SphRun&, const Solver<3>&) {}  // 3D: the approach stage, far from contact
+void check_penetration(const SphRun&, const RingedSphere&, const Solver<3>&) {}  // 3D: approach, far from contact
 
 /// Steps to the end time, recording every tenth of an output interval and snapshotting every
 /// interval, until the gap reaches the stop gap or a free sphere stops. Returns what stopped it.
@@ -225,6 +230,7 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
                     std::size_t& next_frame, const RunProgress& progress) {
   constexpr int axis = D - 1;
   const double start_gap = run.spec.gap;
+  const RingedSphere body(run.spec);
   double next_row = run.output_interval / 10.0, next_snapshot = run.output_interval;
   while (solver.time() < run.end_time) {
     try {
@@ -232,7 +238,7 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
     } catch (const std::runtime_error& e) {
       throw NumericalError(fmt::format("SPH after {} steps: {}", solver.statistics().steps, e.what()));
     }
-    check_penetration(run, solver);
+    check_penetration(run, body, solver);
     const double g = run.spec.gap + solver.body(0).displacement[axis];
     if (solver.time() >= next_row) {
       rows.push_back(body_row(run, solver));
@@ -261,6 +267,7 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
   const double factor = gap_factor(run), h0 = run.c.liquid.film_thickness, v0 = run.v0;
   const double arrest = 1e-3 * v0;
   const bool instantaneous = run.c.model.contact == ContactLaw::instantaneous;
+  const RingedSphere body(run.spec);
   auto gap_now = [&] { return factor * (run.spec.gap + solver.body(0).displacement[1]); };
   auto separation_speed = [&] { return factor * solver.body(0).velocity[1]; };
   double next_row = run.output_interval / 10.0, next_snapshot = run.output_interval, shown = 0.0;
@@ -274,9 +281,9 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
     } catch (const std::runtime_error& e) {
       throw NumericalError(fmt::format("SPH after {} steps: {}", solver.statistics().steps, e.what()));
     }
-    check_penetration(run, solver);
+    check_penetration(run, body, solver);
     const double h = gap_now();
-    if (instantaneous && h <= 0.0 && separation_speed() < 0.0) {
+    if (instantaneous && contact_gap(run, solver.body(0).displacement[1]) <= 0.0 && separation_speed() < 0.0) {
       const Vec<2> v = solver.body(0).velocity;
       solver.set_body_velocity(0, Vec<2>(0.0, -run.c.restitution_dry * v[1]));
     }
@@ -287,7 +294,8 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       out.peak_pressure_time = solver.time();
     }
     out.closest_gap = std::min(out.closest_gap, h);
-    if (h < 0.0) out.contact_duration += solver.time() - t_before;
+    out.max_overlap = std::max(out.max_overlap, -contact_gap(run, solver.body(0).displacement[1]));
+    if (contact_gap(run, solver.body(0).displacement[1]) < 0.0) out.contact_duration += solver.time() - t_before;
     if (solver.time() >= next_row) {
       rows.push_back(body_row(run, solver));
       next_row += run.output_interval / 10.0;
@@ -492,7 +500,6 @@ CollisionRunResult run_in(const SphRun& run, const std::filesystem::path& folder
     if (collision_stage(run)) {
       CollisionReadout o;
       r.stopped_by = advance_collision(run, folder, solver, r.rows, snapshots, next_frame, progress, o);
-      o.max_overlap = std::max(0.0, -o.closest_gap);
       o.removed_thin_film = static_cast<double>(*thin_removed);
       r.collision = o;
     }

@@ -40,8 +40,8 @@ struct CollisionReadout {
   double peak_pressure = 0.0;       ///< [Pa] the largest fluid pressure of the run
   double peak_pressure_gap = 0.0;   ///< [m] the gap then
   double peak_pressure_time = 0.0;  ///< [s]
-  double closest_gap = 0.0;         ///< [m] the smallest gap (negative: solid overlap)
-  double max_overlap = 0.0;         ///< [m]
+  double closest_gap = 0.0;         ///< [m] the smallest gap of the smooth surfaces (negative: overlap)
+  double max_overlap = 0.0;         ///< [m] of the solid contact (with rings: of the ring tips)
   double contact_duration = 0.0;    ///< [s] time in solid contact
   double removed_thin_film = 0.0;   ///< fluid particles removed from a gap below thin_film_gap
   /// Where the SPH force first fell 10 % below the truncated law on the approach (the film no

@@ -127,10 +127,87 @@ System<2> disks(const DisksSpec& spec) {
   return s;
 }
 
+RingedSphere::RingedSphere(const SphereGapSpec& spec)
+    : radius_(spec.radius), centre_z_(spec.gap + spec.radius), ring_radius_(spec.ring_radius) {
+  if (ring_radius_ <= 0.0) return;
+  const double reach = spec.domain_radius + 4.0 * spec.numerics.h_ratio * spec.numerics.spacing + ring_radius_;
+  for (int k = 0;; ++k) {
+    const double theta = k * spec.ring_pitch / radius_;
+    const Vec<2> at(radius_ * std::sin(theta), centre_z_ - radius_ * std::cos(theta));
+    if (at[0] > reach || theta > 1.0) break;
+    rings_.push_back(at);
+  }
+}
+
+double RingedSphere::signed_distance(const Vec<2>& x, double dz, Vec<2>* normal) const {
+  const Vec<2> c(0.0, centre_z_ + dz);
+  double d = (x - c).norm() - radius_;
+  if (normal) *normal = (x - c).normalized();
+  for (const Vec<2>& ring : rings_) {
+    // the ring through the point's meridian half-plane and its mirror across the axis
+    for (double side : {1.0, -1.0}) {
+      const Vec<2> b(side * ring[0], ring[1] + dz);
+      const double di = (x - b).norm() - ring_radius_;
+      if (di < d) {
+        d = di;
+        if (normal) *normal = (x - b).normalized();
+      }
+    }
+  }
+  return d;
+}
+
+double RingedSphere::surface_height(double r, double dz) const {
+  const double R = radius_;
+  double z = r < R ? centre_z_ + dz - std::sqrt(R * R - r * r) : 1e300;
+  for (const Vec<2>& ring : rings_) {
+    const double u = r - ring[0];
+    if (std::abs(u) < ring_radius_) z = std::min(z, ring[1] + dz - std::sqrt(ring_radius_ * ring_radius_ - u * u));
+  }
+  return z;
+}
+
+namespace {
+
+/// The r-z sphere with rings on a uniform lattice of spacing dx: fluid below the body out to the
+/// domain radius, boundary particles inside it within the kernel support of its surface.
+void add_ringed_sphere(const SphereGapSpec& spec, System<2>& s) {
+  const double dx = spec.numerics.spacing, Rd = spec.domain_radius;
+  const RingedSphere body(spec);
+  const double depth_max = wall_layers(spec.numerics) * dx;
+  const int columns = static_cast<int>(std::lround(Rd / dx));
+  const double top = body.surface_height(Rd, 0.0) + body.ring_height() + depth_max;
+  const int rows = static_cast<int>(std::ceil(top / dx));
+  for (int i = 0; i < columns; ++i) {
+    for (int j = 0; j < rows; ++j) {
+      const Vec<2> p((i + 0.5) * dx, (j + 0.5) * dx);
+      Vec<2> n;
+      const double d = body.signed_distance(p, 0.0, &n);
+      if (d > 0.0) {
+        // below the smooth sphere: the gap, the valleys between rings and the crevices beside them
+        if (p[0] < spec.radius && p[1] < spec.gap + spec.radius - std::sqrt(spec.radius * spec.radius - p[0] * p[0])) {
+          s.add_fluid(p, dx * dx);
+        }
+      } else if (d > -depth_max) {
+        s.add_wall(p, dx * dx, 0, n, -d);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 System<2> sphere_gap(const SphereGapSpec& spec) {
   const double R = spec.radius, Rd = spec.domain_radius;
   if (!(R > 0.0 && spec.gap > 0.0 && Rd > 0.0 && Rd < R)) {
     throw std::invalid_argument("sphere_gap: radius, gap > 0 and 0 < domain_radius < radius");
+  }
+  const bool rings = spec.ring_radius > 0.0;
+  if (rings && !(spec.ring_pitch >= 2.0 * spec.ring_radius && spec.ring_radius < spec.gap && spec.sphere_sphere)) {
+    throw std::invalid_argument("sphere_gap: rings need sphere_sphere, ring_pitch >= 2 ring_radius, ring_radius < gap");
+  }
+  if (rings && spec.lubrication_start) {
+    throw std::invalid_argument("sphere_gap: the lubrication start has no film solution over rings");
   }
   System<2> s;
   s.geometry = Geometry::axisymmetric;
@@ -148,7 +225,7 @@ System<2> sphere_gap(const SphereGapSpec& spec) {
   const int layers = wall_layers(spec.numerics);
   const double centre = spec.gap + R;
   const int columns = static_cast<int>(std::lround(Rd / dx));
-  for (int i = 0; i < columns; ++i) {
+  for (int i = 0; i < columns && !rings; ++i) {
     const double r = (i + 0.5) * dx;
     const double gap = centre - std::sqrt(R * R - r * r);
     const int rows = std::max(1, static_cast<int>(std::lround(gap / dx)));
@@ -159,8 +236,9 @@ System<2> sphere_gap(const SphereGapSpec& spec) {
         s.add_wall(Vec<2>(r, -(j + 0.5) * dx), dx * dx, 1, Vec<2>(0.0, 1.0), (j + 0.5) * dx);
     }
   }
+  if (rings) add_ringed_sphere(spec, s);
   // sphere layers: arcs at R - (k + 1/2) dx, one particle per dx of arc, out to r = Rd
-  for (int k = 0; k < layers; ++k) {
+  for (int k = 0; k < layers && !rings; ++k) {
     const double Rk = R - (k + 0.5) * dx;
     const double dtheta = dx / Rk;
     for (int j = 0;; ++j) {

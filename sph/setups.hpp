@@ -68,8 +68,34 @@ struct SphereGapSpec {
   /// The fluid starts in the Reynolds film of the sphere's speed (velocity and pressure, see
   /// lubrication_start below) instead of at rest at p = 0 under a moving sphere.
   bool lubrication_start = false;
+  /// Roughness as rings (r-z): semicircular ridges of this radius centred on the sphere's surface
+  /// every ring_pitch of arc from its lowest point (the first a cap on the axis), the
+  /// axisymmetric proxy of hemispherical asperities on a square grid. 0: smooth.
+  double ring_radius = 0.0;
+  double ring_pitch = 0.0;
 };
+/// Smooth: the fluid in columns fitted to the gap, the sphere's layers as arcs. With rings: a
+/// uniform lattice, fluid outside the ringed sphere and boundary particles inside it within the
+/// kernel support of its surface (RingedSphere below).
 System<2> sphere_gap(const SphereGapSpec& spec);
+
+/// The sphere of a SphereGapSpec with its rings, displaced by dz along the axis: the signed
+/// distance of a meridian point from its surface (the union of the sphere and the ring sections),
+/// and the height of its lowest point at a radius.
+class RingedSphere {
+ public:
+  explicit RingedSphere(const SphereGapSpec& spec);
+  /// > 0 outside; `normal` (if given) the outward unit normal of the nearest part.
+  [[nodiscard]] double signed_distance(const Vec<2>& x, double dz, Vec<2>* normal = nullptr) const;
+  /// The lowest z of the body at radius r (the local gap to the plane or mid-plane).
+  [[nodiscard]] double surface_height(double r, double dz) const;
+  /// How far the rings reach below the smooth sphere (their radius; 0 smooth).
+  [[nodiscard]] double ring_height() const noexcept { return ring_radius_; }
+
+ private:
+  double radius_, centre_z_, ring_radius_;
+  std::vector<Vec<2>> rings_;  ///< ring-section centres at dz = 0
+};
 
 /// The Reynolds (thin-film) squeeze flow under the sphere of `spec` moving at `spec.speed`, at
 /// meridian point (r, z) inside the gap: with h(r) the local gap, zeta = z / h, V the speed and

@@ -173,8 +173,16 @@ double frames_peak_pressure(const std::filesystem::path& folder, const std::vect
   return p;
 }
 
-void write_plots(const std::filesystem::path& folder, const StudyResult& r, const std::vector<SphRun>& plans,
-                 const std::vector<std::string>& frame_folders) {
+/// What the summary and the plots need beyond the rows: the case, the speed, the settings, the
+/// pictures' geometry, the frames and the runs' own reference blocks and failures.
+struct StudyContext {
+  nlohmann::json case_json, sph_json, reference_by_run = nlohmann::json::object(), failures = nlohmann::json::object();
+  double v0 = 0.0, St = 0.0, glass_transition_pressure = 0.0, film_thickness = 0.0, zoom = 0.0;
+  std::vector<std::string> frame_folders;  ///< runs with pressure-field frames, coarse first
+};
+
+void write_plots(const std::filesystem::path& folder, const StudyResult& r, const StudyContext& ctx) {
+  const std::vector<std::string>& frame_folders = ctx.frame_folders;
   // e against the spacing per series, with each series' first-order extrapolation
   {
     std::ofstream gp(folder / "sph_e.gp");
@@ -202,7 +210,7 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
   io::run_gnuplot(folder, "sph_e.gp");
   // the peak film pressure against the spacing, beside the case's P_gt
   {
-    const double p_gt = plans.front().c.model.glass_transition_pressure;
+    const double p_gt = ctx.glass_transition_pressure;
     std::ofstream gp(folder / "sph_pressure.gp");
     gp << "# the SPH's peak film pressure against its spacing, beside the case's glass-transition pressure\n"
           "set datafile separator ','\nset datafile commentschars '#'\n"
@@ -217,8 +225,7 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
   io::run_gnuplot(folder, "sph_pressure.gp");
   // pressure fields at five moments for two resolutions (rows), particles coloured by pressure
   if (frame_folders.empty()) return;
-  const SphRun& any = plans.front();
-  const double zoom = std::min(any.spec.domain_radius, 8.0 * std::sqrt(any.spec.radius * any.c.liquid.film_thickness));
+  const double zoom = ctx.zoom, film = ctx.film_thickness;
   std::ofstream gp(folder / "sph_fields.gp");
   gp << "# pressure fields at five moments of the collision, coarse (top) and fine (bottom); the mirror image\n"
         "# below z = 0 is the other sphere's half. Written by pendular sph-study\n"
@@ -228,7 +235,7 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
      << fmt::format("set multiplot layout {},5\nset palette rgbformulae 33,13,10\nset cblabel 'p [MPa]'\n",
                     frame_folders.size())
      << fmt::format("set xrange [0:{}]\nset yrange [{}:{}]\nset xlabel 'r [um]'\nset ylabel 'z [um]'\nunset key\n",
-                    1e6 * zoom, -0.6e6 * any.c.liquid.film_thickness, 0.6e6 * any.c.liquid.film_thickness)
+                    1e6 * zoom, -0.6e6 * film, 0.6e6 * film)
      << fmt::format("set cbrange [0:{}]\n", 1e-6 * frames_peak_pressure(folder, frame_folders));
   for (const std::string& f : frame_folders) {
     for (int k = 0; k < 5; ++k) {
@@ -251,6 +258,93 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
   gp << "unset multiplot\n";
   gp.close();
   io::run_gnuplot(folder, "sph_fields.gp");
+}
+
+/// The summary, study.csv/h5/json and the plots of a study's rows.
+void finish_study(const std::filesystem::path& folder, StudyResult& result, const StudyContext& ctx) {
+  result.extrapolations = extrapolate_series(result.rows);
+  // the summary: runs, the headline extrapolation, every series' fits, the reference on the matched models
+  nlohmann::json& s = result.summary;
+  s = nlohmann::json::object();
+  const nlohmann::json meta = io::build_metadata();
+  for (const auto& [k, v] : meta.items()) s[k] = v;
+  s["command"] = "pendular sph-study";
+  s["case"] = ctx.case_json;
+  s["v0"] = ctx.v0;
+  s["St"] = ctx.St;
+  s["sph"] = ctx.sph_json;
+  s["reference_by_run"] = ctx.reference_by_run;
+  if (!ctx.failures.empty()) s["failures"] = ctx.failures;
+  double peak_max = 0.0;
+  for (const StudyRow& r : result.rows) peak_max = std::max(peak_max, r.peak_pressure);
+  s["peak_pressure_max"] = peak_max;
+  s["runs"] = nlohmann::json::array();
+  for (const StudyRow& r : result.rows) {
+    s["runs"].push_back({{"spacing", r.spacing},
+                         {"c0_factor", r.c0_factor},
+                         {"density_scale", r.density_scale},
+                         {"e", std::isnan(r.e) ? nlohmann::json() : nlohmann::json(r.e)},
+                         {"outcome", r.outcome},
+                         {"peak_pressure", r.peak_pressure},
+                         {"peak_pressure_gap", r.peak_pressure_gap},
+                         {"closest_gap", r.closest_gap},
+                         {"particles", r.particles},
+                         {"steps", r.steps},
+                         {"wall_s", r.wall_s},
+                         {"folder", r.folder}});
+  }
+  s["extrapolations"] = nlohmann::json::array();
+  for (const Extrapolation& x : result.extrapolations) {
+    nlohmann::json fits = nlohmann::json::array();
+    for (const ExtrapolationFit& f : x.fits) fits.push_back(fit_json(f));
+    s["extrapolations"].push_back(
+        {{"c0_factor", x.c0_factor},
+         {"density_scale", x.density_scale},
+         {"e0", x.e0},
+         {"spacing_at_zero", std::isnan(x.spacing_at_zero) ? nlohmann::json() : nlohmann::json(x.spacing_at_zero)},
+         {"sigma", x.sigma},
+         {"from_fit", x.headline},
+         {"fits", fits}});
+  }
+  s["extrapolation_rule"] =
+      "per (C0, k) series of rebounds: e0 of the first-order fit on all points if defensible (rms residual at most "
+      "twice the best all-points fit's, or below 0.002), else of the defensible all-points fit with the smallest "
+      "residual; sigma = max(its standard error, the largest distance of a defensible fit's e0 from it); the fits "
+      "on the finest points are always defensible";
+  if (const Extrapolation* best = headline(result.extrapolations)) {
+    const Extrapolation* h = best;
+    // e >= 0: a fit that extrapolates below zero says the converged SPH agglomerates
+    s["e_extrapolated"] = std::max(0.0, h->e0);
+    s["e_extrapolated_unclipped"] = h->e0;
+    s["e_extrapolated_sigma"] = h->sigma;
+    s["e_vanishes_below_spacing"] =
+        std::isnan(h->spacing_at_zero) ? nlohmann::json() : nlohmann::json(h->spacing_at_zero);
+    s["e_extrapolated_series"] = {{"c0_factor", h->c0_factor}, {"density_scale", h->density_scale}};
+  } else {
+    s["e_extrapolated"] = nullptr;
+    s["e_extrapolated_sigma"] = nullptr;
+  }
+  // the reference on the matched models of the finest rebound of the headline series
+  s["reference"] = nlohmann::json::object();
+  const Extrapolation* h = headline(result.extrapolations);
+  double finest_rebound = std::numeric_limits<double>::infinity();
+  for (const StudyRow& r : result.rows) {
+    const std::string name = r.folder.substr(5);
+    const bool in_series = !h || (r.c0_factor == h->c0_factor && r.density_scale == h->density_scale);
+    if (in_series && r.outcome != "failed" && r.spacing < finest_rebound && s["reference_by_run"].contains(name)) {
+      finest_rebound = r.spacing;
+      s["reference"] = s["reference_by_run"][name];
+      s["reference_run"] = name;
+    }
+  }
+  io::write_table((folder / "study.csv").string(), io::row_table(result.rows, study_schema(), s));
+  io::write_table((folder / "study.h5").string(), io::row_table(result.rows, study_schema(), s));
+  {
+    io::AtomicFile f(folder / "study.json");
+    std::ofstream(f.temp()) << s.dump(2) << '\n';
+    f.commit();
+  }
+  write_plots(folder, result, ctx);
 }
 
 }  // namespace
@@ -320,6 +414,24 @@ Extrapolation extrapolate(const std::vector<double>& spacings, const std::vector
     if (f.defensible) x.sigma = std::max(x.sigma, std::abs(f.e0 - x.e0));
   }
   x.headline = headline->name;
+  if (x.e0 < 0.0) {  // where the headline fit crosses zero, between 0 and the finest spacing
+    auto e_at = [&](double d) {
+      double sum = 0.0;
+      const std::vector<double> powers = headline->coefficients.size() == 3       ? std::vector<double>{0.0, 1.0, 2.0}
+                                         : headline->name.rfind("second", 0) == 0 ? std::vector<double>{0.0, 2.0}
+                                                                                  : std::vector<double>{0.0, 1.0};
+      for (std::size_t j = 0; j < powers.size(); ++j) sum += headline->coefficients[j] * std::pow(d, powers[j]);
+      return sum;
+    };
+    double lo = 0.0, hi = dx.back();
+    if (e_at(hi) > 0.0) {
+      for (int k = 0; k < 100; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (e_at(mid) > 0.0 ? hi : lo) = mid;
+      }
+      x.spacing_at_zero = 0.5 * (lo + hi);
+    }
+  }
   return x;
 }
 
@@ -373,7 +485,6 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
   for (const SphRun& p : plans) total += estimated_work(p);
   double done = 0.0;
   StudyResult result;
-  double peak_max = 0.0;
   for (SphRun& p : plans) {
     const std::string name = run_name(p);
     const bool first_series = p.settings.c0_factor == plans.front().settings.c0_factor &&
@@ -404,7 +515,6 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
       row.closest_gap = o.closest_gap;
       row.particles = static_cast<double>(r.particles);
       row.steps = static_cast<double>(r.steps);
-      peak_max = std::max(peak_max, o.peak_pressure);
       result.summary["reference_by_run"][name] = r.summary.value("reference", nlohmann::json::object());
     } catch (const NumericalError& e) {
       row.e = std::numeric_limits<double>::quiet_NaN();
@@ -417,78 +527,81 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
     result.rows.push_back(row);
   }
   if (progress) progress(1000, 1000);
-  result.extrapolations = extrapolate_series(result.rows);
-  // the summary: runs, the headline extrapolation, every series' fits, the reference on the matched models
-  nlohmann::json& s = result.summary;
-  const nlohmann::json meta = io::build_metadata();
-  for (const auto& [k, v] : meta.items()) s[k] = v;
-  s["command"] = "pendular sph-study";
-  s["case"] = to_json(plans.front().c);
-  s["v0"] = plans.front().v0;
-  s["St"] = stokes_number(plans.front().c, plans.front().v0);
-  s["sph"] = settings_json(plans.front());
-  s["peak_pressure_max"] = peak_max;
-  s["runs"] = nlohmann::json::array();
-  for (const StudyRow& r : result.rows) {
-    s["runs"].push_back({{"spacing", r.spacing},
-                         {"c0_factor", r.c0_factor},
-                         {"density_scale", r.density_scale},
-                         {"e", std::isnan(r.e) ? nlohmann::json() : nlohmann::json(r.e)},
-                         {"outcome", r.outcome},
-                         {"peak_pressure", r.peak_pressure},
-                         {"peak_pressure_gap", r.peak_pressure_gap},
-                         {"closest_gap", r.closest_gap},
-                         {"particles", r.particles},
-                         {"steps", r.steps},
-                         {"wall_s", r.wall_s},
-                         {"folder", r.folder}});
-  }
-  s["extrapolations"] = nlohmann::json::array();
-  for (const Extrapolation& x : result.extrapolations) {
-    nlohmann::json fits = nlohmann::json::array();
-    for (const ExtrapolationFit& f : x.fits) fits.push_back(fit_json(f));
-    s["extrapolations"].push_back({{"c0_factor", x.c0_factor},
-                                   {"density_scale", x.density_scale},
-                                   {"e0", x.e0},
-                                   {"sigma", x.sigma},
-                                   {"from_fit", x.headline},
-                                   {"fits", fits}});
-  }
-  s["extrapolation_rule"] =
-      "per (C0, k) series of rebounds: e0 of the first-order fit on all points if defensible (rms residual at most "
-      "twice the best all-points fit's, or below 0.002), else of the defensible all-points fit with the smallest "
-      "residual; sigma = max(its standard error, the largest distance of a defensible fit's e0 from it); the fits "
-      "on the finest points are always defensible";
-  if (const Extrapolation* best = headline(result.extrapolations)) {
-    const Extrapolation* h = best;
-    s["e_extrapolated"] = h->e0;
-    s["e_extrapolated_sigma"] = h->sigma;
-    s["e_extrapolated_series"] = {{"c0_factor", h->c0_factor}, {"density_scale", h->density_scale}};
-  } else {
-    s["e_extrapolated"] = nullptr;
-    s["e_extrapolated_sigma"] = nullptr;
-  }
-  // the reference on the matched models of the finest rebound of the headline series
-  s["reference"] = nlohmann::json::object();
-  const Extrapolation* h = headline(result.extrapolations);
-  double finest_rebound = std::numeric_limits<double>::infinity();
-  for (const StudyRow& r : result.rows) {
-    const std::string name = r.folder.substr(5);
-    const bool in_series = !h || (r.c0_factor == h->c0_factor && r.density_scale == h->density_scale);
-    if (in_series && r.outcome != "failed" && r.spacing < finest_rebound && s["reference_by_run"].contains(name)) {
-      finest_rebound = r.spacing;
-      s["reference"] = s["reference_by_run"][name];
-      s["reference_run"] = name;
+  const SphRun& first = plans.front();
+  StudyContext ctx;
+  ctx.case_json = to_json(first.c);
+  ctx.sph_json = settings_json(first);
+  ctx.v0 = first.v0;
+  ctx.St = stokes_number(first.c, first.v0);
+  ctx.glass_transition_pressure = first.c.model.glass_transition_pressure;
+  ctx.film_thickness = first.c.liquid.film_thickness;
+  ctx.zoom = std::min(first.spec.domain_radius, 8.0 * std::sqrt(first.spec.radius * first.c.liquid.film_thickness));
+  ctx.frame_folders = frame_folders;
+  ctx.reference_by_run = result.summary.value("reference_by_run", nlohmann::json::object());
+  ctx.failures = result.summary.value("failures", nlohmann::json::object());
+  finish_study(folder, result, ctx);
+  return result;
+}
+
+StudyResult reanalyse_study(const std::filesystem::path& folder) {
+  const std::filesystem::path csv = folder / "study.csv", json = folder / "study.json";
+  for (const auto& f : {csv, json}) {
+    if (!std::filesystem::is_regular_file(f)) {
+      throw InputError(fmt::format("--reanalyse {}: {} is missing (not a study folder)", folder.string(), f.string()));
     }
   }
-  io::write_table((folder / "study.csv").string(), io::row_table(result.rows, study_schema(), s));
-  io::write_table((folder / "study.h5").string(), io::row_table(result.rows, study_schema(), s));
-  {
-    io::AtomicFile f(folder / "study.json");
-    std::ofstream(f.temp()) << s.dump(2) << '\n';
-    f.commit();
+  nlohmann::json old;
+  try {
+    old = nlohmann::json::parse(std::ifstream(json));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("--reanalyse: {} is not JSON: {}", json.string(), e.what()));
   }
-  write_plots(folder, result, plans, frame_folders);
+  const io::Table table = io::read_table(csv.string());
+  auto column = [&](const std::string& name) -> const io::Column& {
+    for (const io::Column& c : table.columns) {
+      if (c.name == name) return c;
+    }
+    throw InputError(fmt::format("--reanalyse: {} has no column {}", csv.string(), name));
+  };
+  StudyResult result;
+  for (std::size_t i = 0; i < table.rows(); ++i) {
+    auto num = [&](const char* name) { return std::get<std::vector<double>>(column(name).values).at(i); };
+    auto text = [&](const char* name) { return std::get<std::vector<std::string>>(column(name).values).at(i); };
+    StudyRow r;
+    r.spacing = num("spacing");
+    r.c0_factor = num("c0_factor");
+    r.density_scale = num("density_scale");
+    r.e = num("e");
+    r.outcome = text("outcome");
+    r.peak_pressure = num("peak_pressure");
+    r.peak_pressure_gap = num("peak_pressure_gap");
+    r.closest_gap = num("closest_gap");
+    r.particles = num("particles");
+    r.steps = num("steps");
+    r.wall_s = num("wall_s");
+    r.folder = text("folder");
+    result.rows.push_back(r);
+  }
+  if (result.rows.empty()) throw InputError(fmt::format("--reanalyse: {} has no runs", csv.string()));
+  StudyContext ctx;
+  ctx.case_json = old.at("case");
+  ctx.sph_json = old.at("sph");
+  ctx.v0 = old.at("v0");
+  ctx.St = old.at("St");
+  ctx.glass_transition_pressure = ctx.case_json.at("model").at("glass_transition_pressure");
+  ctx.film_thickness = ctx.case_json.at("liquid").at("film_thickness");
+  const double radius = ctx.case_json.at("sphere").at("radius");
+  ctx.zoom = std::min(ctx.sph_json.at("domain_radius").get<double>(), 8.0 * std::sqrt(radius * ctx.film_thickness));
+  ctx.reference_by_run = old.value("reference_by_run", nlohmann::json::object());
+  ctx.failures = old.value("failures", nlohmann::json::object());
+  const StudyRow& first = result.rows.front();
+  for (const StudyRow& r : result.rows) {
+    if (r.c0_factor == first.c0_factor && r.density_scale == first.density_scale &&
+        std::filesystem::exists(folder / r.folder / "frame_0.csv")) {
+      ctx.frame_folders.push_back(r.folder);
+    }
+  }
+  finish_study(folder, result, ctx);
   return result;
 }
 

@@ -6,6 +6,8 @@
 /// spacing, the peak pressure against the spacing beside P_gt, pressure fields at five moments).
 #include <cstddef>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -58,6 +60,9 @@ struct ExtrapolationFit {
 struct Extrapolation {
   double c0_factor = 0.0, density_scale = 0.0;
   double e0 = 0.0, sigma = 0.0;
+  /// e0 < 0: the spacing below which the fit's e vanishes (the SPH would agglomerate there);
+  /// NaN otherwise.
+  double spacing_at_zero = std::numeric_limits<double>::quiet_NaN();
   std::string headline;  ///< the fit e0 comes from
   std::vector<ExtrapolationFit> fits;
 };
@@ -82,5 +87,10 @@ using StudyProgress = std::function<void(std::size_t done, std::size_t total)>;
 /// message; the study goes on.
 StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& folder,
                       const StudyProgress& progress = {});
+
+/// The analysis of a study already run into `folder` again, from its study.csv, study.json and
+/// runs/ (the extrapolation, summary and plots as run_study makes them now), without rerunning.
+/// InputError names what is missing or unreadable.
+StudyResult reanalyse_study(const std::filesystem::path& folder);
 
 }  // namespace pendular::sph

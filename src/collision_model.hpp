@@ -193,10 +193,10 @@ class CollisionModel {
   double start_gap_;
   kernels::HertzParams hertz_;
   kernels::KuwabaraKonoParams kuwabara_kono_{};  ///< contact = kuwabara-kono: A calibrated to e_dry
-  bool effects_on_;               ///< any of [model.effects] switched on
-  EffectContext effect_context_;  ///< what the effects' hooks read
-  bool viscous_below_min_;        ///< the law acts below h_min and in contact (washino)
-  bool dry_;                      ///< the law has no force (none)
+  bool effects_on_;                              ///< any of [model.effects] switched on
+  EffectContext effect_context_;                 ///< what the effects' hooks read
+  bool viscous_below_min_;                       ///< the law acts below h_min and in contact (washino)
+  bool dry_;                                     ///< the law has no force (none)
   // the bridge (capillary, bridge-stretch), fixed by the case
   double bridge_volume_ = 0.0;  ///< V = c_V pi r* h0^2 [m^3]
   double rupture_gap_ = 0.0;    ///< S_c [m]

@@ -42,7 +42,6 @@ struct DriverDeleter {
   void operator()(gsl_odeiv2_driver* d) const noexcept { gsl_odeiv2_driver_free(d); }
 };
 
-
 /// The dry contact of `params` from x' = 1 to its end (q back to 0, or the clipped force back to 0);
 /// returns the realised restitution.
 double dry_restitution(DryParams params, bool limited) {
@@ -117,8 +116,8 @@ double kuwabara_kono_dissipation(double e_dry, bool limited, double hertz_time) 
       lo *= 2.0;
       if (lo > 1e4) throw NumericalError(fmt::format("kuwabara-kono: no dissipation realises e_dry = {}", e_dry));
     }
-    b = gsl::brent_root([&](double x) { return kuwabara_kono_restitution(x, limited) - e_dry; }, hi, lo, 1e-15,
-                        1e-14, "kuwabara-kono calibration");
+    b = gsl::brent_root([&](double x) { return kuwabara_kono_restitution(x, limited) - e_dry; }, hi, lo, 1e-15, 1e-14,
+                        "kuwabara-kono calibration");
     std::lock_guard lock(mutex);
     cache.emplace(std::make_pair(e_dry, limited), b);
   }

@@ -245,6 +245,9 @@ TEST(Cli, SphRunAndBadInput) {
         Bad{"sph.cavitation_pressure=5", "sph.cavitation_pressure = 5"}, Bad{"sph.threads=-1", "sph.threads = -1"},
         Bad{"sph.motion=prescribed", "sph.stage"}, Bad{"sph.end_time=-1", "sph.end_time = -1"},
         Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
+        Bad{"sph.ring_radius=1e-6 --set sph.ring_pitch=1e-4", "sph.ring_radius = 1e-06"},
+        Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=4e-5", "sph.ring_pitch = 4e-05"},
+        Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=1e-4 --set sph.start=lubrication", "sph.start"},
         // resources are estimated and refused before anything is allocated
         Bad{"sph.spacing=1e-7", "sph.max_particles"}, Bad{"sph.spacing=1e-12", "particles"}}) {
     const Result bad = run(base + " --set " + b.set + " --out " + bad_folder);
@@ -310,6 +313,14 @@ TEST(Cli, SphStudy) {
                         "runs/sph_dx28um_c600_k10/frame_4.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(folder) / f)) << f;
   }
+  // the analysis again from the folder alone gives the same figures
+  const Result again = run("sph-study --reanalyse " + folder + " --json", false);
+  ASSERT_EQ(again.status, 0) << again.out;
+  const auto j2 = nlohmann::json::parse(again.out);
+  EXPECT_EQ(j2["e_extrapolated"], j["e_extrapolated"]);
+  EXPECT_EQ(j2["e_extrapolated_sigma"], j["e_extrapolated_sigma"]);
+  EXPECT_EQ(j2["runs"].size(), 2u);
+  EXPECT_EQ(run("sph-study --reanalyse " + folder + "_missing").status, 2);
   const std::string bad_folder = folder + "_bad";
   std::filesystem::remove_all(bad_folder);
   for (const std::string bad : {" --spacings 28e-6,28e-6", " --spacings 1e-3", " --spacings 28e-6 --c0-factors 2",

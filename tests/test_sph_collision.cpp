@@ -100,3 +100,40 @@ TEST(SphStudy, ExtrapolationOfExactSeries) {
 }
 
 }  // namespace
+
+namespace {
+
+// The ringed sphere's geometry: its lowest point is the axis cap's tip, r_m below the smooth
+// sphere; between rings the sphere itself; and the lattice of the set-up puts no fluid inside it
+// and boundary particles only inside it.
+TEST(SphRings, GeometryAndLattice) {
+  SphereGapSpec spec = film_spec(true);
+  spec.gap = 110e-6;
+  spec.ring_radius = 32.5e-6;
+  spec.ring_pitch = 97.5e-6;
+  spec.numerics.spacing = 8e-6;
+  const RingedSphere body(spec);
+  EXPECT_NEAR(body.surface_height(0.0, 0.0), spec.gap - spec.ring_radius, 1e-12);
+  const double between = 0.5 * spec.ring_pitch;  // halfway to the next ring: the smooth sphere
+  EXPECT_NEAR(body.surface_height(between, 0.0),
+              spec.gap + spec.radius - std::sqrt(spec.radius * spec.radius - between * between), 1e-12);
+  EXPECT_NEAR(body.surface_height(0.0, -5e-6), spec.gap - spec.ring_radius - 5e-6, 1e-12);  // moves with it
+  EXPECT_NEAR(body.signed_distance(Vec<2>(0.0, spec.gap - spec.ring_radius - 1e-6), 0.0), 1e-6, 1e-12);
+  const System<2> s = sphere_gap(spec);
+  std::size_t fluid = 0, walls = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    const double d = body.signed_distance(s.x[i], 0.0);
+    if (s.body[i] < 0) {
+      ++fluid;
+      EXPECT_GT(d, 0.0) << "fluid inside the body at " << s.x[i].transpose();
+    } else {
+      ++walls;
+      EXPECT_LT(d, 0.0) << "wall outside the body at " << s.x[i].transpose();
+      EXPECT_NEAR(s.depth[i], -d, 1e-12);
+    }
+  }
+  EXPECT_GT(fluid, 1000u);
+  EXPECT_GT(walls, 500u);
+}
+
+}  // namespace
