@@ -22,14 +22,18 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 
-execute_process(COMMAND git describe --always --dirty
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE PENDULAR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT PENDULAR_GIT_REVISION)
-  set(PENDULAR_GIT_REVISION "unknown")
-endif()
-configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular/version.hpp @ONLY)
+# The revision in every output's metadata: the version header is rewritten at each build from
+# `git describe` (cmake/git_revision.cmake), so a commit after configuring is not missed.
+set(PENDULAR_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/pendular/version.hpp)
+set(PENDULAR_REVISION_ARGS -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+    -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/src/version.hpp.in -DOUTPUT=${PENDULAR_VERSION_HEADER}
+    -DPROJECT_VERSION=${PROJECT_VERSION} -DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}
+    -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${PENDULAR_REVISION_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_revision.cmake)
+add_custom_target(pendular_revision
+                  COMMAND ${CMAKE_COMMAND} ${PENDULAR_REVISION_ARGS} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_revision.cmake
+                  BYPRODUCTS ${PENDULAR_VERSION_HEADER}
+                  COMMENT "pendular: the source revision")
 
 # The layers, bottom up (README, "Layout"): the model, the integrators, the sweeps over St, the
 # SPH film and the validation studies, and the command layer on top.

@@ -17,6 +17,7 @@ add_library(pendular_core
   io/restitution_plot.cpp
 )
 add_library(pendular::core ALIAS pendular_core)
+add_dependencies(pendular_core pendular_revision)  # the version header of io/metadata.cpp
 target_include_directories(pendular_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/..
   ${CMAKE_BINARY_DIR}/generated)

@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""The SPH collision study of the seed's smooth steel pair (cases/sph-seed.toml, v0 = 0.205 m/s):
+e against the particle spacing at the seed's C0 = 600 v0, against C0 (150 to 1200 v0) and against
+the density scale k, the thin-film threshold, the start-up field and the contact law, each beside
+the reference solver on the matched models. Runs `pendular sph-study` once per series (`run`), or
+collects series already run (`collect`) into validation/studies/results/ as files whose names
+begin with sph_, with a table of every run (sph_collision_runs.md) and the summary
+(sph_collision_summary.json).
+
+    python3 validation/studies/sph_collision_study.py run --pendular build/app/pendular --out /tmp/sph-studies [--jobs 2]
+    python3 validation/studies/sph_collision_study.py collect --from /tmp/sph-studies
+
+One core per study (r-z collisions are below the size where threads pay); `--jobs 2` runs the long
+spacing series beside the others. The spacing series dominates: about an hour at 5 um.
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, '..', '..'))
+CASE = os.path.join(ROOT, 'cases', 'sph-seed.toml')
+RESULTS = os.path.join(HERE, 'results')
+V0 = '0.205'
+
+# name: the arguments of `pendular sph-study` beyond the case and the speed
+SERIES = {
+    'spacing': ['--spacings', '20e-6,15e-6,10e-6,7.5e-6,5e-6'],
+    'c0': ['--spacings', '20e-6,15e-6,10e-6', '--c0-factors', '300,1200'],
+    'c0low': ['--spacings', '15e-6', '--c0-factors', '150'],
+    'k': ['--spacings', '15e-6', '--density-scales', '1,3'],
+    'thin0.25': ['--spacings', '15e-6', '--set', 'sph.thin_film_gap=0.25'],
+    'thin1.0': ['--spacings', '15e-6', '--set', 'sph.thin_film_gap=1.0'],
+    'rest': ['--spacings', '15e-6', '--set', 'sph.start=rest'],
+    'contact-kuwabara-kono': ['--spacings', '15e-6', '--set', 'model.contact=kuwabara-kono'],
+    'contact-instantaneous': ['--spacings', '15e-6', '--set', 'model.contact=instantaneous'],
+}
+# the folder each series was written to by the first run of this study (kept so that `collect`
+# reads them as they were made)
+FOLDERS = {'spacing': 'main', 'c0': 'c0', 'c0low': 'c0low', 'k': 'k', 'thin0.25': 'thin0.25',
+           'thin1.0': 'thin1.0', 'rest': 'rest', 'contact-kuwabara-kono': 'contact-kuwabara-kono',
+           'contact-instantaneous': 'contact-instantaneous'}
+
+
+def run_series(pendular, out, name):
+    folder = os.path.join(out, FOLDERS[name])
+    command = [pendular, 'sph-study', CASE, '--v0', V0] + SERIES[name] + ['--out', folder, '--quiet']
+    subprocess.run(command, check=True)
+    return name
+
+
+def collect(source):
+    os.makedirs(RESULTS, exist_ok=True)
+    rows, summary = [], {'case': os.path.relpath(CASE, ROOT), 'v0': float(V0), 'series': {}}
+    for name, folder in FOLDERS.items():
+        study = os.path.join(source, folder)
+        path = os.path.join(study, 'study.json')
+        if not os.path.exists(path):
+            print(f'{name}: no study in {study}', file=sys.stderr)
+            continue
+        with open(path) as f:
+            s = json.load(f)
+        prefix = 'sph_seed_' + name.replace('.', 'p').replace('-', '_')
+        shutil.copy(os.path.join(study, 'study.csv'), os.path.join(RESULTS, prefix + '_study.csv'))
+        shutil.copy(path, os.path.join(RESULTS, prefix + '_study.json'))
+        for plot in ('sph_e.png', 'sph_pressure.png', 'sph_fields.png'):
+            if name == 'spacing' and os.path.exists(os.path.join(study, plot)):
+                shutil.copy(os.path.join(study, plot), os.path.join(RESULTS, 'sph_seed_' + plot[4:]))
+        entry = {'command': f"pendular sph-study cases/sph-seed.toml --v0 {V0} " + ' '.join(SERIES[name]),
+                 'revision': s.get('git_revision', s.get('revision')), 'runs': s['runs'],
+                 'e_extrapolated': s.get('e_extrapolated'), 'e_extrapolated_sigma': s.get('e_extrapolated_sigma'),
+                 'e_extrapolated_unclipped': s.get('e_extrapolated_unclipped'),
+                 'e_vanishes_below_spacing': s.get('e_vanishes_below_spacing'),
+                 'extrapolations': s.get('extrapolations'), 'reference': s.get('reference')}
+        summary['series'][name] = entry
+        for run in s['runs']:
+            folder_name = run['folder'][5:]
+            ref = s.get('reference_by_run', {}).get(folder_name, {})
+            rows.append((name, run, ref))
+    with open(os.path.join(RESULTS, 'sph_collision_summary.json'), 'w') as f:
+        json.dump(summary, f, indent=2)
+        f.write('\n')
+    refs = ['case', 'case_with_cavitation', 'constant_at_force_departure',
+            'constant_at_thin_film_gap_with_cavitation', 'glass_transition_at_peak_pressure', 'rigid_film']
+    with open(os.path.join(RESULTS, 'sph_collision_runs.md'), 'w') as f:
+        f.write('# SPH collisions of the seed pair at v0 = 0.205 m/s, and the reference on the matched models\n\n')
+        f.write('Made by validation/studies/sph_collision_study.py; e of the reference solver (truncated law at the '
+                'SPH domain radius, the case\'s contact) with: the case\'s P_gt = 9 MPa; the same with the '
+                'cavitation effect at 1 atm; a constant h_min at the gap where the SPH force fell 10 % below the '
+                'law; h_min at the thin-film gap with cavitation; P_gt = the SPH\'s peak pressure; no h_min.\n\n')
+        f.write('| series | dx [um] | C0/v0 | k | e (SPH) | outcome | peak p [MPa] | closest gap [um] | wall [s] | '
+                + ' | '.join(refs) + ' |\n')
+        f.write('|' + '---|' * (9 + len(refs)) + '\n')
+        for name, run, ref in rows:
+            e = run['e']
+            cells = [name, f"{run['spacing'] * 1e6:.3g}", f"{run['c0_factor']:g}", f"{run['density_scale']:g}",
+                     '—' if e is None else f'{e:.4f}', run['outcome'], f"{run['peak_pressure'] * 1e-6:.3g}",
+                     f"{run['closest_gap'] * 1e6:.3g}", f"{run['wall_s']:.0f}"]
+            for r in refs:
+                cells.append(f"{ref[r]['e']:.3f}" if r in ref and 'e' in ref[r] else '—')
+            f.write('| ' + ' | '.join(cells) + ' |\n')
+    print(f'collected {len(rows)} runs into {RESULTS}')
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest='what', required=True)
+    r = sub.add_parser('run')
+    r.add_argument('--pendular', required=True)
+    r.add_argument('--out', required=True)
+    r.add_argument('--jobs', type=int, default=1)
+    c = sub.add_parser('collect')
+    c.add_argument('--from', dest='source', required=True)
+    args = parser.parse_args()
+    if args.what == 'run':
+        names = list(SERIES)
+        with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            for done in pool.map(lambda n: run_series(args.pendular, args.out, n), names):
+                print(f'{done}: done', file=sys.stderr)
+        collect(args.out)
+    else:
+        collect(args.source)
+
+
+if __name__ == '__main__':
+    main()
