@@ -119,6 +119,19 @@ double max_fluid_pressure(const Solver<D>& s) {
   return p;
 }
 
+/// The mean pressure of the fluid within `radius` of the axis (0 when none is there).
+double centre_pressure(const Solver<2>& s, double radius) {
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < s.fluid_count(); ++i) {
+    if (s.position(i)[0] < radius) {
+      sum += s.pressure(i);
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
 /// The sphere now, with the truncated law (the reference columns are filled after the run).
 template <int D>
 BodyRow body_row(const SphRun& run, const Solver<D>& s) {
@@ -288,6 +301,7 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       solver.set_body_velocity(0, Vec<2>(0.0, -run.c.restitution_dry * v[1]));
     }
     const double v_sep = separation_speed(), p_max = max_fluid_pressure(solver);
+    out.peak_centre_pressure = std::max(out.peak_centre_pressure, centre_pressure(solver, 2.0 * run.spec.numerics.spacing));
     if (p_max > out.peak_pressure) {
       out.peak_pressure = p_max;
       out.peak_pressure_gap = h;
@@ -473,6 +487,7 @@ void add_collision_summary(const SphRun& run, const CollisionReadout& o, nlohman
   summary["peak_pressure"] = o.peak_pressure;
   summary["peak_pressure_gap"] = o.peak_pressure_gap;
   summary["peak_pressure_time"] = o.peak_pressure_time;
+  summary["peak_centre_pressure"] = o.peak_centre_pressure;
   summary["closest_gap"] = o.closest_gap;
   summary["max_overlap"] = o.max_overlap;
   summary["contact_duration"] = o.contact_duration;

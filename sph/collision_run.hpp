@@ -40,6 +40,10 @@ struct CollisionReadout {
   double peak_pressure = 0.0;       ///< [Pa] the largest fluid pressure of the run
   double peak_pressure_gap = 0.0;   ///< [m] the gap then
   double peak_pressure_time = 0.0;  ///< [s]
+  /// [Pa] the largest mean pressure of the fluid within two spacings of the axis: the film's
+  /// central pressure, where the Reynolds pressure peaks (peak_pressure is one particle's, and
+  /// carries the compression spikes of particles squeezed before they leave a thin film)
+  double peak_centre_pressure = 0.0;
   double closest_gap = 0.0;         ///< [m] the smallest gap of the smooth surfaces (negative: overlap)
   double max_overlap = 0.0;         ///< [m] of the solid contact (with rings: of the ring tips)
   double contact_duration = 0.0;    ///< [s] time in solid contact

@@ -218,7 +218,10 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
           "set xlabel 'SPH particle spacing [um]'\nset ylabel 'peak film pressure [MPa]'\nset key top right\n"
           "set xrange [0:*]\nset yrange [0:*]\n"
        << fmt::format(
-              "plot 'study.csv' using ($1*1e6):($6 > 0 ? $6*1e-6 : 1/0) with points pt 7 ps 1.3 title 'SPH', "
+              "plot 'study.csv' using ($1*1e6):($6 > 0 ? $6*1e-6 : 1/0) with points pt 7 ps 1.3 "
+              "title 'SPH, largest particle pressure', "
+              "'' using ($1*1e6):($13 > 0 ? $13*1e-6 : 1/0) with points pt 5 ps 1.3 "
+              "title 'SPH, film centre (mean within 2 dx of the axis)', "
               "{} with lines dt 2 title 'P_gt of the case ({:.3g} MPa)'\n",
               p_gt * 1e-6, p_gt * 1e-6);
   }
@@ -287,6 +290,9 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
                          {"outcome", r.outcome},
                          {"peak_pressure", r.peak_pressure},
                          {"peak_pressure_gap", r.peak_pressure_gap},
+                         {"peak_centre_pressure", std::isnan(r.peak_centre_pressure)
+                                                      ? nlohmann::json()
+                                                      : nlohmann::json(r.peak_centre_pressure)},
                          {"closest_gap", r.closest_gap},
                          {"particles", r.particles},
                          {"steps", r.steps},
@@ -362,7 +368,9 @@ const io::RowSchema<StudyRow>& study_schema() {
       {"particles", "-", "particles at the end (fluid and walls)", &StudyRow::particles},
       {"steps", "-", "time steps", &StudyRow::steps},
       {"wall_s", "s", "wall-clock time of the run", &StudyRow::wall_s},
-      {"folder", "-", "the run's results, relative to the study's folder", &StudyRow::folder}};
+      {"folder", "-", "the run's results, relative to the study's folder", &StudyRow::folder},
+      {"peak_centre_pressure", "Pa", "largest mean pressure of the fluid within two spacings of the axis",
+       &StudyRow::peak_centre_pressure}};
   return schema;
 }
 
@@ -512,6 +520,7 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
       row.outcome = o.rebound ? "rebound" : "agglomerated";
       row.peak_pressure = o.peak_pressure;
       row.peak_pressure_gap = o.peak_pressure_gap;
+      row.peak_centre_pressure = o.peak_centre_pressure;
       row.closest_gap = o.closest_gap;
       row.particles = static_cast<double>(r.particles);
       row.steps = static_cast<double>(r.steps);
@@ -580,6 +589,9 @@ StudyResult reanalyse_study(const std::filesystem::path& folder) {
     r.steps = num("steps");
     r.wall_s = num("wall_s");
     r.folder = text("folder");
+    const bool has_centre = std::any_of(table.columns.begin(), table.columns.end(),
+                                        [](const io::Column& c) { return c.name == "peak_centre_pressure"; });
+    r.peak_centre_pressure = has_centre ? num("peak_centre_pressure") : std::numeric_limits<double>::quiet_NaN();
     result.rows.push_back(r);
   }
   if (result.rows.empty()) throw InputError(fmt::format("--reanalyse: {} has no runs", csv.string()));

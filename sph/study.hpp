@@ -32,6 +32,7 @@ struct StudyRow {
   double peak_pressure = 0.0, peak_pressure_gap = 0.0, closest_gap = 0.0;
   double particles = 0.0, steps = 0.0, wall_s = 0.0;
   std::string folder;  ///< the run's results, relative to the study's folder
+  double peak_centre_pressure = 0.0;  ///< NaN in a study written before this column
 };
 const io::RowSchema<StudyRow>& study_schema();
 
