@@ -1,6 +1,7 @@
 #include "sph/collision_run.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -301,7 +302,8 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       solver.set_body_velocity(0, Vec<2>(0.0, -run.c.restitution_dry * v[1]));
     }
     const double v_sep = separation_speed(), p_max = max_fluid_pressure(solver);
-    out.peak_centre_pressure = std::max(out.peak_centre_pressure, centre_pressure(solver, 2.0 * run.spec.numerics.spacing));
+    out.peak_centre_pressure =
+        std::max(out.peak_centre_pressure, centre_pressure(solver, 2.0 * run.spec.numerics.spacing));
     if (p_max > out.peak_pressure) {
       out.peak_pressure = p_max;
       out.peak_pressure_gap = h;
@@ -502,6 +504,7 @@ template <int D>
 CollisionRunResult run_in(const SphRun& run, const std::filesystem::path& folder, const RunProgress& progress) {
   // everything that can refuse the input, before anything is written
   const CrossCheck x = cross_check(run);
+  const auto started = std::chrono::steady_clock::now();
   auto thin_removed = std::make_shared<long>(0);
   omp_set_num_threads(run.threads);
   Solver<D> solver = build_solver<D>(run, thin_removed);
@@ -530,6 +533,7 @@ CollisionRunResult run_in(const SphRun& run, const std::filesystem::path& folder
     r.collision->force_departure_gap = force_departure_gap(r.rows, run.c.liquid.film_thickness);
     add_collision_summary(run, *r.collision, r.summary);
   }
+  r.summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   r.steps = solver.statistics().steps;
   r.particles = solver.particle_count();
   r.fluid_particles = solver.fluid_count();

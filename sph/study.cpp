@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -283,21 +284,21 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
   s["peak_pressure_max"] = peak_max;
   s["runs"] = nlohmann::json::array();
   for (const StudyRow& r : result.rows) {
-    s["runs"].push_back({{"spacing", r.spacing},
-                         {"c0_factor", r.c0_factor},
-                         {"density_scale", r.density_scale},
-                         {"e", std::isnan(r.e) ? nlohmann::json() : nlohmann::json(r.e)},
-                         {"outcome", r.outcome},
-                         {"peak_pressure", r.peak_pressure},
-                         {"peak_pressure_gap", r.peak_pressure_gap},
-                         {"peak_centre_pressure", std::isnan(r.peak_centre_pressure)
-                                                      ? nlohmann::json()
-                                                      : nlohmann::json(r.peak_centre_pressure)},
-                         {"closest_gap", r.closest_gap},
-                         {"particles", r.particles},
-                         {"steps", r.steps},
-                         {"wall_s", r.wall_s},
-                         {"folder", r.folder}});
+    s["runs"].push_back(
+        {{"spacing", r.spacing},
+         {"c0_factor", r.c0_factor},
+         {"density_scale", r.density_scale},
+         {"e", std::isnan(r.e) ? nlohmann::json() : nlohmann::json(r.e)},
+         {"outcome", r.outcome},
+         {"peak_pressure", r.peak_pressure},
+         {"peak_pressure_gap", r.peak_pressure_gap},
+         {"peak_centre_pressure",
+          std::isnan(r.peak_centre_pressure) ? nlohmann::json() : nlohmann::json(r.peak_centre_pressure)},
+         {"closest_gap", r.closest_gap},
+         {"particles", r.particles},
+         {"steps", r.steps},
+         {"wall_s", r.wall_s},
+         {"folder", r.folder}});
   }
   s["extrapolations"] = nlohmann::json::array();
   for (const Extrapolation& x : result.extrapolations) {
@@ -552,8 +553,85 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
   return result;
 }
 
+namespace {
+
+/// A study whose run did not finish (no study.csv): its rows from the runs that wrote their
+/// summary.json, in the study's order; a run folder without one is listed as incomplete.
+StudyResult rows_from_runs(const std::filesystem::path& folder, StudyContext& ctx) {
+  StudyResult result;
+  nlohmann::json first;
+  for (const auto& entry : std::filesystem::directory_iterator(folder / "runs")) {
+    if (!entry.is_directory()) continue;
+    const std::string name = entry.path().filename().string();
+    const std::filesystem::path summary = entry.path() / "summary.json";
+    if (!std::filesystem::is_regular_file(summary)) {
+      ctx.failures[name] = "incomplete: the run did not finish (no summary.json)";
+      continue;
+    }
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(std::ifstream(summary));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("--reanalyse: {} is not JSON: {}", summary.string(), e.what()));
+    }
+    if (!j.contains("e")) continue;  // an approach run, not a collision
+    StudyRow r;
+    r.spacing = j.at("sph").at("spacing");
+    r.c0_factor = j.at("sph").at("c0_factor");
+    r.density_scale = j.at("sph").at("density_scale");
+    r.e = j.at("e");
+    r.outcome = j.at("outcome");
+    r.peak_pressure = j.at("peak_pressure");
+    r.peak_pressure_gap = j.at("peak_pressure_gap");
+    r.closest_gap = j.at("closest_gap");
+    r.peak_centre_pressure = j.value("peak_centre_pressure", std::numeric_limits<double>::quiet_NaN());
+    r.particles = j.at("statistics").at("particles");
+    r.steps = j.at("statistics").at("steps");
+    // the run's wall time, or (a run written before it was recorded) its files' times
+    if (j.contains("wall_s")) {
+      r.wall_s = j.at("wall_s");
+    } else {
+      const auto start = std::filesystem::last_write_time(entry.path() / "particles_0000.vtp");
+      r.wall_s = std::chrono::duration<double>(std::filesystem::last_write_time(summary) - start).count();
+    }
+    r.folder = "runs/" + name;
+    ctx.reference_by_run[name] = j.value("reference", nlohmann::json::object());
+    if (first.is_null()) first = j;
+    result.rows.push_back(r);
+  }
+  if (result.rows.empty()) throw InputError(fmt::format("--reanalyse: {}/runs has no finished runs", folder.string()));
+  std::sort(result.rows.begin(), result.rows.end(), [](const StudyRow& a, const StudyRow& b) {
+    return std::make_tuple(a.density_scale, a.c0_factor, -a.spacing) <
+           std::make_tuple(b.density_scale, b.c0_factor, -b.spacing);
+  });
+  ctx.case_json = first.at("case");
+  ctx.sph_json = first.at("sph");
+  ctx.v0 = first.at("v0");
+  ctx.St = first.at("St");
+  return result;
+}
+
+}  // namespace
+
 StudyResult reanalyse_study(const std::filesystem::path& folder) {
   const std::filesystem::path csv = folder / "study.csv", json = folder / "study.json";
+  if (!std::filesystem::is_regular_file(csv) && std::filesystem::is_directory(folder / "runs")) {
+    StudyContext ctx;
+    StudyResult result = rows_from_runs(folder, ctx);
+    ctx.glass_transition_pressure = ctx.case_json.at("model").at("glass_transition_pressure");
+    ctx.film_thickness = ctx.case_json.at("liquid").at("film_thickness");
+    const double radius = ctx.case_json.at("sphere").at("radius");
+    ctx.zoom = std::min(ctx.sph_json.at("domain_radius").get<double>(), 8.0 * std::sqrt(radius * ctx.film_thickness));
+    const StudyRow& lead = result.rows.front();
+    for (const StudyRow& r : result.rows) {
+      if (r.c0_factor == lead.c0_factor && r.density_scale == lead.density_scale &&
+          std::filesystem::exists(folder / r.folder / "frame_0.csv")) {
+        ctx.frame_folders.push_back(r.folder);
+      }
+    }
+    finish_study(folder, result, ctx);
+    return result;
+  }
   for (const auto& f : {csv, json}) {
     if (!std::filesystem::is_regular_file(f)) {
       throw InputError(fmt::format("--reanalyse {}: {} is missing (not a study folder)", folder.string(), f.string()));
