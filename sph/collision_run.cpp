@@ -309,9 +309,10 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       out.peak_pressure_gap = h;
       out.peak_pressure_time = solver.time();
     }
+    const double contact = contact_gap(run, solver.body(0).displacement[1]);
     out.closest_gap = std::min(out.closest_gap, h);
-    out.max_overlap = std::max(out.max_overlap, -contact_gap(run, solver.body(0).displacement[1]));
-    if (contact_gap(run, solver.body(0).displacement[1]) < 0.0) out.contact_duration += solver.time() - t_before;
+    out.max_overlap = std::max(out.max_overlap, -contact);
+    if (contact < 0.0) out.contact_duration += solver.time() - t_before;
     if (solver.time() >= next_row) {
       rows.push_back(body_row(run, solver));
       next_row += run.output_interval / 10.0;
