@@ -84,10 +84,16 @@ void add_collision_physics(const SphRun& run, System<2>& system, const std::shar
   if (run.settings.thin_film == ThinFilm::remove) {
     const double thin = run.settings.thin_film_gap * run.spec.numerics.spacing;
     auto body = std::make_shared<const RingedSphere>(run.spec);
-    system.keep_fluid = [outer = system.keep_fluid, body, thin, thin_removed](const Vec<2>& x,
-                                                                              const std::vector<RigidBody<2>>& bodies) {
+    // the local gap: the vertical one under the smooth sphere; with rings the distances to the body
+    // and to the mid-plane added (under a ring's flank the vertical gap overstates the gap)
+    const bool rings = run.spec.ring_radius > 0.0;
+    system.keep_fluid = [outer = system.keep_fluid, body, thin, thin_removed, rings](
+                            const Vec<2>& x, const std::vector<RigidBody<2>>& bodies) {
       if (!outer(x, bodies)) return false;
-      if (body->surface_height(x[0], bodies[0].displacement[1]) > thin) return true;
+      const double dz = bodies[0].displacement[1];
+      const double gap = rings ? std::min(body->surface_height(x[0], dz), body->signed_distance(x, dz) + x[1])
+                               : body->surface_height(x[0], dz);
+      if (gap > thin) return true;
       ++*thin_removed;
       return false;
     };
