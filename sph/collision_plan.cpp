@@ -106,7 +106,7 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
   else if (key == "spacing")
     s.spacing = number("0 < spacing <= a third of the gap [m]");
   else if (key == "c0_factor")
-    s.c0_factor = number(">= 10");
+    s.c0_factor = number(">= 100");
   else if (key == "h_ratio")
     s.h_ratio = number("1 <= h_ratio <= 2.5");
   else if (key == "delta")
@@ -189,7 +189,11 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   const double dx = s.spacing.value_or(H0 / 16.0);
   require(std::isfinite(dx) && dx > 0.0 && dx <= gap / 3.0 * (1.0 + 1e-12), "sph.spacing", dx,
           fmt::format("0 < spacing <= {} m (three particles across the gap to resolve)", gap / 3.0));
-  require(std::isfinite(s.c0_factor) && s.c0_factor >= 10.0, "sph.c0_factor", s.c0_factor, ">= 10");
+  // the thin film's radial flow reaches ~100 v0 (r V / 2h at the domain's edge and a gap of a few um),
+  // so the fluid is weakly compressible only above that; at 10 and 30 v0 the seed pair's collision
+  // diverged (20 um), from 150 v0 to 1200 v0 e is the same to 0.002 (15 um)
+  require(std::isfinite(s.c0_factor) && s.c0_factor >= 100.0, "sph.c0_factor", s.c0_factor,
+          ">= 100 (C0 must exceed the film's flow speed, ~100 v0 in the thin gap)");
   require(s.h_ratio >= 1.0 && s.h_ratio <= 2.5, "sph.h_ratio", s.h_ratio, "1 <= h_ratio <= 2.5");
   require(s.delta >= 0.0 && s.delta <= 1.0, "sph.delta", s.delta, "0 <= delta <= 1");
   require(std::isfinite(s.density_scale) && s.density_scale > 0.0, "sph.density_scale", s.density_scale, "> 0");

@@ -184,8 +184,10 @@ struct StudyContext {
 
 void write_plots(const std::filesystem::path& folder, const StudyResult& r, const StudyContext& ctx) {
   const std::vector<std::string>& frame_folders = ctx.frame_folders;
-  // e against the spacing per series, with each series' first-order extrapolation
-  {
+  // e against the spacing per series, with each series' first-order extrapolation (none without a finite e)
+  const bool any_e =
+      std::any_of(r.rows.begin(), r.rows.end(), [](const StudyRow& row) { return std::isfinite(row.e); });
+  if (any_e) {
     std::ofstream gp(folder / "sph_e.gp");
     gp << "# e against the SPH spacing per (C0, k) with the extrapolation to dx -> 0; written by pendular sph-study\n"
           "set datafile separator ','\nset datafile commentschars '#'\n"
@@ -207,8 +209,9 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
     plot.resize(plot.size() - 2);
     gp << plot << "\n";
     for (const Extrapolation& x : r.extrapolations) gp << fmt::format("0,{},{}\ne\n", x.e0, x.sigma);
+    gp.close();
+    io::run_gnuplot(folder, "sph_e.gp");
   }
-  io::run_gnuplot(folder, "sph_e.gp");
   // the peak film pressure against the spacing, beside the case's P_gt
   {
     const double p_gt = ctx.glass_transition_pressure;

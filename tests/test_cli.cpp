@@ -236,7 +236,7 @@ TEST(Cli, SphRunAndBadInput) {
   };
   for (const Bad& b :
        {Bad{"sph.spacing=1e-4", "sph.spacing = 0.0001"}, Bad{"sph.typo=1", "sph.typo"},
-        Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=2", "sph.c0_factor = 2"},
+        Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=30", "sph.c0_factor = 30"},
         Bad{"target.radius=0.01", "equal spheres"},
         Bad{"sph.asperity_radius=2e-5", "rough-plane-3d"},  // asperities need the 3D geometry
         Bad{"sph.geometry=rough-plane-3d --set sph.stage=approach --set sph.asperity_radius=1e-3",
@@ -323,7 +323,7 @@ TEST(Cli, SphStudy) {
   EXPECT_EQ(run("sph-study --reanalyse " + folder + "_missing").status, 2);
   const std::string bad_folder = folder + "_bad";
   std::filesystem::remove_all(bad_folder);
-  for (const std::string bad : {" --spacings 28e-6,28e-6", " --spacings 1e-3", " --spacings 28e-6 --c0-factors 2",
+  for (const std::string bad : {" --spacings 28e-6,28e-6", " --spacings 1e-3", " --spacings 28e-6 --c0-factors 50",
                                 " --spacings 28e-6 --density-scales -1", " --spacings 28e-6 --geometry cube"}) {
     const Result b = run(base + bad + " --out " + bad_folder);
     EXPECT_EQ(b.status, 2) << bad << "\n" << b.out;

@@ -39,11 +39,8 @@ SERIES = {
     'contact-kuwabara-kono': ['--spacings', '15e-6', '--set', 'model.contact=kuwabara-kono'],
     'contact-instantaneous': ['--spacings', '15e-6', '--set', 'model.contact=instantaneous'],
 }
-# the folder each series was written to by the first run of this study (kept so that `collect`
-# reads them as they were made)
-FOLDERS = {'spacing': 'main', 'c0': 'c0', 'c0low': 'c0low', 'k': 'k', 'thin0.25': 'thin0.25',
-           'thin1.0': 'thin1.0', 'rest': 'rest', 'contact-kuwabara-kono': 'contact-kuwabara-kono',
-           'contact-instantaneous': 'contact-instantaneous'}
+# the folder of each series under --out / --from
+FOLDERS = {name: name for name in SERIES}
 
 
 def run_series(pendular, out, name):
@@ -53,9 +50,9 @@ def run_series(pendular, out, name):
     return name
 
 
-def collect(source):
+def collect(source, made_by):
     os.makedirs(RESULTS, exist_ok=True)
-    rows, summary = [], {'case': os.path.relpath(CASE, ROOT), 'v0': float(V0), 'series': {}}
+    rows, summary = [], {'case': os.path.relpath(CASE, ROOT), 'v0': float(V0), 'made_by': made_by, 'series': {}}
     for name, folder in FOLDERS.items():
         study = os.path.join(source, folder)
         path = os.path.join(study, 'study.json')
@@ -71,7 +68,7 @@ def collect(source):
             if name == 'spacing' and os.path.exists(os.path.join(study, plot)):
                 shutil.copy(os.path.join(study, plot), os.path.join(RESULTS, 'sph_seed_' + plot[4:]))
         entry = {'command': f"pendular sph-study cases/sph-seed.toml --v0 {V0} " + ' '.join(SERIES[name]),
-                 'revision': s.get('git_revision', s.get('revision')), 'runs': s['runs'],
+                 'analysed_by': s.get('git_revision'), 'runs': s['runs'],
                  'e_extrapolated': s.get('e_extrapolated'), 'e_extrapolated_sigma': s.get('e_extrapolated_sigma'),
                  'e_extrapolated_unclipped': s.get('e_extrapolated_unclipped'),
                  'e_vanishes_below_spacing': s.get('e_vanishes_below_spacing'),
@@ -115,15 +112,16 @@ def main():
     r.add_argument('--jobs', type=int, default=1)
     c = sub.add_parser('collect')
     c.add_argument('--from', dest='source', required=True)
+    c.add_argument('--made-by', default='', help='what ran the series (commits), recorded in the summary')
     args = parser.parse_args()
     if args.what == 'run':
         names = list(SERIES)
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
             for done in pool.map(lambda n: run_series(args.pendular, args.out, n), names):
                 print(f'{done}: done', file=sys.stderr)
-        collect(args.out)
+        collect(args.out, args.pendular)
     else:
-        collect(args.source)
+        collect(args.source, args.made_by)
 
 
 if __name__ == '__main__':
