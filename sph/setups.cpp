@@ -157,6 +157,8 @@ double RingedSphere::signed_distance(const Vec<2>& x, double dz, Vec<2>* normal)
   return d;
 }
 
+const std::vector<Vec<2>>& RingedSphere::ring_centres() const noexcept { return rings_; }
+
 double RingedSphere::surface_height(double r, double dz) const {
   const double R = radius_;
   double z = r < R ? centre_z_ + dz - std::sqrt(R * R - r * r) : 1e300;
@@ -169,29 +171,61 @@ double RingedSphere::surface_height(double r, double dz) const {
 
 namespace {
 
-/// The r-z sphere with rings on a uniform lattice of spacing dx: fluid below the body out to the
-/// domain radius, boundary particles inside it within the kernel support of its surface.
+/// The r-z sphere with rings: fluid on a uniform lattice below the body, at least 0.4 dx from its
+/// surface; boundary particles on the layers of the sphere (arcs at R - (k + 1/2) dx) and of each
+/// ring section (circles at r_m - (k + 1/2) dx), one per dx of arc, kept where they lie inside the
+/// union 0.25 dx to the support deep and at least 0.6 dx from a point already kept (where the
+/// ring meets the sphere both layers cover the same ground). Layers along the surface, as the
+/// smooth sphere's: a lattice wall's first layer lies anywhere from 0 to dx deep, and fluid met
+/// it at the surface.
 void add_ringed_sphere(const SphereGapSpec& spec, System<2>& s) {
-  const double dx = spec.numerics.spacing, Rd = spec.domain_radius;
+  const double dx = spec.numerics.spacing, Rd = spec.domain_radius, R = spec.radius;
   const RingedSphere body(spec);
-  const double depth_max = wall_layers(spec.numerics) * dx;
+  const int layers = wall_layers(spec.numerics);
+  const double depth_max = layers * dx;
   const int columns = static_cast<int>(std::lround(Rd / dx));
   const double top = body.surface_height(Rd, 0.0) + body.ring_height() + depth_max;
   const int rows = static_cast<int>(std::ceil(top / dx));
   for (int i = 0; i < columns; ++i) {
     for (int j = 0; j < rows; ++j) {
       const Vec<2> p((i + 0.5) * dx, (j + 0.5) * dx);
-      Vec<2> n;
-      const double d = body.signed_distance(p, 0.0, &n);
-      if (d > 0.0) {
-        // below the smooth sphere: the gap, the valleys between rings and the crevices beside them
-        if (p[0] < spec.radius && p[1] < spec.gap + spec.radius - std::sqrt(spec.radius * spec.radius - p[0] * p[0])) {
-          s.add_fluid(p, dx * dx);
-        }
-      } else if (d > -depth_max) {
-        s.add_wall(p, dx * dx, 0, n, -d);
+      // below the smooth sphere (the gap, the valleys between rings, the crevices beside them)
+      const bool below = p[1] < spec.gap + R - std::sqrt(R * R - p[0] * p[0]);
+      if (below && body.signed_distance(p, 0.0) >= 0.4 * dx) s.add_fluid(p, dx * dx);
+    }
+  }
+  std::vector<Vec<2>> candidates;
+  const Vec<2> centre(0.0, spec.gap + R);
+  for (int k = 0; k < layers; ++k) {
+    const double Rk = R - (k + 0.5) * dx;
+    for (int j = 0;; ++j) {
+      const double theta = (j + 0.5) * dx / Rk;
+      if (Rk * std::sin(theta) > Rd) break;
+      candidates.emplace_back(Rk * std::sin(theta), centre[1] - Rk * std::cos(theta));
+    }
+  }
+  for (const Vec<2>& ring : body.ring_centres()) {
+    for (int k = 0; k < layers; ++k) {
+      const double rk = spec.ring_radius - (k + 0.5) * dx;
+      if (rk <= 0.0) break;
+      const int n = std::max(1, static_cast<int>(std::lround(2.0 * 3.141592653589793 * rk / dx)));
+      for (int j = 0; j < n; ++j) {
+        const double phi = 2.0 * 3.141592653589793 * (j + 0.5) / n;
+        candidates.emplace_back(ring[0] + rk * std::cos(phi), ring[1] + rk * std::sin(phi));
       }
     }
+  }
+  std::vector<Vec<2>> kept;
+  for (const Vec<2>& p : candidates) {
+    if (!(p[0] > 0.0 && p[0] <= Rd)) continue;
+    Vec<2> normal;
+    const double depth = -body.signed_distance(p, 0.0, &normal);
+    if (depth < 0.25 * dx || depth > depth_max) continue;
+    const bool crowded =
+        std::any_of(kept.begin(), kept.end(), [&](const Vec<2>& q) { return (q - p).squaredNorm() < 0.36 * dx * dx; });
+    if (crowded) continue;
+    kept.push_back(p);
+    s.add_wall(p, dx * dx, 0, normal, depth);
   }
 }
 

@@ -89,6 +89,8 @@ class RingedSphere {
   [[nodiscard]] double signed_distance(const Vec<2>& x, double dz, Vec<2>* normal = nullptr) const;
   /// The lowest z of the body at radius r (the local gap to the plane or mid-plane).
   [[nodiscard]] double surface_height(double r, double dz) const;
+  /// The ring sections' centres in the meridian half-plane r >= 0, at dz = 0.
+  [[nodiscard]] const std::vector<Vec<2>>& ring_centres() const noexcept;
   /// How far the rings reach below the smooth sphere (their radius; 0 smooth).
   [[nodiscard]] double ring_height() const noexcept { return ring_radius_; }
 
