@@ -10,6 +10,7 @@ add_library(pendular_core
   outcome.cpp
   outcome_builder.cpp
   io/table.cpp
+  io/csv.cpp
   io/metadata.cpp
   io/atomic_file.cpp
   io/file_hash.cpp

@@ -6,6 +6,7 @@ add_executable(unit_tests
   test_kernels.cpp
   test_damping.cpp
   test_table_io.cpp
+  test_csv.cpp
   test_descriptors.cpp
 )
 target_link_libraries(unit_tests PRIVATE pendular_sweep GTest::gtest_main pendular_warnings)

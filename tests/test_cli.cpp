@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -350,6 +352,30 @@ TEST(Cli, SynthesizeAndFit) {
   EXPECT_NE(r.out.find("model.effects.magic"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(bad));
   EXPECT_EQ(run("synthesize --design " + design + " --out " + temp_path("pendular_cli_syn.txt")).status, 2);
+}
+
+TEST(Cli, HostileSeriesNamesFitAndPlot) {
+  // a series name with a comma, quotes, a gnuplot quote and a line break: synthesize writes it
+  // quoted, fit reads it back and its plot's key shows it
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string design = (dir / "pendular_cli_hostile.toml").string();
+  std::ofstream(design) << "seed = 5\n[noise]\nfps = 5000\nsigma_x = 50e-6\n"
+                           "[[series]]\nname = \"a,b \\\"q\\\" it's\"\npreset = \"stainless-steel-smooth\"\nv0 = [0.2, "
+                           "0.6]\npoints = 6\n"
+                           "[[series]]\nname = \"#two\\nlines\"\npreset = \"stainless-steel-smooth\"\nv0 = [0.2, "
+                           "0.6]\npoints = 6\n";
+  const std::string out = temp_path("pendular_cli_hostile.csv");
+  ASSERT_EQ(json_of("synthesize --design " + design + " --out " + out)["rows"], 12);
+  const std::string plot = temp_path("pendular_cli_hostile_plot_" + std::to_string(::getpid()));
+  const Result r = run("fit --data " + out + " --param glass_transition_pressure --per-series --plot " + plot);
+  ASSERT_EQ(r.status, 0) << r.out;
+  if (std::system("command -v gnuplot > /dev/null") == 0) {
+    EXPECT_GT(std::filesystem::file_size(std::filesystem::path(plot) / "fit.png"), 1000u);  // not an empty image
+  }
+  std::ifstream script(std::filesystem::path(plot) / "fit.gp");
+  const std::string text((std::istreambuf_iterator<char>(script)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("title 'a,b \"q\" it''s'"), std::string::npos) << text;
+  EXPECT_NE(text.find("title '#two lines'"), std::string::npos) << text;
 }
 
 TEST(Cli, DiscrepancyJsonKeysAndReport) {

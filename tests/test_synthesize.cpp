@@ -111,6 +111,20 @@ TEST(Synthesize, WrittenFileReadsBackAsMeasuredData) {
   }
 }
 
+TEST(Synthesize, HostileSeriesNamesReadBack) {
+  Design d = read_design(write_design("pendular_syn_hostile.toml", one_speed));
+  d.series[0].points = 3;
+  for (const std::string name : {"a,b", "say \"hi\"", "two\nlines", " padded ", "#hash", "µm ∅"}) {
+    d.series[0].name = name;
+    const auto rows = synthesize(d);
+    const std::string path = (std::filesystem::temp_directory_path() / "pendular_syn_hostile.csv").string();
+    write_measurements(path, rows, d);
+    const auto back = read_measurements(path);
+    ASSERT_EQ(back.size(), rows.size()) << name;
+    for (const Measurement& m : back) EXPECT_EQ(m.series, name);
+  }
+}
+
 TEST(Synthesize, BadDesignsAreRefusedByName) {
   auto error_of = [](const std::string& text) {
     try {

@@ -53,3 +53,15 @@ TEST(TableIO, MissingFolderIsBadInputAndWritesNothing) {
   EXPECT_THROW(io::write_table("/tmp/pendular-no-such-dir/t.csv", sample()), InputError);
   EXPECT_FALSE(std::filesystem::exists("/tmp/pendular-no-such-dir"));
 }
+
+TEST(TableIO, HostileTextRoundTripsThroughCsvAndHdf5) {
+  io::Table t = sample();
+  const std::vector<std::string> names = {"a,b", "say \"hi\"", "two\nlines", " padded ", "#hash", "µm ∅"};
+  t.columns = {{"label", "-", "text", names}, {"x", "-", "number", std::vector<double>(names.size(), 0.25)}};
+  t.metadata = {{"case_name", "a,b\n# not a comment"}, {"case", {{"name", "x\"y"}}}};
+  for (const char* ext : {".csv", ".h5"}) {
+    const auto path = (std::filesystem::temp_directory_path() / (std::string("pendular_hostile") + ext)).string();
+    io::write_table(path, t);
+    expect_same(t, io::read_table(path));
+  }
+}

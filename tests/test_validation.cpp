@@ -59,6 +59,34 @@ TEST(MeasuredData, BadFilesNameTheProblem) {
   const std::string bad_e = with_header("s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,1.4,\n");
   EXPECT_NE(message(bad_e).find("e = 1.4"), std::string::npos);
   EXPECT_NE(message(with_header("")).find("no data rows"), std::string::npos);
+  // the same name on two pairs of spheres would be fitted as one series
+  const std::string twins = with_header(
+      "s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,0.4,\n"
+      "s,0.0127,7960,2e11,0.265,0.9,3,220e-6,1e-6,0.3,,0.5,\n");
+  EXPECT_NE(message(twins).find("series 's' describes two different pairs: film_thickness = 0.000168 on line 2 but "
+                                "0.00022 on line 3"),
+            std::string::npos)
+      << message(twins);
+  const std::string latin1 = with_header("M\xFCller,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,0.4,\n");
+  EXPECT_NE(message(latin1).find("line 2: byte 2 (0xFC) is not UTF-8"), std::string::npos) << message(latin1);
+  EXPECT_NE(message(std::string(20'000, 'x') + "\n").size(), 0u);
+  EXPECT_LT(message(std::string(20'000, 'x') + "\n").size(), 1000u);  // a long cell is not echoed whole
+  try {
+    read_measurements(std::filesystem::temp_directory_path().string());
+    ADD_FAILURE() << "a directory was read as data";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeasuredData, QuotesCrLfAndAByteOrderMarkRead) {
+  std::string text =
+      "\xEF\xBB\xBF" + with_header("\"a,\"\"b\"\"\",0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,0.4,\n");
+  for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 2)) text.insert(at, "\r");
+  const auto rows = read_measurements(write_temp("pendular_quoted_data.csv", text));
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].series, "a,\"b\"");
+  EXPECT_EQ(rows[0].e, 0.4);
 }
 
 TEST(MeasuredData, OptionalBridgeColumnsReadOrDefault) {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "src/io/atomic_file.hpp"
+#include "src/io/csv.hpp"
 #include "src/io/gnuplot.hpp"
 
 namespace pendular::validation {
@@ -19,7 +20,8 @@ void write_fit_data(const std::filesystem::path& folder, const std::vector<Measu
   pts << "# measured points: St, e, e error bar (one sigma, e_sigma and v0_sigma through the slope), series\n";
   for (const auto& f : fits) {
     for (std::size_t i = 0; i < f.St.size(); ++i) {
-      pts << fmt::format("{:.10g},{:.10g},{:.10g},{}\n", f.St[i], f.e_measured[i], f.sigma[i], f.point_series[i]);
+      pts << fmt::format("{:.10g},{:.10g},{:.10g},{}\n", f.St[i], f.e_measured[i], f.sigma[i],
+                         io::csv_field(f.point_series[i]));
     }
   }
   std::ofstream curves(folder / "fit_curves.csv");
@@ -31,7 +33,7 @@ void write_fit_data(const std::filesystem::path& folder, const std::vector<Measu
     for (const auto& f : fits) {
       if (f.series == series) value = f.value;
     }
-    curves << "# " << series << "\n";
+    curves << "# " << io::one_line(series) << "\n";
     for (int k = 0; k <= 200; ++k) {
       const double St = 0.5 + 19.5 * k / 200.0;
       Measurement probe = *m;
@@ -44,20 +46,21 @@ void write_fit_data(const std::filesystem::path& folder, const std::vector<Measu
 
 void write_fit_script(const std::filesystem::path& folder, const std::vector<Measurement>& points,
                       const std::vector<FitResult>& fits) {
-  std::map<std::string, int> names;
+  std::map<std::string, int> names;  // the order of fit_curves.csv's blocks
   for (const auto& m : points) names.emplace(m.series, 0);
-  std::string series_names;
-  for (const auto& [name, unused] : names) series_names += (series_names.empty() ? "" : " ") + name;
+  std::string curves;
+  int index = 0;
+  for (const auto& [name, unused] : names) {
+    curves += fmt::format("'fit_curves.csv' index {} using 1:2 with lines lw 2 title {} noenhanced, ", index++,
+                          io::gnuplot_quoted(name));
+  }
   std::ofstream gp(folder / "fit.gp");
   gp << "set terminal pngcairo size 800,560 font ',10'\nset output 'fit.png'\nset datafile separator ','\n"
      << "set xlabel 'St'\nset ylabel 'e'\nset xrange [0:20]\nset yrange [0:1]\nset key bottom right\nset grid\n"
      << "set title "
      << io::gnuplot_quoted("measured e(St) and the fitted model (" + to_string(fits.front().param) + ")")
      << " noenhanced\n"
-     << "titles = \"" << series_names << "\"\n"
-     << "plot for [i=0:" << names.size() - 1
-     << "] 'fit_curves.csv' index i using 1:2 with lines lw 2 title word(titles, i + 1), "
-     << "'fit_points.csv' using 1:2:3 with yerrorbars pt 7 lc rgb 'black' title 'measured'\n";
+     << "plot " << curves << "'fit_points.csv' using 1:2:3 with yerrorbars pt 7 lc rgb 'black' title 'measured'\n";
 }
 
 }  // namespace

@@ -3,32 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <filesystem>
 #include <map>
-#include <sstream>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "src/errors.hpp"
+#include "src/io/csv.hpp"
 #include "src/io/parse.hpp"
 #include "src/presets.hpp"
 
 namespace pendular::validation {
-namespace {
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) {
-    const auto a = cell.find_first_not_of(" \t\r");
-    const auto b = cell.find_last_not_of(" \t\r");
-    cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-  }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-}  // namespace
 
 const std::vector<std::string>& measurement_columns() {
   static const std::vector<std::string> names = {
@@ -52,8 +39,8 @@ ColumnIndex read_header(const std::vector<std::string>& cells, const std::string
   ColumnIndex index;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (!index.emplace(cells[i], i).second) {
-      throw InputError(
-          fmt::format("--data {}: column '{}' appears twice in the header (line {})", path, cells[i], number));
+      throw InputError(fmt::format("--data {}: column '{}' appears twice in the header (line {})", path,
+                                   io::excerpt(cells[i]), number));
     }
   }
   for (const std::string& name : measurement_columns()) {
@@ -70,7 +57,7 @@ ColumnIndex read_header(const std::vector<std::string>& cells, const std::string
       throw InputError(
           fmt::format("--data {}: column '{}' (line {}) is not a known column; known: {}, and "
                       "optionally {}",
-                      path, name, number, fmt::join(required, ", "), fmt::join(optional, ", ")));
+                      path, io::excerpt(name), number, fmt::join(required, ", "), fmt::join(optional, ", ")));
     }
   }
   return index;
@@ -95,7 +82,8 @@ Measurement read_row(const std::vector<std::string>& cells, const ColumnIndex& i
     }
     const auto x = io::parse_double(text);
     if (!x || std::isnan(*x)) {
-      throw InputError(fmt::format("--data {} line {}: {} = \"{}\" is not a number", path, number, name, text));
+      throw InputError(
+          fmt::format("--data {} line {}: {} = \"{}\" is not a number", path, number, name, io::excerpt(text)));
     }
     return *x;
   };
@@ -144,27 +132,60 @@ Measurement read_row(const std::vector<std::string>& cells, const ColumnIndex& i
   return m;
 }
 
+/// The columns that describe a series' spheres and film (everything but the collision's own v0, e
+/// and their errors): one series name, one pair of spheres.
+std::vector<std::pair<const char*, double>> series_description(const Case& c) {
+  return {{"radius", c.striker.radius},
+          {"density", c.striker.density},
+          {"youngs_modulus", c.striker.youngs_modulus},
+          {"poisson_ratio", c.striker.poisson_ratio},
+          {"restitution_dry", c.restitution_dry},
+          {"viscosity", c.liquid.viscosity},
+          {"film_thickness", c.liquid.film_thickness},
+          {"roughness", c.model.roughness},
+          {"surface_tension", c.liquid.surface_tension},
+          {"liquid_density", c.liquid.density},
+          {"contact_angle", c.model.effects.contact_angle},
+          {"bridge_volume", c.model.effects.bridge_volume}};
+}
+
+/// Refuses a series name given to rows that describe different spheres or films: the analyses
+/// fit per series, and would merge them.
+void check_series_are_one_pair(const std::vector<Measurement>& rows, const std::string& path) {
+  std::map<std::string, const Measurement*> first;
+  for (const Measurement& m : rows) {
+    const auto [it, added] = first.emplace(m.series, &m);
+    if (added) continue;
+    const auto a = series_description(it->second->collision), b = series_description(m.collision);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      if (a[k].second == b[k].second) continue;
+      throw InputError(fmt::format(
+          "--data {}: series '{}' describes two different pairs: {} = {} on line {} but {} on line {}; a series is "
+          "one pair of spheres and one film, so give each its own series name",
+          path, io::excerpt(m.series), a[k].first, a[k].second, it->second->line, b[k].second, m.line));
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Measurement> read_measurements(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw InputError(fmt::format("--data {}: is a directory, not a file", path));
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("--data {}: cannot read the file", path));
+  io::CsvReader reader(in, "--data " + path);
   ColumnIndex index;
   std::vector<Measurement> rows;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
-    const auto cells = split(line);
+  while (const auto record = reader.next()) {
     if (index.empty()) {
-      index = read_header(cells, path, number);
+      index = read_header(record->fields, path, record->line);
     } else {
-      rows.push_back(read_row(cells, index, path, number));
+      rows.push_back(read_row(record->fields, index, path, record->line));
     }
   }
   if (index.empty()) throw InputError(fmt::format("--data {}: no header line", path));
   if (rows.empty()) throw InputError(fmt::format("--data {}: no data rows", path));
+  check_series_are_one_pair(rows, path);
   return rows;
 }
 

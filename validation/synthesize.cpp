@@ -12,6 +12,7 @@
 #include "src/case_io.hpp"
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
+#include "src/io/csv.hpp"
 #include "src/io/metadata.hpp"
 #include "src/presets.hpp"
 #include "src/toml_text.hpp"
@@ -229,7 +230,7 @@ void write_measurements(const std::string& path, const std::vector<Measurement>&
            "# viscosity and film thickness (the columns give the nominal values). SI units.\n";
     out << "# metadata: " << meta.dump() << '\n';
     for (const SeriesDesign& s : design.series)
-      out << "# truth " << s.name << ": " << to_json(s.collision)["model"].dump() << '\n';
+      out << "# truth " << io::one_line(s.name) << ": " << to_json(s.collision)["model"].dump() << '\n';
     bool first = true;
     for (const auto* names : {&measurement_columns(), &optional_measurement_columns()}) {
       for (const std::string& c : *names) {
@@ -240,7 +241,7 @@ void write_measurements(const std::string& path, const std::vector<Measurement>&
     out << '\n';
     for (const Measurement& m : rows) {
       const Case& c = m.collision;
-      out << m.series
+      out << io::csv_field(m.series)
           << fmt::format(
                  ",{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}",
                  c.striker.radius, c.striker.density, c.striker.youngs_modulus, c.striker.poisson_ratio,

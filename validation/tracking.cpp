@@ -2,40 +2,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "dem/dem.hpp"
 #include "src/errors.hpp"
+#include "src/io/csv.hpp"
 #include "src/io/parse.hpp"
 
 namespace pendular::validation {
 
 Track read_track(const std::string& path, std::optional<double> fps) {
+  if (std::filesystem::is_directory(path)) throw InputError(fmt::format("track {}: is a directory, not a file", path));
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("track {}: cannot read the file", path));
   if (fps && !(std::isfinite(*fps) && *fps > 0.0)) {
     throw InputError(fmt::format("--fps = {} is out of range; allowed: fps > 0", *fps));
   }
   Track track;
-  std::string line;
-  int number = 0;
+  io::CsvReader reader(in, "track " + path);
   std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) {
-      cell.erase(0, cell.find_first_not_of(" \t\r"));
-      cell.erase(cell.find_last_not_of(" \t\r") + 1);
-      cells.push_back(cell);
-    }
+  while (const auto record = reader.next()) {
+    const int number = record->line;
+    const std::vector<std::string>& cells = record->fields;
     if (header.empty()) {
       header = cells;
       const bool by_time = header.size() == 3 && header[0] == "t";
@@ -54,8 +47,8 @@ Track read_track(const std::string& path, std::optional<double> fps) {
     for (int i = 0; i < 3; ++i) {
       const auto x = io::parse_double(cells[i]);
       if (!x || !std::isfinite(*x)) {
-        throw InputError(
-            fmt::format("track {} line {}: {} = \"{}\" is not a number", path, number, header[i], cells[i]));
+        throw InputError(fmt::format("track {} line {}: {} = \"{}\" is not a number", path, number, header[i],
+                                     io::excerpt(cells[i])));
       }
       v[i] = *x;
     }

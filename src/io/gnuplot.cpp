@@ -83,7 +83,14 @@ bool run_gnuplot(const std::filesystem::path& folder, const std::string& script_
 
 std::string gnuplot_quoted(std::string_view text) {
   std::string quoted = "'";
-  for (const char ch : text) quoted += ch == '\'' ? std::string("''") : std::string(1, ch);
+  for (const char ch : text) {
+    if (ch == '\'')
+      quoted += "''";
+    else if (ch == '\n' || ch == '\r')
+      quoted += ' ';  // a line break would end the script's line; a title shows it as a space
+    else
+      quoted += ch;
+  }
   return quoted + "'";
 }
 

@@ -22,7 +22,7 @@ namespace pendular::io {
 bool run_gnuplot(const std::filesystem::path& folder, const std::string& script_name);
 
 /// `text` as a gnuplot single-quoted string, quotes included: 'it''s' for it's (in single quotes
-/// gnuplot reads '' as one quote and nothing else as special).
+/// gnuplot reads '' as one quote and nothing else as special; a line break becomes a space).
 [[nodiscard]] std::string gnuplot_quoted(std::string_view text);
 
 }  // namespace pendular::io

@@ -2,12 +2,14 @@
 
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 #include <hdf5.h>
 
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
+#include "src/io/csv.hpp"
 
 namespace pendular::io {
 namespace {
@@ -24,12 +26,14 @@ void write_csv(const std::filesystem::path& path, const Table& t) {
   std::ofstream out(path);
   if (!out) throw InputError(fmt::format("cannot write {}", path.string()));
   for (const auto& [key, value] : t.metadata.items()) {
-    if (!value.is_object() && !value.is_array()) out << "# " << key << ": " << scalar_text(value) << '\n';
+    if (!value.is_object() && !value.is_array())
+      out << "# " << one_line(key) << ": " << one_line(scalar_text(value)) << '\n';
   }
   out << "# metadata: " << t.metadata.dump() << '\n';
   for (const Column& c : t.columns) out << "# column " << c.name << " [" << c.unit << "]: " << c.description << '\n';
-  for (std::size_t i = 0; i < t.columns.size(); ++i) out << (i ? "," : "") << t.columns[i].name;
-  out << '\n';
+  std::vector<std::string> names;
+  for (const Column& c : t.columns) names.push_back(c.name);
+  out << csv_line(names) << '\n';
   for (std::size_t r = 0; r < t.rows(); ++r) {
     for (std::size_t i = 0; i < t.columns.size(); ++i) {
       if (i) out << ',';
@@ -39,7 +43,7 @@ void write_csv(const std::filesystem::path& path, const Table& t) {
             if constexpr (std::is_same_v<V, std::vector<double>>)
               out << fmt::format("{:.17g}", values[r]);
             else
-              out << values[r];
+              out << csv_field(values[r]);
           },
           t.columns[i].values);
     }
@@ -53,17 +57,17 @@ Table read_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("cannot read {}", path));
   Table t;
-  std::string line;
-  bool header = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("# metadata: ", 0) == 0) {
+  CsvReader reader(in, path, [&](const std::string& line, int number) {
+    if (line.rfind("# metadata: ", 0) != 0) return;
+    try {
       t.metadata = nlohmann::json::parse(line.substr(12));
-      continue;
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("{} line {}: the metadata is not JSON ({})", path, number, e.what()));
     }
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+  });
+  bool header = false;
+  while (const auto record = reader.next()) {
+    const std::vector<std::string>& cells = record->fields;
     if (!header) {
       for (const auto& name : cells) t.columns.push_back({name, "", "", std::vector<double>{}});
       header = true;
