@@ -15,6 +15,7 @@
 #include "app/verify.hpp"
 #include "dem/dem.hpp"
 #include "src/errors.hpp"
+#include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"
 #include "src/presets.hpp"
 
@@ -140,7 +141,8 @@ void add_table(CLI::App& app) {
   cmd->callback([opts, St, v0, out, log] {
     const SolverKind solver = parse_solver(opts->solver);
     const Case c = opts->load();
-    io::table_format(*out);  // reject a bad extension before any solve
+    io::table_format(*out);  // reject a bad extension or an unwritable path before any solve
+    io::check_output_file(*out, "--out");
     if (St->has_value() == v0->has_value()) throw InputError("give exactly one of --St and --v0");
     std::vector<double> speeds = St->has_value() ? parse_values(**St, *log, "--St") : parse_values(**v0, *log, "--v0");
     if (St->has_value()) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/errors.hpp"
+#include "src/io/atomic_file.hpp"
 #include "validation/discrepancy.hpp"
 #include "validation/discrepancy_report.hpp"
 
@@ -55,10 +56,15 @@ void add_discrepancy(CLI::App& app) {
     check(s.alpha > 0 && s.alpha < 0.5, "--alpha", s.alpha, "0 < alpha < 0.5");
     check(s.margin >= 0 && std::isfinite(s.margin), "--margin", s.margin, "margin >= 0");
     if (!o->quiet) s.progress = [](const std::string& line) { fmt::print(stderr, "discrepancy: {}\n", line); };
+    std::optional<io::OutputFolder> report;
+    if (!o->report.empty()) report.emplace(o->report, "--report");
     const DataSet data = validation::make_data_set(validation::read_measurements(o->data));
     const DiscrepancyResult r = validation::analyse(data, s);
     const nlohmann::json j = validation::discrepancy_json(data, r, s, o->data);
-    if (!o->report.empty()) validation::write_discrepancy_report(o->report, data, r, s, j);
+    if (report) {
+      validation::write_discrepancy_report(o->report, data, r, s, j);
+      report->keep();
+    }
     if (o->json) {
       std::cout << j.dump(2) << '\n';
     } else {

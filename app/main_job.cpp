@@ -7,10 +7,12 @@
 
 #include "app/progress.hpp"
 #include "validation/main_job.hpp"
+#include "src/io/atomic_file.hpp"
 
 namespace pendular::cli {
 
 void run_main_job(const std::string& folder, int points) {
+  io::OutputFolder out(folder, "--out");
   ProgressReporter progress("main job", false);
   const validation::MainJobResult r = validation::run_main_job(
       folder, points, std::string(PENDULAR_DATA_DIR) + "/seed_measurements.csv", std::ref(progress));
@@ -24,6 +26,7 @@ void run_main_job(const std::string& folder, int points) {
       "\nwrote {} tables ({} points each, .h5 + .csv), summary.csv/.h5 and e_St_<material>.png to {} "
       "in {:.1f} s\n",
       r.summary.size(), points, folder, r.seconds);
+  out.keep();
 }
 
 }  // namespace pendular::cli

@@ -15,6 +15,7 @@
 #include "sph/study.hpp"
 #include "src/case_io.hpp"
 #include "src/errors.hpp"
+#include "src/io/atomic_file.hpp"
 
 namespace pendular::cli {
 namespace {
@@ -128,8 +129,10 @@ void register_sph_command(CLI::App& app) {
                  run.threads == 1 ? "" : "s",
                  run.settings.threads > 0 ? "sph.threads" : "chosen from the cores and the load");
     }
+    io::OutputFolder out(o->out, "--out");
     ProgressReporter progress("sph", o->quiet);
     print_run(sph::run_collision(run, o->out, std::ref(progress)), o->out, o->json);
+    out.keep();
   });
 }
 
@@ -173,6 +176,8 @@ void register_sph_study_command(CLI::App& app) {
       fmt::print(stderr, "sph-study: {} runs, about {:.3g} particles in all, {} OpenMP thread(s) for the largest\n",
                  plans.size(), particles, plans.back().threads);
     }
+    io::OutputFolder out(o->out, "--out");
+    out.keep();  // checked before the runs; a study that stops keeps its finished runs for --reanalyse
     ProgressReporter progress("sph-study", o->quiet);
     print_study(sph::run_study(std::move(plans), o->out, std::ref(progress)), o->out, o->json);
   });

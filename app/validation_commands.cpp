@@ -111,8 +111,9 @@ void add_synthesize_track(CLI::App& app) {
     if (!(o->fps > 0 && std::isfinite(o->fps)))
       throw InputError(fmt::format("--fps = {} is out of range; allowed: > 0", o->fps));
     if (!(o->sigma_x >= 0)) throw InputError(fmt::format("--sigma-x = {} is out of range; allowed: >= 0", o->sigma_x));
+    io::check_output_file(o->out, "--out");
     const auto t = validation::synthetic_track(c, o->v0, o->fps, o->sigma_x, o->before, o->after, o->seed);
-    io::AtomicFile file(o->out);
+    io::AtomicFile file(o->out, "--out");
     {
       std::ofstream out(file.temp());
       out << fmt::format(
@@ -179,6 +180,8 @@ void add_fit(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] {
     const auto param = validation::parse_fit_parameter(o->param);
+    std::optional<io::OutputFolder> plot;
+    if (!o->plot_dir.empty()) plot.emplace(o->plot_dir, "--plot");
     const auto points = validation::read_measurements(o->data);
     std::vector<validation::FitResult> fits;
     if (o->per_series) {
@@ -192,7 +195,10 @@ void add_fit(CLI::App& app) {
     } else {
       fits.push_back(validation::fit_parameter(points, param));
     }
-    if (!o->plot_dir.empty()) validation::write_fit_plot(o->plot_dir, points, fits);
+    if (plot) {
+      validation::write_fit_plot(plot->path(), points, fits);
+      plot->keep();
+    }
     if (o->json) {
       nlohmann::json j = fit_json(fits.front());
       if (o->per_series) {  // the joint fit at the top, each series' own fit under per_series
@@ -249,6 +255,8 @@ void add_film(CLI::App& app) {
     } else {
       for (std::size_t i = 0; i < o->images.size(); ++i) times.push_back(o->interval * static_cast<double>(i));
     }
+    std::optional<io::OutputFolder> out;
+    if (!o->out.empty()) out.emplace(o->out, "--out");
     std::vector<validation::FilmResult> results;
     for (const auto& image : o->images) results.push_back(validation::measure_film(image, o->settings));
     nlohmann::json j = nlohmann::json::array();
@@ -262,7 +270,10 @@ void add_film(CLI::App& app) {
                    {"centre_px", {r.centre_x, r.centre_y}},
                    {"otsu_threshold", r.otsu_threshold}});
     }
-    if (!o->out.empty()) validation::write_drainage(o->out, o->images, times, results, o->settings);
+    if (out) {
+      validation::write_drainage(out->path(), o->images, times, results, o->settings);
+      out->keep();
+    }
     if (o->json) {
       std::cout << j.dump(2) << '\n';
     } else {
@@ -304,6 +315,7 @@ void add_synthesize(CLI::App& app) {
     if (std::filesystem::path(o->out).extension() != ".csv") {
       throw InputError("--out " + o->out + " must end in .csv (the measured-data format)");
     }
+    io::check_output_file(o->out, "--out");
     validation::Design design = validation::read_design(o->design, o->sets);
     if (o->seed) design.seed = *o->seed;
     const auto rows = validation::synthesize(design);
@@ -322,7 +334,9 @@ void add_synthesize(CLI::App& app) {
 }
 
 void run_validation_report(const std::string& folder) {
+  io::OutputFolder out(folder, "--out");
   validation::write_validation_report(folder, std::string(PENDULAR_DATA_DIR) + "/seed_measurements.csv");
+  out.keep();
   fmt::print("wrote {} (report.md, report.json, fig3_hgt.png)\n", folder);
 }
 

@@ -13,7 +13,7 @@ namespace pendular::cli {
 void run_verify(const VerifyOptions& options) {
   const validation::DemConvergenceSettings settings{options.presets, options.quick};
   validation::study_presets(settings);  // bad names fail before anything is written
-  io::make_output_folder(options.folder);
+  io::OutputFolder out(options.folder, "--out");
   ProgressReporter progress("verify", false);
   const validation::DemConvergenceResult r = validation::run_dem_convergence(settings, std::ref(progress));
   validation::write_dem_convergence(options.folder, r);
@@ -28,6 +28,7 @@ void run_verify(const VerifyOptions& options) {
              r.largest_readout_difference());
   fmt::print("wrote verify_runs.csv/.h5, verify_summary.csv, verify_readouts.csv, verify_convergence.csv/.png to {}\n",
              options.folder);
+  out.keep();
 }
 
 }  // namespace pendular::cli

@@ -195,6 +195,48 @@ TEST(Cli, BadInputExitsTwoNamesTheFieldAndWritesNothing) {
   EXPECT_NE(run("collide --St 5 --solver dem --dt 0").out.find("--dt = 0"), std::string::npos);
 }
 
+// Every output path is checked before the work: an unwritable file or folder, a folder where a
+// file is wanted and a file where a folder is wanted exit 2 naming the option, the path and the
+// reason, and leave nothing behind.
+TEST(Cli, UnwritableOutputsAreRefusedBeforeTheWork) {
+  const std::string file = temp_path("pendular_cli_plain_file");
+  std::ofstream(file) << "x\n";
+  const std::string data = temp_path("pendular_cli_outputs.csv");
+  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
+                "/validation/designs/clean.toml --seed 5 --out " + data)
+                .status,
+            0);
+  const std::string fresh = temp_path("pendular_cli_fresh_" + std::to_string(::getpid()));
+  struct Bad {
+    std::string args, needle;
+  };
+  const Bad cases[] = {
+      {"table --St 1:5:4 --out /proc/pendular.h5", "--out /proc/pendular.h5: cannot create a file in /proc"},
+      {"table --St 1:5:4 --out " + fresh + "/no/such/t.csv", "does not exist"},
+      {"synthesize --design " + std::string(PENDULAR_SOURCE_DIR) + "/validation/designs/clean.toml --out /proc/d.csv",
+       "--out /proc/d.csv: cannot create"},
+      {"synthesize-track --preset stainless-steel-smooth --out /proc/t.csv", "--out /proc/t.csv: cannot create"},
+      {"run --points 5 --out " + file, "a file of that name exists"},
+      {"validate --out /proc/report", "--out /proc/report: the folder cannot be made"},
+      {"fit --data " + data + " --param roughness --plot " + file, "--plot " + file + ": a file of that name exists"},
+      {"discrepancy --data " + data + " --report " + file, "--report " + file + ": a file of that name exists"},
+      {"sph " + std::string(PENDULAR_SOURCE_DIR) + "/cases/sph-seed.toml --v0 0.2 --out " + file,
+       "a file of that name exists"},
+  };
+  for (const Bad& b : cases) {
+    const Result r = run(b.args);
+    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
+    EXPECT_EQ(r.out.find("discrepancy: fitting"), std::string::npos) << "the analysis ran first: " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(fresh));
+  // a folder the command had to make is gone when the work fails
+  const Result failed =
+      run("fit --data " + temp_path("pendular_cli_no_such.csv") + " --param roughness --plot " + fresh);
+  EXPECT_EQ(failed.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(fresh));
+}
+
 // `pendular sph`: a coarse run of the approach writes its folder (ParaView files, body table,
 // summary with the reference cross-check); bad [sph] input exits 2 naming the field and writes
 // nothing.
