@@ -3,6 +3,7 @@ add_executable(pendular
   commands.cpp
   main_job.cpp
   verify.cpp
+  option_checks.cpp
   validation_commands.cpp
   progress.cpp
   sph_command.cpp

@@ -45,6 +45,15 @@ struct CaseOptions {
   }
   /// The case with the DEM options applied, validated.
   [[nodiscard]] Case load() const {
+    if (solver != "dem") {  // an option that would do nothing is refused, not ignored
+      for (const auto& [name, given] :
+           {std::pair{"--dt", dt.has_value()}, std::pair{"--stride", stride.has_value()},
+            std::pair{"--readout", readout.has_value()}, std::pair{"--scheme", scheme.has_value()}}) {
+        if (given) {
+          throw InputError(fmt::format("{} applies to --solver dem only; the solver here is {}", name, solver));
+        }
+      }
+    }
     Case c = load_case({file, preset, sets});
     DemSettings& d = c.solver.dem;
     if (dt) d.dt = *dt;

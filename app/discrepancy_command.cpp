@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/option_checks.hpp"
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "validation/discrepancy.hpp"
@@ -38,7 +39,8 @@ void add_discrepancy(CLI::App& app) {
                   "prior sd of a series' ln film offset (default 0.05)");
   cmd->add_option("--alpha", o->settings.alpha, "family-wise false-alarm rate of the detection (default 0.05)");
   cmd->add_option("--margin", o->settings.margin, "chi2 lead the named effect needs over a rival (default 2)");
-  cmd->add_option("--seed", o->settings.seed, "seed of the threshold's Monte Carlo draws (default 1)");
+  cmd->add_option("--seed", o->settings.seed, "seed of the threshold's Monte Carlo draws, 0 to 2^64 - 1 (default 1)")
+      ->check(seed_range());
   cmd->add_flag("--no-floor", o->no_floor, "skip the Gaussian-process floor");
   cmd->add_flag("--json", o->json, "print the JSON report on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress lines on stderr");

@@ -16,6 +16,7 @@
 #include "reference/closed_form.hpp"
 #include "src/case_io.hpp"
 #include "app/discrepancy_command.hpp"
+#include "app/option_checks.hpp"
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"
@@ -100,9 +101,9 @@ void add_synthesize_track(CLI::App& app) {
   cmd->add_option("--v0", o->v0, "impact speed [m/s] (default 0.3)");
   cmd->add_option("--fps", o->fps, "frame rate (default 5000)");
   cmd->add_option("--sigma-x", o->sigma_x, "Gaussian position noise [m] (default 50e-6)");
-  cmd->add_option("--frames-before", o->before, "frames before film contact (default 120)");
-  cmd->add_option("--frames-after", o->after, "frames after film contact (default 120)");
-  cmd->add_option("--seed", o->seed, "random seed (default 1)");
+  cmd->add_option("--frames-before", o->before, "frames before film contact, 1 to 1000000 (default 120)");
+  cmd->add_option("--frames-after", o->after, "frames after film contact, 1 to 1000000 (default 120)");
+  cmd->add_option("--seed", o->seed, "random seed, 0 to 2^64 - 1 (default 1)")->check(seed_range());
   cmd->add_option("--out", o->out, "output CSV")->required();
   cmd->callback([o] {
     const Case c = load_case({o->case_file, o->preset, o->sets});
@@ -111,6 +112,12 @@ void add_synthesize_track(CLI::App& app) {
     if (!(o->fps > 0 && std::isfinite(o->fps)))
       throw InputError(fmt::format("--fps = {} is out of range; allowed: > 0", o->fps));
     if (!(o->sigma_x >= 0)) throw InputError(fmt::format("--sigma-x = {} is out of range; allowed: >= 0", o->sigma_x));
+    // a stated limit: 10^6 frames a side is 200 s of film at 5000 fps, 48 MB of track in memory
+    for (const auto& [name, frames] :
+         {std::pair{"--frames-before", o->before}, std::pair{"--frames-after", o->after}}) {
+      if (frames < 1 || frames > 1'000'000)
+        throw InputError(fmt::format("{} = {} is out of range; allowed: 1 to 1000000 frames", name, frames));
+    }
     io::check_output_file(o->out, "--out");
     const auto t = validation::synthetic_track(c, o->v0, o->fps, o->sigma_x, o->before, o->after, o->seed);
     io::AtomicFile file(o->out, "--out");
@@ -253,7 +260,16 @@ void add_film(CLI::App& app) {
         throw InputError(fmt::format("--times has {} values for {} images", times.size(), o->images.size()));
       }
     } else {
+      if (!(std::isfinite(o->interval) && o->interval > 0.0))
+        throw InputError(fmt::format("--interval = {} is out of range; allowed: > 0 s", o->interval));
       for (std::size_t i = 0; i < o->images.size(); ++i) times.push_back(o->interval * static_cast<double>(i));
+    }
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      if (!std::isfinite(times[i]) || (i > 0 && !(times[i] > times[i - 1]))) {
+        throw InputError(fmt::format(
+            "--times: value {} ({}) {}; allowed: finite times that increase from image to image", i + 1, times[i],
+            std::isfinite(times[i]) ? fmt::format("does not come after {}", times[i - 1]) : "is not finite"));
+      }
     }
     std::optional<io::OutputFolder> out;
     if (!o->out.empty()) out.emplace(o->out, "--out");
@@ -308,7 +324,7 @@ void add_synthesize(CLI::App& app) {
                                      "a truth model (effects on), tracking noise, per-series offsets");
   cmd->add_option("--design", o->design, "design TOML (README, \"Synthetic data\")")->required();
   cmd->add_option("--out", o->out, "measured-data CSV to write")->required();
-  cmd->add_option("--seed", o->seed, "random seed (overrides the design's)");
+  cmd->add_option("--seed", o->seed, "random seed, 0 to 2^64 - 1 (overrides the design's)")->check(seed_range());
   cmd->add_option("--set", o->sets, "override the truth model, model.key=value or model.effects.id=value");
   cmd->add_flag("--json", o->json, "print a JSON summary");
   cmd->callback([o] {

@@ -142,12 +142,7 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
 SphSettings read_sph_settings(const std::string& case_file, const std::vector<std::string>& sets,
                               std::vector<std::string>& case_sets) {
   SphSettings settings;
-  toml::table file;
-  try {
-    file = toml::parse_file(case_file);
-  } catch (const toml::parse_error& err) {
-    throw InputError(fmt::format("case file {}: {} (line {})", case_file, err.description(), err.source().begin.line));
-  }
+  const toml::table file = read_toml_file(case_file, "case file");
   if (const toml::table* t = file["sph"].as_table()) {
     for (const auto& [k, node] : *t) apply_sph_key(settings, std::string(k.str()), node);
   }

@@ -163,13 +163,7 @@ Case load_case(const CaseSource& source) {
   Case c = source.preset ? preset(*source.preset) : default_case();
   toml::table target_overrides;
   if (source.file) {
-    toml::table file;
-    try {
-      file = toml::parse_file(*source.file);
-    } catch (const toml::parse_error& err) {
-      throw InputError(
-          fmt::format("case file {}: {} (line {})", *source.file, err.description(), err.source().begin.line));
-    }
+    const toml::table file = read_toml_file(*source.file, "case file");
     require_keys(file, "sphere", {"radius", "density", "youngs_modulus", "poisson_ratio", "restitution_dry"},
                  *source.file);
     require_keys(file, "liquid", {"viscosity", "film_thickness", "surface_tension", "density"}, *source.file);

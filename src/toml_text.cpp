@@ -1,12 +1,27 @@
 #include "src/toml_text.hpp"
 
+#include <filesystem>
 #include <sstream>
+#include <system_error>
 
 #include <fmt/format.h>
 
 #include "src/errors.hpp"
 
 namespace pendular {
+
+toml::table read_toml_file(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(fmt::format("{} {}: is a folder, not a file", what, path));
+  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("{} {}: no such file", what, path));
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& err) {
+    if (err.source().begin.line == 0) throw InputError(fmt::format("{} {}: {}", what, path, err.description()));
+    throw InputError(fmt::format("{} {}: {} (line {})", what, path, err.description(), err.source().begin.line));
+  }
+}
 
 Assignment parse_assignment(const std::string& text) {
   const auto eq = text.find('=');

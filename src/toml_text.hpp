@@ -17,6 +17,10 @@ struct Assignment {
 /// Throws InputError when there is no `=` or no `.` before it.
 Assignment parse_assignment(const std::string& text);
 
+/// The TOML file at `path`, parsed; InputError naming `what` (e.g. "case file"), the path and the
+/// reason: not there, a folder, not readable, or a syntax error (with its line).
+toml::table read_toml_file(const std::string& path, const std::string& what);
+
 /// A TOML value written back as TOML (strings quoted), for messages and for `--set` round trips.
 std::string toml_text(const toml::node& node);
 

@@ -237,6 +237,65 @@ TEST(Cli, UnwritableOutputsAreRefusedBeforeTheWork) {
   EXPECT_FALSE(std::filesystem::exists(fresh));
 }
 
+// Values a conversion would let through and options that would do nothing are refused, each
+// naming the option: a negative seed (CLI11 alone wraps it to 2^64 - 1), frame counts beyond the
+// stated limit, DEM options for another solver, an empty effect list, --fps for a time column,
+// image times that do not advance, an image header OpenCV will not decode, a folder as a file.
+TEST(Cli, ValuesThatWouldWrapOrDoNothingAreRefused) {
+  const std::string track = temp_path("pendular_cli_time_track.csv");
+  ASSERT_EQ(run("synthesize-track --preset stainless-steel-smooth --out " + track).status, 0);
+  const std::string data = temp_path("pendular_cli_refused.csv");
+  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
+                "/validation/designs/clean.toml --seed 5 --out " + data)
+                .status,
+            0);
+  // a PNG whose header claims 100000 x 100000 pixels: refused with the reason, not OpenCV's assertion
+  const std::string image = temp_path("pendular_cli_huge.png");
+  {
+    std::ofstream png(image, std::ios::binary);
+    const unsigned char header[] = {// signature, IHDR (100000 x 100000, 8-bit grey), an IDAT, IEND
+                                    0x89, 0x50, 0x4E, 0x47, 0x0D, 0x0A, 0x1A, 0x0A, 0x00, 0x00, 0x00, 0x0D, 0x49, 0x48,
+                                    0x44, 0x52, 0x00, 0x01, 0x86, 0xA0, 0x00, 0x01, 0x86, 0xA0, 0x08, 0x00, 0x00, 0x00,
+                                    0x00, 0x8D, 0x39, 0x54, 0x14, 0x00, 0x00, 0x00, 0x0B, 0x49, 0x44, 0x41, 0x54, 0x78,
+                                    0x9C, 0x63, 0x60, 0x80, 0x01, 0x00, 0x00, 0x0A, 0x00, 0x01, 0x7F, 0x80, 0x74, 0x5E,
+                                    0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4E, 0x44, 0xAE, 0x42, 0x60, 0x82};
+    png.write(reinterpret_cast<const char*>(header), sizeof header);
+  }
+  const std::string out = temp_path("pendular_cli_refused_out.csv");
+  struct Bad {
+    std::string args, needle;
+  };
+  const Bad cases[] = {
+      {"synthesize-track --preset stainless-steel-smooth --seed -1 --out " + out,
+       "--seed: value \"-1\" is out of range"},
+      {"synthesize --design " + std::string(PENDULAR_SOURCE_DIR) + "/validation/designs/clean.toml --seed -3 --out " +
+           out,
+       "--seed: value \"-3\""},
+      {"synthesize-track --preset stainless-steel-smooth --frames-before -1 --out " + out, "--frames-before = -1"},
+      {"synthesize-track --preset stainless-steel-smooth --frames-after 2000000000 --out " + out,
+       "--frames-after = 2000000000 is out of range; allowed: 1 to 1000000"},
+      {"collide --preset stainless-steel-smooth --v0 0.2 --dt 1e-8", "--dt applies to --solver dem only"},
+      {"table --preset stainless-steel-smooth --St 1,2 --solver closed-form --stride 10 --out " + out,
+       "--stride applies to --solver dem only"},
+      {"critical --preset stainless-steel-smooth --scheme plain", "--scheme applies to --solver dem only"},
+      {"discrepancy --quiet --data " + data + " --effects ''", "--effects = \"\" names no effect"},
+      {"discrepancy --quiet --data " + data + " --seed -1", "--seed: value \"-1\""},
+      {"track " + track + " --preset stainless-steel-smooth --fps 5000", "--fps = 5000 does nothing"},
+      {"film " + image + " " + image + " --pixel-size 1e-5 --radius 0.0127 --times 0,0", "--times: value 2 (0)"},
+      {"film " + image + " " + image + " --pixel-size 1e-5 --radius 0.0127 --times 3,1", "does not come after 3"},
+      {"collide --v0 0.2 --case " + std::filesystem::temp_directory_path().string(), "is a folder, not a file"},
+  };
+  for (const Bad& b : cases) {
+    const Result r = run(b.args);
+    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const Result r = run("film " + image + " --pixel-size 1e-5 --radius 0.0127");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("film: " + image + " cannot be decoded"), std::string::npos) << r.out;
+}
+
 // `pendular sph`: a coarse run of the approach writes its folder (ParaView files, body table,
 // summary with the reference cross-check); bad [sph] input exits 2 naming the field and writes
 // nothing.

@@ -49,7 +49,11 @@ const Candidate& find_candidate(const std::string& id) {
 
 std::vector<const Candidate*> parse_candidates(const std::string& list) {
   std::vector<const Candidate*> out;
-  if (list.empty() || list == "all") {
+  if (list.find_first_not_of(" ,") == std::string::npos) {
+    throw InputError(
+        fmt::format("--effects = \"{}\" names no effect; allowed: all, or candidate ids, comma-separated", list));
+  }
+  if (list == "all") {
     for (const Candidate& c : catalogue()) out.push_back(&c);
     return out;
   }

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "src/errors.hpp"
+#include "src/io/csv.hpp"
 
 namespace pendular::validation {
 
@@ -25,7 +26,15 @@ FilmResult measure_film(const std::string& image_path, const FilmSettings& s) {
   require(std::isfinite(s.microsphere_radius) && s.microsphere_radius >= 0.0,
           fmt::format("--microsphere-radius = {} is out of range; allowed: >= 0 m", s.microsphere_radius));
   require(std::filesystem::is_regular_file(image_path), fmt::format("film: {} is not a file", image_path));
-  const cv::Mat image = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
+  cv::Mat image;
+  try {
+    image = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {  // e.g. a header claiming more pixels than OpenCV will allocate
+    throw InputError(fmt::format(
+        "film: {} cannot be decoded (OpenCV: {}): a broken image, or a header that claims more than the 2^30 "
+        "pixels OpenCV will read",
+        image_path, io::excerpt(e.err, 200)));
+  }
   require(!image.empty(), fmt::format("film: {} is not an image OpenCV can read", image_path));
 
   // Otsu: the silhouette is dark on a bright backlight; it becomes the foreground (255)

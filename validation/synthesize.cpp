@@ -32,12 +32,7 @@ void require(bool ok, const char* field, double value, const char* range) {
 }
 
 toml::table parse_design_file(const std::string& path) {
-  toml::table file;
-  try {
-    file = toml::parse_file(path);
-  } catch (const toml::parse_error& err) {
-    throw InputError(fmt::format("design {}: {} (line {})", path, err.description(), err.source().begin.line));
-  }
+  toml::table file = read_toml_file(path, "design");
   for (const auto& [key, node] : file) {
     const std::string k(key.str());
     if (k != "seed" && k != "noise" && k != "truth" && k != "series") {

@@ -40,6 +40,12 @@ Track read_track(const std::string& path, std::optional<double> fps) {
                         path, number));
       }
       if (by_frame && !fps) throw InputError(fmt::format("track {}: a frame column needs --fps", path));
+      if (by_time && fps) {
+        throw InputError(fmt::format(
+            "--fps = {} does nothing for track {}: its first column is the time t; give --fps only with a frame "
+            "column",
+            *fps, path));
+      }
       continue;
     }
     if (cells.size() != 3) throw InputError(fmt::format("track {} line {}: expected 3 values", path, number));
