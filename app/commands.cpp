@@ -1,5 +1,6 @@
 #include "app/commands.hpp"
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -80,14 +81,34 @@ struct CaseOptions {
   }
 };
 
-/// Exactly one of --St / --v0 as a positive finite number.
+/// The input that gave an impact speed, for messages: "--v0 = 3" or "--St = 5 (v0 = 0.3 m/s)".
+std::string speed_source(bool from_St, double value, double v0) {
+  return from_St ? fmt::format("--St = {} (v0 = {:.4g} m/s)", value, v0) : fmt::format("--v0 = {}", value);
+}
+
+/// The fixed-step DEM must resolve the contact: at least 10 steps in the Hertz contact time of
+/// the fastest impact (a wet impact's contact is slower, so this is the shortest).
+void check_dem_step(const Case& c, SolverKind solver, double fastest_v0) {
+  if (solver != SolverKind::dem || c.model.contact == ContactLaw::instantaneous) return;
+  const double t_c = hertz_contact_time(c, fastest_v0), dt = c.solver.dem.dt;
+  if (dt > 0.1 * t_c) {
+    throw InputError(fmt::format(
+        "--dt = {} s resolves the Hertz contact (t_c = {:.3g} s at v0 = {:.4g} m/s) in {:.3g} steps; allowed: dt <= "
+        "t_c / 10 = {:.3g} s",
+        dt, t_c, fastest_v0, t_c / dt, 0.1 * t_c));
+  }
+}
+
+/// Exactly one of --St / --v0, giving an impact speed the model holds for.
 double impact_speed_from(const Case& c, const std::optional<double>& St, const std::optional<double>& v0) {
   if (St.has_value() == v0.has_value()) throw InputError("give exactly one of --St and --v0");
   const double x = St ? *St : *v0;
   if (!std::isfinite(x) || x <= 0.0) {
     throw InputError(fmt::format("{} = {} is out of range; allowed: finite values > 0", St ? "--St" : "--v0", x));
   }
-  return St ? impact_speed(c, *St) : *v0;
+  const double speed = St ? impact_speed(c, *St) : *v0;
+  validate_impact_speed(c, speed, speed_source(St.has_value(), x, speed));
+  return speed;
 }
 
 void print_outcome_text(const Case& c, const Outcome& o) {
@@ -117,7 +138,9 @@ void add_collide(CLI::App& app) {
   cmd->callback([opts, St, v0] {
     const SolverKind solver = parse_solver(opts->solver);
     const Case c = opts->load();
-    const Outcome o = solve(c, impact_speed_from(c, *St, *v0), solver);
+    const double speed = impact_speed_from(c, *St, *v0);
+    check_dem_step(c, solver, speed);
+    const Outcome o = solve(c, speed, solver);
     if (opts->json) {
       nlohmann::json j = to_json(o);
       j["solver"] = std::string(to_string(solver));
@@ -154,9 +177,12 @@ void add_table(CLI::App& app) {
     io::check_output_file(*out, "--out");
     if (St->has_value() == v0->has_value()) throw InputError("give exactly one of --St and --v0");
     std::vector<double> speeds = St->has_value() ? parse_values(**St, *log, "--St") : parse_values(**v0, *log, "--v0");
-    if (St->has_value()) {
-      for (double& s : speeds) s = impact_speed(c, s);
+    for (double& s : speeds) {
+      const double given = s;
+      if (St->has_value()) s = impact_speed(c, s);
+      validate_impact_speed(c, s, speed_source(St->has_value(), given, s));
     }
+    check_dem_step(c, solver, *std::max_element(speeds.begin(), speeds.end()));
     ProgressReporter progress("table", false);
     const auto rows = sweep(c, speeds, solver, std::ref(progress));
     io::write_table(*out, outcome_table(c, rows, solver));

@@ -49,7 +49,9 @@ Planned read_inputs(const SphOptions& o) {
   if (!(std::isfinite(x) && x > 0.0)) {
     throw InputError(fmt::format("{} = {} is out of range; allowed: finite values > 0", o.St ? "--St" : "--v0", x));
   }
-  return {c, o.St ? impact_speed(c, *o.St) : *o.v0, settings};
+  const double v0 = o.St ? impact_speed(c, *o.St) : *o.v0;
+  validate_impact_speed(c, v0, o.St ? fmt::format("--St = {} (v0 = {:.4g} m/s)", x, v0) : fmt::format("--v0 = {}", x));
+  return {c, v0, settings};
 }
 
 /// The plan from the case file, its [sph] table, the --set overrides and the impact speed.

@@ -22,11 +22,16 @@ void require(bool ok, std::string_view field, double value, std::string_view ran
 
 bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 
+bool within(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; }
+
+/// The ranges are those of real spheres (docs/case-file.md): a micrometre powder to a metre
+/// boulder; aerogel-light to osmium-heavy; a soft gel to diamond.
 void validate_sphere(const Sphere& s, std::string_view table) {
   auto name = [&](std::string_view key) { return fmt::format("{}.{}", table, key); };
-  require(positive_finite(s.radius) && s.radius < 10.0, name("radius"), s.radius, "0 < radius < 10 m");
-  require(positive_finite(s.density), name("density"), s.density, "density > 0 kg/m^3");
-  require(positive_finite(s.youngs_modulus), name("youngs_modulus"), s.youngs_modulus, "youngs_modulus > 0 Pa");
+  require(within(s.radius, 1e-6, 1.0), name("radius"), s.radius, "1e-6 <= radius <= 1 m");
+  require(within(s.density, 10.0, 25e3), name("density"), s.density, "10 <= density <= 25000 kg/m^3");
+  require(within(s.youngs_modulus, 1e4, 1.2e12), name("youngs_modulus"), s.youngs_modulus,
+          "1e4 <= youngs_modulus <= 1.2e12 Pa (a soft gel to diamond)");
   require(std::isfinite(s.poisson_ratio) && s.poisson_ratio > -1.0 && s.poisson_ratio < 0.5, name("poisson_ratio"),
           s.poisson_ratio, "-1 < poisson_ratio < 0.5");
 }
@@ -39,19 +44,22 @@ void validate_materials(const Case& c) {
   require(std::isfinite(c.restitution_dry) && c.restitution_dry > 0.0 && c.restitution_dry <= 1.0,
           "sphere.restitution_dry", c.restitution_dry, "0 < restitution_dry <= 1");
   const Liquid& l = c.liquid;
-  require(positive_finite(l.viscosity), "liquid.viscosity", l.viscosity, "viscosity > 0 Pa s");
+  require(within(l.viscosity, 1e-5, 1e5), "liquid.viscosity", l.viscosity,
+          "1e-5 <= viscosity <= 1e5 Pa s (a light solvent to a silicone gum)");
   const double r_star = reduced_radius(c);
-  require(positive_finite(l.film_thickness) && l.film_thickness < r_star, "liquid.film_thickness", l.film_thickness,
-          fmt::format("0 < film_thickness < reduced radius ({} m)", r_star));
-  require(positive_finite(l.surface_tension), "liquid.surface_tension", l.surface_tension, "surface_tension > 0 N/m");
-  require(positive_finite(l.density), "liquid.density", l.density, "density > 0 kg/m^3");
+  require(positive_finite(l.film_thickness) && l.film_thickness >= 1e-9 && l.film_thickness < r_star,
+          "liquid.film_thickness", l.film_thickness,
+          fmt::format("1e-9 m <= film_thickness < reduced radius ({} m)", r_star));
+  require(within(l.surface_tension, 1e-4, 3.0), "liquid.surface_tension", l.surface_tension,
+          "1e-4 <= surface_tension <= 3 N/m");
+  require(within(l.density, 50.0, 25e3), "liquid.density", l.density, "50 <= density <= 25000 kg/m^3");
 }
 
 void validate_model(const Case& c) {
   const Model& m = c.model;
   const double h0 = c.liquid.film_thickness;
-  require(positive_finite(m.glass_transition_pressure), "model.glass_transition_pressure", m.glass_transition_pressure,
-          "glass_transition_pressure > 0 Pa");
+  require(within(m.glass_transition_pressure, 1e3, 1e11), "model.glass_transition_pressure",
+          m.glass_transition_pressure, "1e3 <= glass_transition_pressure <= 1e11 Pa");
   if (traits(m.min_separation).uses_roughness) {
     require(
         positive_finite(m.roughness) && m.roughness < h0, "model.roughness", m.roughness,
@@ -150,6 +158,33 @@ double impact_speed(const Case& c, double St) {
 
 double capillary_number(const Case& c, double v0) {
   return 3.0 * c.liquid.viscosity * v0 * reduced_radius(c) / (c.liquid.surface_tension * c.liquid.film_thickness);
+}
+
+double hertz_max_overlap(const Case& c, double v0) {
+  return std::pow(15.0 * reduced_mass(c) * v0 * v0 / (16.0 * effective_modulus(c) * std::sqrt(reduced_radius(c))), 0.4);
+}
+
+double hertz_contact_time(const Case& c, double v0) {
+  const double m = reduced_mass(c), Y = effective_modulus(c);
+  return 2.868 * std::pow(m * m / (reduced_radius(c) * Y * Y * v0), 0.2);
+}
+
+void validate_impact_speed(const Case& c, double v0, const std::string& what) {
+  constexpr double lowest = 1e-6, highest = 100.0;
+  if (!within(v0, lowest, highest)) {
+    throw InputError(
+        fmt::format("{} is out of range; allowed: impact speeds {} <= v0 <= {} m/s", what, lowest, highest));
+  }
+  if (c.model.contact == ContactLaw::instantaneous) return;
+  const double r_star = reduced_radius(c), overlap = hertz_max_overlap(c, v0);
+  if (overlap > max_overlap_fraction * r_star) {
+    // the speed at which the overlap reaches the limit: delta ~ v0^(4/5)
+    const double v_limit = v0 * std::pow(max_overlap_fraction * r_star / overlap, 1.25);
+    throw InputError(fmt::format(
+        "{}: the Hertz overlap would reach {:.3g} m, {:.3g} of the reduced radius r* = {:.3g} m, beyond the small "
+        "overlap Hertz contact assumes; allowed: at most {} r*, i.e. v0 <= {:.4g} m/s for these spheres",
+        what, overlap, overlap / r_star, r_star, max_overlap_fraction, v_limit));
+  }
 }
 
 }  // namespace pendular

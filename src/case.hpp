@@ -92,4 +92,19 @@ double stokes_number(const Case& c, double v0);     ///< St = m* v0 / (6 pi mu r
 double impact_speed(const Case& c, double St);      ///< inverse of stokes_number
 double capillary_number(const Case& c, double v0);  ///< Ca = 3 mu v0 r* / (sigma h0), Eq. 1
 
+/// The elastic Hertz overlap at which a dry impact at v0 stops (Johnson 1985, Sec. 11.4):
+/// (1/2) m* v0^2 = (8/15) Y* sqrt(r*) delta^(5/2), delta_max = (15 m* v0^2 / (16 Y* sqrt(r*)))^(2/5) [m].
+/// The film only slows the sphere, so a wet impact's overlap is at most this.
+double hertz_max_overlap(const Case& c, double v0);
+/// The elastic Hertz contact time of a dry impact at v0 (Johnson 1985, Eq. 11.24):
+/// t_c = 2.868 (m*^2 / (r* Y*^2 v0))^(1/5) [s]; a wet impact's contact is slower, so longer.
+double hertz_contact_time(const Case& c, double v0);
+
+/// The overlap allowed against r* (Hertz's small-strain contact): 5 %, a contact radius of 22 % of r*.
+inline constexpr double max_overlap_fraction = 0.05;
+/// Refuses an impact speed the model does not hold for: outside 1e-6 to 100 m/s (a creeping
+/// approach to the elastic limit of hard steels), or fast enough that the Hertz overlap would pass
+/// max_overlap_fraction of r*. `what` names the input ("--v0 = 3", "--St = 1e12 (v0 = 4e9 m/s)").
+void validate_impact_speed(const Case& c, double v0, const std::string& what);
+
 }  // namespace pendular

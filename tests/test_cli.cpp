@@ -237,6 +237,38 @@ TEST(Cli, UnwritableOutputsAreRefusedBeforeTheWork) {
   EXPECT_FALSE(std::filesystem::exists(fresh));
 }
 
+// Numbers that are not physics: each physical input has the range of real spheres, liquids and
+// impacts, and an impact whose Hertz overlap would not be small against r* is refused with the
+// speed where it would be; the fixed-step DEM must resolve the contact time.
+TEST(Cli, UnphysicalValuesAreRefusedWithTheirRange) {
+  const std::string P = "collide --preset stainless-steel-smooth ";
+  struct Bad {
+    std::string args, needle;
+  };
+  const Bad cases[] = {
+      {P + "--v0 1e10", "--v0 = 10000000000 is out of range; allowed: impact speeds 1e-06 <= v0 <= 100 m/s"},
+      {P + "--St 1e12", "--St = 1000000000000 (v0 = "},
+      {P + "--St 1e-300", "--St = 1e-300 (v0 = "},
+      {P + "--v0 30", "the Hertz overlap would reach"},
+      {P + "--v0 0.2 --set sphere.youngs_modulus=1e-300", "sphere.youngs_modulus = 1e-300 is out of range"},
+      {P + "--v0 0.2 --set sphere.youngs_modulus=1e300", "sphere.youngs_modulus = 1e+300 is out of range"},
+      {P + "--v0 0.2 --set liquid.viscosity=1e30", "liquid.viscosity = 1e+30 is out of range"},
+      {P + "--v0 0.2 --set liquid.viscosity=1e-300", "liquid.viscosity = 1e-300 is out of range"},
+      {P + "--v0 0.2 --set sphere.radius=1e-9", "sphere.radius = 1e-09 is out of range"},
+      {P + "--v0 0.2 --set sphere.density=1e6", "sphere.density = 1000000 is out of range"},
+      {P + "--v0 0.2 --set model.glass_transition_pressure=1e-3", "model.glass_transition_pressure = 0.001"},
+      {P + "--v0 0.2 --solver dem --dt 5e-5", "--dt = 5e-05 s resolves the Hertz contact (t_c = "},
+      {"table --preset stainless-steel-smooth --v0 0.1,50 --out " + temp_path("pendular_cli_unphysical.csv"),
+       "--v0 = 50: the Hertz overlap"},
+  };
+  for (const Bad& b : cases) {
+    const Result r = run(b.args);
+    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
+  }
+  EXPECT_EQ(run(P + "--v0 20").status, 0);  // just inside the overlap limit (21.9 m/s for this pair)
+}
+
 // Values a conversion would let through and options that would do nothing are refused, each
 // naming the option: a negative seed (CLI11 alone wraps it to 2^64 - 1), frame counts beyond the
 // stated limit, DEM options for another solver, an empty effect list, --fps for a time column,

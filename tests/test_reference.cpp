@@ -124,3 +124,20 @@ TEST(Reference, UnequalSpheres) {
   EXPECT_NEAR(o.e, solve_closed_form(c, 0.4).e, 1e-9);  // the reference's claimed accuracy
   EXPECT_NEAR(o.v_target_final, solve_closed_form(c, 0.4).v_target_final, 1e-9);
 }
+
+// The a-priori Hertz bounds the input checks use (hertz_max_overlap, hertz_contact_time) are the
+// elastic dry impact's: the reference solver's dry, undamped collision meets them.
+TEST(Reference, DryElasticImpactMeetsTheHertzBoundsTheInputChecksUse) {
+  for (const char* name : {"stainless-steel-smooth", "alumina-smooth"}) {
+    Case c = preset(name);
+    c.restitution_dry = 1.0;  // undamped: Hertz's elastic impact
+    c.model.lubrication = Lubrication::none;
+    for (double v0 : {0.05, 0.2, 2.0}) {
+      const Outcome o = solve_reference(c, v0);
+      // 1e-6: the overlap is a smooth maximum the solver resolves to its tolerance
+      EXPECT_NEAR(o.max_overlap / hertz_max_overlap(c, v0), 1.0, 1e-6) << name << " v0 = " << v0;
+      // 2e-4: Johnson's constant 2.868 is given to four digits
+      EXPECT_NEAR(o.contact_duration / hertz_contact_time(c, v0), 1.0, 2e-4) << name << " v0 = " << v0;
+    }
+  }
+}

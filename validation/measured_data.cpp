@@ -125,6 +125,7 @@ Measurement read_row(const std::vector<std::string>& cells, const ColumnIndex& i
           fmt::format("--data {} line {}: {} = {} is out of range; allowed: {}", path, number, name, value, range));
   };
   check(std::isfinite(m.v0) && m.v0 > 0.0, "v0", m.v0, "v0 > 0 m/s");
+  validate_impact_speed(m.collision, m.v0, fmt::format("--data {} line {}: v0 = {}", path, number, m.v0));
   check(cell("v0_sigma").empty() || (std::isfinite(m.v0_sigma) && m.v0_sigma > 0.0), "v0_sigma", m.v0_sigma,
         "empty or > 0 m/s");
   check(std::isfinite(m.e) && m.e >= 0.0 && m.e <= 1.0, "e", m.e, "0 <= e <= 1");

@@ -133,6 +133,8 @@ SeriesDesign read_series(const toml::node& node, const std::vector<std::string>&
   sd.v0_max = number(v0->get(1), "v0", 0.0);
   require(std::isfinite(sd.v0_min) && sd.v0_min > 0.0 && sd.v0_max >= sd.v0_min && sd.v0_max < 100.0, "v0[0]",
           sd.v0_min, "0 < lowest <= highest < 100 m/s");
+  validate_impact_speed(sd.collision, sd.v0_max, fmt::format("design: series {}: v0[1] = {}", sd.name, sd.v0_max));
+  validate_impact_speed(sd.collision, sd.v0_min, fmt::format("design: series {}: v0[0] = {}", sd.name, sd.v0_min));
   sd.points = static_cast<int>(number((*s).get("points"), "points", 10.0));
   require(sd.points >= 1 && sd.points <= 10000, "points", sd.points, "1..10000");
   for (const auto& [key, unused] : *s) {
