@@ -24,6 +24,16 @@ namespace {
 
 constexpr std::size_t max_runs = 200;
 
+}  // namespace
+
+double ExtrapolationFit::value_at(double dx) const {
+  double sum = 0.0;
+  for (std::size_t j = 0; j < coefficients.size(); ++j) sum += coefficients[j] * std::pow(dx, powers.at(j));
+  return sum;
+}
+
+namespace {
+
 /// Least squares of e on the columns of A (rows: points); e0 is the first coefficient. Its
 /// standard error from the residuals when there are more points than coefficients, else 0.
 ExtrapolationFit least_squares(std::string name, std::string assumption, const std::vector<double>& dx,
@@ -43,6 +53,7 @@ ExtrapolationFit least_squares(std::string name, std::string assumption, const s
   fit.e0 = c(0);
   fit.rms_residual = std::sqrt((A * c - y).squaredNorm() / static_cast<double>(n));
   for (Eigen::Index j = 0; j < m; ++j) fit.coefficients.push_back(c(j));
+  fit.powers = powers;
   if (n > m) {
     const double s2 = (A * c - y).squaredNorm() / static_cast<double>(n - m);
     const Eigen::MatrixXd cov = s2 * (A.transpose() * A).inverse();
@@ -67,7 +78,8 @@ nlohmann::json fit_json(const ExtrapolationFit& f) {
           {"standard_error", f.standard_error},
           {"rms_residual", f.rms_residual},
           {"defensible", f.defensible},
-          {"coefficients", f.coefficients}};
+          {"coefficients", f.coefficients},
+          {"powers", f.powers}};
 }
 
 std::string run_name(const SphRun& r) {
@@ -196,19 +208,28 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
           "set xrange [-1:*]\nset yrange [0:*]\n";
     std::string plot = "plot ";
     for (const Extrapolation& x : r.extrapolations) {
-      const ExtrapolationFit& f = x.fits.front();  // the first-order line (the headline may be another fit)
+      // the headline fit, drawn where e >= 0, and the extrapolated e (clipped at 0) with its sigma
+      const auto headline =
+          std::find_if(x.fits.begin(), x.fits.end(), [&](const ExtrapolationFit& f) { return f.name == x.headline; });
+      std::string curve;
+      for (std::size_t j = 0; j < headline->coefficients.size(); ++j) {
+        curve +=
+            fmt::format("{}{:.10g}*(x*1e-6)**{:g}", j ? " + " : "", headline->coefficients[j], headline->powers[j]);
+      }
+      const std::string vanishes =
+          std::isfinite(x.spacing_at_zero) ? fmt::format(", 0 below {:.2g} um", 1e6 * x.spacing_at_zero) : "";
       plot += fmt::format(
           "'study.csv' using ($2 == {0} && $3 == {1} && $4 >= 0 ? $1*1e6 : 1/0):4 with points pt 7 ps 1.3 "
-          "title 'C0 = {0} v0, k = {1}', {2} + {3}*x*1e-6 with lines dt 2 notitle, "
-          "'-' using 1:2:3 with yerrorbars pt 5 ps 1.5 title 'extrapolated, C0 = {0} v0: {2:.3f} +- {4:.3f}', ",
-          x.c0_factor, x.density_scale, f.e0, f.coefficients.at(1), x.sigma);
+          "title 'C0 = {0} v0, k = {1}', (({2}) >= 0 ? ({2}) : 1/0) with lines dt 2 title '{3}', "
+          "'-' using 1:2:3 with yerrorbars pt 5 ps 1.5 title 'extrapolated: e = {4:.3f} +- {5:.3f}{6}', ",
+          x.c0_factor, x.density_scale, curve, headline->name, std::max(0.0, x.e0), x.sigma, vanishes);
     }
     if (r.extrapolations.empty()) {
       plot += "'study.csv' using ($1*1e6):4 with points pt 7 title 'SPH', ";
     }
     plot.resize(plot.size() - 2);
     gp << plot << "\n";
-    for (const Extrapolation& x : r.extrapolations) gp << fmt::format("0,{},{}\ne\n", x.e0, x.sigma);
+    for (const Extrapolation& x : r.extrapolations) gp << fmt::format("0,{},{}\ne\n", std::max(0.0, x.e0), x.sigma);
     gp.close();
     io::run_gnuplot(folder, "sph_e.gp");
   }
@@ -427,14 +448,7 @@ Extrapolation extrapolate(const std::vector<double>& spacings, const std::vector
   }
   x.headline = headline->name;
   if (x.e0 < 0.0) {  // where the headline fit crosses zero, between 0 and the finest spacing
-    auto e_at = [&](double d) {
-      double sum = 0.0;
-      const std::vector<double> powers = headline->coefficients.size() == 3       ? std::vector<double>{0.0, 1.0, 2.0}
-                                         : headline->name.rfind("second", 0) == 0 ? std::vector<double>{0.0, 2.0}
-                                                                                  : std::vector<double>{0.0, 1.0};
-      for (std::size_t j = 0; j < powers.size(); ++j) sum += headline->coefficients[j] * std::pow(d, powers[j]);
-      return sum;
-    };
+    auto e_at = [&](double d) { return headline->value_at(d); };
     double lo = 0.0, hi = dx.back();
     if (e_at(hi) > 0.0) {
       for (int k = 0; k < 100; ++k) {

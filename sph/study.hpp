@@ -31,7 +31,7 @@ struct StudyRow {
   std::string outcome;  ///< rebound | agglomerated | failed (the message in the run's folder and study.json)
   double peak_pressure = 0.0, peak_pressure_gap = 0.0, closest_gap = 0.0;
   double particles = 0.0, steps = 0.0, wall_s = 0.0;
-  std::string folder;  ///< the run's results, relative to the study's folder
+  std::string folder;                 ///< the run's results, relative to the study's folder
   double peak_centre_pressure = 0.0;  ///< NaN in a study written before this column
 };
 const io::RowSchema<StudyRow>& study_schema();
@@ -47,6 +47,9 @@ struct ExtrapolationFit {
   bool all_points = false;       ///< it used every point (else the finest few: an asymptotic fit)
   bool defensible = true;        ///< see Extrapolation
   std::vector<double> coefficients;
+  std::vector<double> powers;  ///< of dx, one per coefficient
+  /// The fitted e at spacing dx.
+  [[nodiscard]] double value_at(double dx) const;
 };
 
 /// The extrapolation of one (C0, k) series to a vanishing spacing. The fits: first order

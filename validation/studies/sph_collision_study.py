@@ -11,7 +11,7 @@ begin with sph_, with a table of every run (sph_collision_runs.md) and the summa
     python3 validation/studies/sph_collision_study.py collect --from /tmp/sph-studies --pendular build/app/pendular
 
 One core per study (r-z collisions are below the size where threads pay); `--jobs 2` runs the long
-spacing series beside the others. The 10 um runs dominate: about an hour of the study's 80 core-minutes.
+spacing series beside the others. The 10 um runs dominate: two hours of the study's 2.5 core-hours.
 """
 import argparse
 import concurrent.futures
@@ -30,8 +30,9 @@ V0 = '0.205'
 # name: the arguments of `pendular sph-study` beyond the case and the speed, as the stored study
 # ran them, longest first (two jobs share the machine). Not in the stored study for their cost:
 # 7.5 and 5 um (a 7.5 um collision needs more than 9 ms of simulated time, over an hour here; 5 um
-# several hours) and 10 um at C0 = 1200 v0 (about an hour); see docs/sph.md.
+# several hours); see docs/sph.md.
 SERIES = {
+    'c0_10_1200': ['--spacings', '10e-6', '--c0-factors', '1200'],
     'main': ['--spacings', '20e-6,15e-6,10e-6'],
     'c0_10': ['--spacings', '10e-6', '--c0-factors', '300'],
     'main12p5': ['--spacings', '12.5e-6'],
@@ -49,7 +50,7 @@ SERIES = {
 # with `pendular sph-study --reanalyse` (file times kept: they give the older runs' wall times)
 COMBINED = {
     'spacing': ['main', 'main12p5'],
-    'c0': ['main', 'c0', 'c0_10', 'c0low'],
+    'c0': ['main', 'c0', 'c0_10', 'c0_10_1200', 'c0low'],
     'k': ['main', 'k', 'k20'],
     'thin_film_gap': ['main', 'thin0.25', 'thin1.0'],
     'start': ['rest'],
