@@ -13,7 +13,8 @@ pendular::Case reference_case(const FreeSphereCase& c) {
   ref.striker.radius = ref.target.radius = c.spec.radius;
   ref.striker.density = ref.target.density = c.sphere_density;
   ref.liquid.viscosity = c.spec.fluid.viscosity;
-  ref.liquid.density = c.spec.fluid.density;
+  // no liquid.density: the truncated law has no liquid inertia, and the SPH fluid's density is
+  // often scaled (density_scale) beyond any real liquid's
   ref.liquid.film_thickness = 2.0 * c.spec.gap;
   ref.model.lubrication = Lubrication::truncated;
   ref.model.domain_radius = c.spec.domain_radius;
