@@ -35,6 +35,7 @@ int CvodeIntegrator::root_callback(realtype t, N_Vector y, realtype* g, void* us
     g[i] = in->contact_coordinates ? in->model->contact_event_value(in->frame, in->active[i].kind, state_view)
                                    : in->model->event_value(in->phase, in->active[i].kind, t, state_view);
   }
+  if (in->guard_switch_off) g[in->active.size()] = in->model->switch_off_rate(state_view);
   return 0;
 }
 
@@ -51,7 +52,7 @@ CvodeIntegrator::CvodeIntegrator(const CollisionModel& model, double rtol, long 
     : model_(model),
       rtol_(rtol),
       max_steps_(max_steps),
-      in_{&model, Phase::free_approach, false, {}, {}, {}},
+      in_{&model, Phase::free_approach, false, {}, {}, false, {}},
       y_(sundials::check_ptr(N_VNew_Serial(state::size, ctx_), "N_VNew_Serial")),
       atol_(sundials::check_ptr(N_VNew_Serial(state::size, ctx_), "N_VNew_Serial")),
       nls_(sundials::check_ptr(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx_), "SUNNonlinSol_FixedPoint")),
@@ -102,7 +103,8 @@ void CvodeIntegrator::set_absolute_tolerances() {
 void CvodeIntegrator::watch_events() {
   std::vector<int> directions;
   for (const EventSpec& e : in_.active) directions.push_back(e.direction);
-  sundials::check(CVodeRootInit(mem_.get(), static_cast<int>(in_.active.size()), root_callback), "CVodeRootInit");
+  if (in_.guard_switch_off) directions.push_back(+1);  // the rate rising through zero: a minimum of g
+  sundials::check(CVodeRootInit(mem_.get(), static_cast<int>(directions.size()), root_callback), "CVodeRootInit");
   sundials::check(CVodeSetRootDirection(mem_.get(), directions.data()), "CVodeSetRootDirection");
 }
 
@@ -122,6 +124,9 @@ void CvodeIntegrator::enter(Phase p, double t, std::span<const double> y) {
   }
   const auto events = model_.events(p);
   in_.active.assign(events.begin(), events.end());
+  in_.guard_switch_off =
+      !in_.contact_coordinates && std::any_of(in_.active.begin(), in_.active.end(),
+                                              [](const EventSpec& e) { return e.kind == EventKind::switch_off; });
   sundials::check(CVodeReInit(mem_.get(), cvode_t_, y_.get()), "CVodeReInit");
   set_absolute_tolerances();
   sundials::check(CVodeSVtolerances(mem_.get(), rtol_, atol_.get()), "CVodeSVtolerances");
@@ -151,11 +156,18 @@ Stop CvodeIntegrator::advance(DenseOutput* dense) {
     if (stepwise) sample(*dense, from);
     if (flag == CV_TSTOP_RETURN) return {Stop::Reason::stop_time, EventKind::time_limit, 0};
     if (flag == CV_ROOT_RETURN) {
-      std::vector<int> found(in_.active.size());
+      std::vector<int> found(in_.active.size() + (in_.guard_switch_off ? 1 : 0));
       sundials::check(CVodeGetRootInfo(mem_.get(), found.data()), "CVodeGetRootInfo");
       std::size_t which = 0;
-      while (which < found.size() && found[which] == 0) ++which;
-      return {Stop::Reason::root, in_.active.at(which).kind, which};
+      while (which < in_.active.size() && found[which] == 0) ++which;
+      if (which < in_.active.size()) return {Stop::Reason::root, in_.active[which].kind, which};
+      // only the guard: a minimum of the switch-off function
+      if (locate_dipped_switch_off()) {
+        const auto at = std::find_if(in_.active.begin(), in_.active.end(),
+                                     [](const EventSpec& e) { return e.kind == EventKind::switch_off; });
+        return {Stop::Reason::root, EventKind::switch_off, static_cast<std::size_t>(at - in_.active.begin())};
+      }
+      continue;  // the film's gap stayed above h_min: on to the next event
     }
     if (!stepwise || cvode_t_ >= tout) {
       throw NumericalError("CVode returned without an event before t = 1e9 s in phase " +
@@ -167,6 +179,28 @@ Stop CvodeIntegrator::advance(DenseOutput* dense) {
                            std::string(to_string(phase)) + " without reaching an event");
     }
   }
+}
+
+bool CvodeIntegrator::locate_dipped_switch_off() {
+  const std::span<double> y = state();
+  if (model_.event_value(in_.phase, EventKind::switch_off, t_, y) > 0.0) return false;
+  // g > 0 where the step began (CVODE saw no crossing), g <= 0 at its minimum: the first
+  // crossing lies between, on the interpolant of the last step
+  double step_end = 0.0, step = 0.0;
+  sundials::check(CVodeGetCurrentTime(mem_.get(), &step_end), "CVodeGetCurrentTime");
+  sundials::check(CVodeGetLastStep(mem_.get(), &step), "CVodeGetLastStep");
+  double lo = step_end - step, hi = cvode_t_;
+  auto g_at = [&](double t) { return model_.event_value(in_.phase, EventKind::switch_off, t, state_at(t)); };
+  if (!(g_at(lo) > 0.0)) hi = lo;  // not bracketed (the step began at or below zero): its start
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (g_at(mid) > 0.0 ? lo : hi) = mid;
+  }
+  const State at = state_at(hi);
+  std::copy(at.begin(), at.end(), y.begin());
+  cvode_t_ = t_ = hi;
+  return true;
 }
 
 State CvodeIntegrator::state_at(double cvode_time) {

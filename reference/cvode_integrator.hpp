@@ -82,6 +82,9 @@ class CvodeIntegrator {
     bool contact_coordinates = false;
     ContactFrame frame{};
     std::vector<EventSpec> active;
+    /// The phase watches a switch-off: one more root, the switch-off function's rate (its
+    /// minima), after the active events (see locate_dipped_switch_off).
+    bool guard_switch_off = false;
     std::string last_error;
   };
   static int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user_data);
@@ -89,6 +92,10 @@ class CvodeIntegrator {
   static void error_callback(int code, const char* module, const char* function, char* msg, void* user_data);
 
   void watch_events();
+  /// At a minimum of the switch-off function g inside the last step: if g <= 0 there, g crossed
+  /// zero and back within the step, unseen by CVODE's sign test; moves the state to the first
+  /// crossing (bisection on the step's interpolant) and returns true.
+  bool locate_dipped_switch_off();
   void set_absolute_tolerances();
   void add_phase_counters(SolverStats& s) const;
   /// Reports the dense output times up to the current time, inside the last step.

@@ -295,6 +295,16 @@ double CollisionModel::event_value(Phase p, EventKind k, double t, std::span<con
   return 1.0;
 }
 
+double CollisionModel::switch_off_rate(std::span<const double> y) const noexcept {
+  State rate{};
+  rhs(Phase::film_approach, y, rate);
+  const double v = approach_speed(y), dv_dt = approach_speed(rate);
+  const double dv = 1e-6 * std::max(std::abs(v), 1e-9 * v0_);
+  const double slope =
+      (min_separation(v + dv) - min_separation(std::max(v - dv, 0.0))) / (v + dv - std::max(v - dv, 0.0));
+  return -v - slope * dv_dt;
+}
+
 Phase CollisionModel::next_phase(Phase p, EventKind k, std::span<double> y) const noexcept {
   switch (k) {
     case EventKind::film_contact: {

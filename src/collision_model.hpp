@@ -157,6 +157,12 @@ class CollisionModel {
   /// Arrest is signed by the phase's direction of motion (v - v_arrest approaching,
   /// -v - v_arrest separating), so a step that overshoots zero speed is still caught.
   [[nodiscard]] double event_value(Phase p, EventKind k, double t, std::span<const double> y) const noexcept;
+  /// The rate of the switch-off function g = h - h_min(v) along the film approach,
+  /// dg/dt = -v - h_min'(v) dv/dt (h_min' by a central difference in v). Where it rises through
+  /// zero, g has a minimum: with a low P_gt, h_min(v) falls with the speed almost as fast as h
+  /// does, and g can dip below zero and back within one integrator step (the switch-off then
+  /// appears by tangency near St_c). The reference watches this rate so that no dip is stepped over.
+  [[nodiscard]] double switch_off_rate(std::span<const double> y) const noexcept;
 
   /// The phase after event k in phase p; may change y (the instantaneous rebound).
   /// Returns Phase::finished for separation, arrest and the time limit.
