@@ -177,6 +177,7 @@ void add_table(CLI::App& app) {
     io::check_output_file(*out, "--out");
     if (St->has_value() == v0->has_value()) throw InputError("give exactly one of --St and --v0");
     std::vector<double> speeds = St->has_value() ? parse_values(**St, *log, "--St") : parse_values(**v0, *log, "--v0");
+    check_sweep_fits(speeds.size(), St->has_value() ? "--St" : "--v0");
     for (double& s : speeds) {
       const double given = s;
       if (St->has_value()) s = impact_speed(c, s);

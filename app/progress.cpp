@@ -1,5 +1,6 @@
 #include "app/progress.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <unistd.h>
 
@@ -19,16 +20,21 @@ std::string ProgressReporter::time_left(std::size_t done, std::size_t total) con
 
 void ProgressReporter::operator()(std::size_t done, std::size_t total) {
   if (quiet_ || total < 20) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double since_last = std::chrono::duration<double>(now - last_line_).count();
   if (terminal_) {
+    if (done != total && since_last < 0.25) return;  // a million points: not a million redraws
+    last_line_ = now;
     fmt::print(stderr, "\r{}: {}/{} ({:.0f} %{})   ", label_, done, total, 100.0 * done / total,
                time_left(done, total));
     if (done == total) fmt::print(stderr, "\n");
     return;
   }
   const std::size_t decile = 10 * done / total;
-  if (decile > last_decile_) {
-    last_decile_ = decile;
-    fmt::print(stderr, "{}: {}/{} ({} %{})\n", label_, done, total, 10 * decile, time_left(done, total));
+  if (decile > last_decile_ || (since_last >= 10.0 && done < total)) {
+    last_decile_ = std::max(last_decile_, decile);
+    last_line_ = now;
+    fmt::print(stderr, "{}: {}/{} ({:.0f} %{})\n", label_, done, total, 100.0 * done / total, time_left(done, total));
   }
 }
 

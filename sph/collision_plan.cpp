@@ -14,6 +14,7 @@
 
 #include "src/case_io.hpp"
 #include "src/errors.hpp"
+#include "src/resources.hpp"
 #include "src/toml_text.hpp"
 
 namespace pendular::sph {
@@ -325,29 +326,6 @@ ResourceEstimate estimate_resources(const SphRun& run) {
   const double walls = (run.sphere_sphere ? 1.0 : 2.0) * layers * Rd / dx;
   const double particles = area / (dx * dx) + walls;
   return {particles, particles * 1500.0};  // r-z: ~30 listed pairs per particle and the per-point arrays
-}
-
-double usable_memory() {
-  double available = 0.0;
-  if (std::ifstream meminfo("/proc/meminfo"); meminfo) {
-    std::string key;
-    double kib = 0.0;
-    std::string unit;
-    while (meminfo >> key >> kib >> unit) {
-      if (key == "MemAvailable:") {
-        available = kib * 1024.0;
-        break;
-      }
-    }
-  }
-  if (!(available > 0.0)) {
-    available = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
-  }
-  rlimit limit{};
-  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
-    available = std::min(available, static_cast<double>(limit.rlim_cur));
-  }
-  return available;
 }
 
 int choose_threads(int requested, double particles) {

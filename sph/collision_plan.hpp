@@ -101,9 +101,6 @@ struct ResourceEstimate {
   double memory;  ///< [bytes]
 };
 ResourceEstimate estimate_resources(const SphRun& run);
-/// The memory this process may use [bytes]: the smaller of the available memory and the address
-/// space limit (ulimit -v).
-double usable_memory();
 /// OpenMP threads for a run of `particles` when asked for `requested` (0: automatic: one per core
 /// not busy by the 1-minute load average, one for runs too small to share, at least one).
 int choose_threads(int requested, double particles);

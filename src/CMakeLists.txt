@@ -11,6 +11,7 @@ add_library(pendular_core
   outcome_builder.cpp
   io/table.cpp
   io/csv.cpp
+  resources.cpp
   io/metadata.cpp
   io/atomic_file.cpp
   io/file_hash.cpp

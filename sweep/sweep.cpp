@@ -7,6 +7,7 @@
 
 #include "src/case_io.hpp"
 #include "src/errors.hpp"
+#include "src/resources.hpp"
 #include "src/io/metadata.hpp"
 #include "src/io/parse.hpp"
 
@@ -64,6 +65,23 @@ std::vector<double> parse_values(const std::string& spec, bool log, const std::s
   }
   values.back() = stop;
   return values;
+}
+
+double sweep_memory_estimate(std::size_t points) {
+  constexpr double events_per_solve = 12.0, columns = 40.0, text_per_row = 64.0;
+  const double per_row = static_cast<double>(sizeof(Outcome)) + events_per_solve * sizeof(EventRecord) +
+                         columns * sizeof(double) + text_per_row;
+  return static_cast<double>(points) * per_row;
+}
+
+void check_sweep_fits(std::size_t points, const std::string& option) {
+  const double need = sweep_memory_estimate(points), limit = 0.5 * usable_memory();
+  if (need > limit) {
+    throw InputError(fmt::format(
+        "{}: {} points need about {:.3g} GB (the outcomes and the table are held until the file is written), above "
+        "half of the {:.3g} GB this process may use; allowed: at most {:.0f} points here (split the table)",
+        option, points, need / 1e9, 2.0 * limit / 1e9, std::floor(static_cast<double>(points) * limit / need)));
+  }
 }
 
 std::vector<Outcome> sweep(const Case& c, const std::vector<double>& speeds, SolverKind solver,

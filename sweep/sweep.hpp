@@ -14,6 +14,13 @@ namespace pendular {
 /// list "a,b,c". Every value must be finite and > 0. Throws InputError naming `option`.
 std::vector<double> parse_values(const std::string& spec, bool log, const std::string& option);
 
+/// The memory a sweep of `points` solves and its table need [bytes] (the outcomes with their
+/// events, the table's columns), to refuse before starting what the machine cannot hold.
+double sweep_memory_estimate(std::size_t points);
+/// Refuses (InputError naming `option`, the estimate and the limit) a sweep of `points` whose
+/// memory would pass half of what this process may use.
+void check_sweep_fits(std::size_t points, const std::string& option);
+
 /// Called after each point with (done, total).
 using Progress = std::function<void(std::size_t, std::size_t)>;
 

@@ -269,6 +269,31 @@ TEST(Cli, UnphysicalValuesAreRefusedWithTheirRange) {
   EXPECT_EQ(run(P + "--v0 20").status, 0);  // just inside the overlap limit (21.9 m/s for this pair)
 }
 
+// Work whose memory exceeds what the process may use is refused before it starts, with the
+// estimate and the limit (here under an address-space limit of 2 GB, as `ulimit -v` sets it).
+TEST(Cli, WorkBeyondTheMemoryIsRefusedBeforeItStarts) {
+  const std::string out = temp_path("pendular_cli_too_big.csv");
+  const std::string limited = "bash -c 'ulimit -v 2000000; " + std::string(PENDULAR_BIN) + " ";
+  auto run_limited = [&](const std::string& args) {
+    FILE* pipe = popen((limited + args + "' 2>&1").c_str(), "r");
+    std::string text;
+    std::array<char, 4096> buffer{};
+    while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) text.append(buffer.data(), n);
+    return Result{WEXITSTATUS(pclose(pipe)), text};
+  };
+  const Result table = run_limited("table --preset stainless-steel-smooth --St 0.5:20:3000000 --out " + out);
+  EXPECT_EQ(table.status, 2) << table.out;
+  EXPECT_NE(table.out.find("--St: 3000000 points need about"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("allowed: at most"), std::string::npos) << table.out;
+  const Result sph = run_limited(std::string("sph ") + PENDULAR_SOURCE_DIR +
+                                 "/cases/sph-seed.toml --v0 0.2 --set sph.spacing=3e-7 --set sph.max_particles=1e9 "
+                                 "--out " +
+                                 temp_path("pendular_cli_too_big_sph"));
+  EXPECT_EQ(sph.status, 2) << sph.out;
+  EXPECT_NE(sph.out.find("GB this process may use"), std::string::npos) << sph.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // Values a conversion would let through and options that would do nothing are refused, each
 // naming the option: a negative seed (CLI11 alone wraps it to 2^64 - 1), frame counts beyond the
 // stated limit, DEM options for another solver, an empty effect list, --fps for a time column,
