@@ -35,6 +35,19 @@ add_custom_target(pendular_revision
                   BYPRODUCTS ${PENDULAR_VERSION_HEADER}
                   COMMENT "pendular: the source revision")
 
+# Instrumented builds, neither on by default nor in CI (README, "Sanitizers and fuzzing"):
+# AddressSanitizer with UndefinedBehaviorSanitizer on everything (scripts/sanitize.sh), and the
+# libFuzzer targets of the input readers, which need clang (scripts/fuzz.sh).
+option(PENDULAR_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PENDULAR_FUZZ "Build the libFuzzer targets of the input readers (clang)" OFF)
+if(PENDULAR_SANITIZE OR PENDULAR_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PENDULAR_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # The layers, bottom up (README, "Layout"): the model, the integrators, the sweeps over St, the
 # SPH film and the validation studies, and the command layer on top.
 add_subdirectory(src)
@@ -50,6 +63,10 @@ option(PENDULAR_BUILD_BENCH "Build the Google Benchmark programs" ON)
 if(PENDULAR_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(PENDULAR_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 include(CTest)
