@@ -1,5 +1,7 @@
 #include "app/discrepancy_command.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -57,7 +59,23 @@ void add_discrepancy(CLI::App& app) {
     check(s.noise.film_offset > 0 && s.noise.film_offset < 1, "--film-offset", s.noise.film_offset, "0 < x < 1");
     check(s.alpha > 0 && s.alpha < 0.5, "--alpha", s.alpha, "0 < alpha < 0.5");
     check(s.margin >= 0 && std::isfinite(s.margin), "--margin", s.margin, "margin >= 0");
-    if (!o->quiet) s.progress = [](const std::string& line) { fmt::print(stderr, "discrepancy: {}\n", line); };
+    if (!o->quiet) {
+      // the steps: baseline, screen, a refit per candidate at most, the separating measurement,
+      // two held-out refits, the floor; the time left scales the mean step to the most that remain
+      const std::size_t most = 6 + s.candidates.size();
+      auto step = std::make_shared<std::size_t>(0);
+      const auto start = std::chrono::steady_clock::now();
+      s.progress = [most, step, start](const std::string& line) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const std::size_t k = ++*step;
+        std::string when = fmt::format("step {} of at most {}, {:.0f} s so far", k, most, elapsed);
+        if (k > 2 && elapsed > 2.0) {
+          when += fmt::format(", ~{:.0f} s left at most",
+                              elapsed / static_cast<double>(k - 1) * static_cast<double>(most - std::min(most, k - 1)));
+        }
+        fmt::print(stderr, "discrepancy: {} ({})\n", line, when);
+      };
+    }
     std::optional<io::OutputFolder> report;
     if (!o->report.empty()) report.emplace(o->report, "--report");
     const DataSet data = validation::make_data_set(validation::read_measurements(o->data));

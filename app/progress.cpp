@@ -22,6 +22,9 @@ void ProgressReporter::operator()(std::size_t done, std::size_t total) {
   if (quiet_ || total < 20) return;
   const auto now = std::chrono::steady_clock::now();
   const double since_last = std::chrono::duration<double>(now - last_line_).count();
+  // a run that is over within two seconds needs no progress (nor a line at its end)
+  if (!shown_ && std::chrono::duration<double>(now - start_).count() < 2.0) return;
+  shown_ = true;
   if (terminal_) {
     if (done != total && since_last < 0.25) return;  // a million points: not a million redraws
     last_line_ = now;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "src/case_io.hpp"
 #include "app/discrepancy_command.hpp"
 #include "app/option_checks.hpp"
+#include "app/progress.hpp"
 #include "src/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"
@@ -334,7 +336,8 @@ void add_synthesize(CLI::App& app) {
     io::check_output_file(o->out, "--out");
     validation::Design design = validation::read_design(o->design, o->sets);
     if (o->seed) design.seed = *o->seed;
-    const auto rows = validation::synthesize(design);
+    ProgressReporter progress("synthesize", false);
+    const auto rows = validation::synthesize(design, std::ref(progress));
     validation::write_measurements(o->out, rows, design);
     nlohmann::json j = {{"out", o->out},
                         {"rows", rows.size()},

@@ -169,7 +169,10 @@ double speed_sigma(const NoiseDesign& noise) {
   return std::sqrt(2.0) * noise.sigma_x * std::sqrt(40.0) / (8.0 * dt * noise.window);
 }
 
-std::vector<Measurement> synthesize(const Design& design) {
+std::vector<Measurement> synthesize(const Design& design,
+                                    const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::size_t total = 0;
+  for (const SeriesDesign& s : design.series) total += static_cast<std::size_t>(s.points);
   std::mt19937_64 rng(design.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const double sigma = speed_sigma(design.noise);
@@ -202,6 +205,7 @@ std::vector<Measurement> synthesize(const Design& design) {
       m.v0_sigma = sigma;
       m.e_sigma = sigma * std::sqrt(1.0 + m.e * m.e) / m.v0;
       rows.push_back(m);
+      if (progress) progress(rows.size(), total);
     }
   }
   return rows;

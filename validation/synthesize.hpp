@@ -13,6 +13,7 @@
 ///    nominal ones times (1 + N(0, offset)); the file reports the nominal ones, as a lab would.
 /// Written in the measured-data CSV (validation/measured_data.hpp), reproducible from a seed.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,9 @@ Design read_design(const std::string& path, const std::vector<std::string>& sets
 double speed_sigma(const NoiseDesign& noise);
 
 /// Solves and perturbs every point of the design (reference solver, rtol 1e-12).
-std::vector<Measurement> synthesize(const Design& design);
+/// `progress` (optional) is called after each point with (done, total).
+std::vector<Measurement> synthesize(const Design& design,
+                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /// Writes the rows in the measured-data CSV (17 digits), atomically, with a header saying how
 /// they were made (the design, its truth model and effects, noise, seed, versions).
