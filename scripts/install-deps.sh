@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages pendular builds with, if any is missing. Idempotent; uses
-# sudo when not run as root.
+# Installs the Debian 12 packages pendular builds with, if any is missing, and the packages named
+# as arguments (the sanitizer and fuzzing scripts add clang). Idempotent; uses sudo when not run
+# as root.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
@@ -10,6 +11,7 @@ packages=(
   gnuplot-nox python3
   libopencv-imgproc-dev libopencv-imgcodecs-dev
   liggghts python3-pysph
+  "$@"
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # AddressSanitizer and UndefinedBehaviorSanitizer: builds everything instrumented in build-asan/
-# (GCC, RelWithDebInfo) and runs the test labels in $LABELS (default: unit, cli, validation,
+# (clang, RelWithDebInfo: GCC 12 with -fsanitize=undefined does not take the effect table's
+# compile-time tests of its function pointers as constant expressions) and runs the test labels in $LABELS (default: unit, cli, validation,
 # regression, dem; the CLI tests run the instrumented program). Any report fails the run. Not in
 # CI: about 25 minutes on two cores.
 #
@@ -9,7 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${JOBS:-2}"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENDULAR_SANITIZE=ON -DPENDULAR_BUILD_BENCH=OFF
+bash scripts/install-deps.sh clang libomp-dev
+CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENDULAR_SANITIZE=ON -DPENDULAR_BUILD_BENCH=OFF
 cmake --build build-asan -j"$jobs"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
