@@ -46,6 +46,16 @@ std::string temp_path(const std::string& name) {
   return p.string();
 }
 
+/// The clean synthetic design's data (seed 5) as a measured-data file in the temporary folder.
+std::string clean_data(const std::string& name) {
+  const std::string path = temp_path(name);
+  EXPECT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
+                "/validation/designs/clean.toml --seed 5 --out " + path)
+                .status,
+            0);
+  return path;
+}
+
 }  // namespace
 
 TEST(Cli, CollideJsonHasTheContractKeys) {
@@ -201,11 +211,7 @@ TEST(Cli, BadInputExitsTwoNamesTheFieldAndWritesNothing) {
 TEST(Cli, UnwritableOutputsAreRefusedBeforeTheWork) {
   const std::string file = temp_path("pendular_cli_plain_file");
   std::ofstream(file) << "x\n";
-  const std::string data = temp_path("pendular_cli_outputs.csv");
-  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
-                "/validation/designs/clean.toml --seed 5 --out " + data)
-                .status,
-            0);
+  const std::string data = clean_data("pendular_cli_outputs.csv");
   const std::string fresh = temp_path("pendular_cli_fresh_" + std::to_string(::getpid()));
   struct Bad {
     std::string args, needle;
@@ -301,11 +307,7 @@ TEST(Cli, WorkBeyondTheMemoryIsRefusedBeforeItStarts) {
 TEST(Cli, ValuesThatWouldWrapOrDoNothingAreRefused) {
   const std::string track = temp_path("pendular_cli_time_track.csv");
   ASSERT_EQ(run("synthesize-track --preset stainless-steel-smooth --out " + track).status, 0);
-  const std::string data = temp_path("pendular_cli_refused.csv");
-  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
-                "/validation/designs/clean.toml --seed 5 --out " + data)
-                .status,
-            0);
+  const std::string data = clean_data("pendular_cli_refused.csv");
   // a PNG whose header claims 100000 x 100000 pixels: refused with the reason, not OpenCV's assertion
   const std::string image = temp_path("pendular_cli_huge.png");
   {
@@ -537,11 +539,7 @@ TEST(Cli, HostileSeriesNamesFitAndPlot) {
 }
 
 TEST(Cli, DiscrepancyJsonKeysAndReport) {
-  const std::string data = temp_path("pendular_cli_disc.csv");
-  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
-                "/validation/designs/clean.toml --seed 5 --out " + data)
-                .status,
-            0);
+  const std::string data = clean_data("pendular_cli_disc.csv");
   const std::string report = temp_path("pendular_cli_disc_report_" + std::to_string(::getpid()));
   std::error_code ignored;
   std::filesystem::remove_all(report, ignored);
@@ -564,11 +562,7 @@ TEST(Cli, DiscrepancyJsonKeysAndReport) {
 }
 
 TEST(Cli, DiscrepancyBadInput) {
-  const std::string data = temp_path("pendular_cli_disc_bad.csv");
-  ASSERT_EQ(run(std::string("synthesize --design ") + PENDULAR_SOURCE_DIR +
-                "/validation/designs/clean.toml --seed 5 --out " + data)
-                .status,
-            0);
+  const std::string data = clean_data("pendular_cli_disc_bad.csv");
   const std::string report = temp_path("pendular_cli_disc_bad_report_" + std::to_string(::getpid()));
   std::error_code ignored;
   std::filesystem::remove_all(report, ignored);
