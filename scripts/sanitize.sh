@@ -16,4 +16,7 @@ cmake --build build-asan -j"$jobs"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
-ctest --test-dir build-asan -L "${LABELS:-unit|cli|validation|regression|dem}" --output-on-failure -j"$jobs"
+# AddressSanitizer reserves terabytes of shadow address space, so the test under `ulimit -v` cannot
+# start instrumented; it runs in the plain build
+ctest --test-dir build-asan -L "${LABELS:-unit|cli|validation|regression|dem}" -E WorkBeyondTheMemory \
+  --output-on-failure -j"$jobs"
