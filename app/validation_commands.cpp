@@ -111,6 +111,7 @@ void add_synthesize_track(CLI::App& app) {
     const Case c = load_case({o->case_file, o->preset, o->sets});
     if (!(o->v0 > 0 && std::isfinite(o->v0)))
       throw InputError(fmt::format("--v0 = {} is out of range; allowed: > 0", o->v0));
+    validate_impact_speed(c, o->v0, fmt::format("--v0 = {}", o->v0));
     if (!(o->fps > 0 && std::isfinite(o->fps)))
       throw InputError(fmt::format("--fps = {} is out of range; allowed: > 0", o->fps));
     if (!(o->sigma_x >= 0)) throw InputError(fmt::format("--sigma-x = {} is out of range; allowed: >= 0", o->sigma_x));

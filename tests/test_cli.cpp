@@ -264,6 +264,9 @@ TEST(Cli, UnphysicalValuesAreRefusedWithTheirRange) {
       {P + "--v0 0.2 --set sphere.density=1e6", "sphere.density = 1000000 is out of range"},
       {P + "--v0 0.2 --set model.glass_transition_pressure=1e-3", "model.glass_transition_pressure = 0.001"},
       {P + "--v0 0.2 --solver dem --dt 5e-5", "--dt = 5e-05 s resolves the Hertz contact (t_c = "},
+      {"synthesize-track --preset stainless-steel-smooth --v0 1e9 --out " +
+           temp_path("pendular_cli_unphysical_track.csv"),
+       "--v0 = 1000000000 is out of range"},
       {"table --preset stainless-steel-smooth --v0 0.1,50 --out " + temp_path("pendular_cli_unphysical.csv"),
        "--v0 = 50: the Hertz overlap"},
   };
