@@ -10,6 +10,7 @@
 #include "sweep/critical.hpp"
 #include "sweep/sweep.hpp"
 #include "app/main_job.hpp"
+#include "app/option_checks.hpp"
 #include "app/progress.hpp"
 #include "app/sph_command.hpp"
 #include "app/validation_commands.hpp"
@@ -81,11 +82,6 @@ struct CaseOptions {
   }
 };
 
-/// The input that gave an impact speed, for messages: "--v0 = 3" or "--St = 5 (v0 = 0.3 m/s)".
-std::string speed_source(bool from_St, double value, double v0) {
-  return from_St ? fmt::format("--St = {} (v0 = {:.4g} m/s)", value, v0) : fmt::format("--v0 = {}", value);
-}
-
 /// The fixed-step DEM must resolve the contact: at least 10 steps in the Hertz contact time of
 /// the fastest impact (a wet impact's contact is slower, so this is the shortest).
 void check_dem_step(const Case& c, SolverKind solver, double fastest_v0) {
@@ -97,18 +93,6 @@ void check_dem_step(const Case& c, SolverKind solver, double fastest_v0) {
         "t_c / 10 = {:.3g} s",
         dt, t_c, fastest_v0, t_c / dt, 0.1 * t_c));
   }
-}
-
-/// Exactly one of --St / --v0, giving an impact speed the model holds for.
-double impact_speed_from(const Case& c, const std::optional<double>& St, const std::optional<double>& v0) {
-  if (St.has_value() == v0.has_value()) throw InputError("give exactly one of --St and --v0");
-  const double x = St ? *St : *v0;
-  if (!std::isfinite(x) || x <= 0.0) {
-    throw InputError(fmt::format("{} = {} is out of range; allowed: finite values > 0", St ? "--St" : "--v0", x));
-  }
-  const double speed = St ? impact_speed(c, *St) : *v0;
-  validate_impact_speed(c, speed, speed_source(St.has_value(), x, speed));
-  return speed;
 }
 
 void print_outcome_text(const Case& c, const Outcome& o) {

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "app/option_checks.hpp"
 #include "app/progress.hpp"
 #include "sph/collision_plan.hpp"
 #include "sph/collision_run.hpp"
@@ -44,14 +45,7 @@ Planned read_inputs(const SphOptions& o) {
   sph::SphSettings settings = sph::read_sph_settings(o.file, o.sets, case_sets);
   if (o.geometry) settings.geometry = sph::parse_geometry(*o.geometry);
   const Case c = load_case({o.file, std::nullopt, case_sets});
-  if (o.St.has_value() == o.v0.has_value()) throw InputError("give exactly one of --St and --v0");
-  const double x = o.St ? *o.St : *o.v0;
-  if (!(std::isfinite(x) && x > 0.0)) {
-    throw InputError(fmt::format("{} = {} is out of range; allowed: finite values > 0", o.St ? "--St" : "--v0", x));
-  }
-  const double v0 = o.St ? impact_speed(c, *o.St) : *o.v0;
-  validate_impact_speed(c, v0, o.St ? fmt::format("--St = {} (v0 = {:.4g} m/s)", x, v0) : fmt::format("--v0 = {}", x));
-  return {c, v0, settings};
+  return {c, impact_speed_from(c, o.St, o.v0), settings};
 }
 
 /// The plan from the case file, its [sph] table, the --set overrides and the impact speed.

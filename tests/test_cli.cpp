@@ -46,6 +46,19 @@ std::string temp_path(const std::string& name) {
   return p.string();
 }
 
+/// A command line that must be refused as bad input, and a text its message must contain.
+struct Refusal {
+  std::string args, needle;
+};
+
+/// Runs it and checks exit status 2 and the text; returns the run for further checks.
+Result expect_refused(const Refusal& b) {
+  const Result r = run(b.args);
+  EXPECT_EQ(r.status, 2) << b.args << "\n" << r.out;
+  EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
+  return r;
+}
+
 /// The clean synthetic design's data (seed 5) as a measured-data file in the temporary folder.
 std::string clean_data(const std::string& name) {
   const std::string path = temp_path(name);
@@ -213,10 +226,7 @@ TEST(Cli, UnwritableOutputsAreRefusedBeforeTheWork) {
   std::ofstream(file) << "x\n";
   const std::string data = clean_data("pendular_cli_outputs.csv");
   const std::string fresh = temp_path("pendular_cli_fresh_" + std::to_string(::getpid()));
-  struct Bad {
-    std::string args, needle;
-  };
-  const Bad cases[] = {
+  const Refusal cases[] = {
       {"table --St 1:5:4 --out /proc/pendular.h5", "--out /proc/pendular.h5: cannot create a file in /proc"},
       {"table --St 1:5:4 --out " + fresh + "/no/such/t.csv", "does not exist"},
       {"synthesize --design " + std::string(PENDULAR_SOURCE_DIR) + "/validation/designs/clean.toml --out /proc/d.csv",
@@ -229,10 +239,8 @@ TEST(Cli, UnwritableOutputsAreRefusedBeforeTheWork) {
       {"sph " + std::string(PENDULAR_SOURCE_DIR) + "/cases/sph-seed.toml --v0 0.2 --out " + file,
        "a file of that name exists"},
   };
-  for (const Bad& b : cases) {
-    const Result r = run(b.args);
-    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
+  for (const Refusal& b : cases) {
+    const Result r = expect_refused(b);
     EXPECT_EQ(r.out.find("discrepancy: fitting"), std::string::npos) << "the analysis ran first: " << r.out;
   }
   EXPECT_FALSE(std::filesystem::exists(fresh));
@@ -248,10 +256,7 @@ TEST(Cli, UnwritableOutputsAreRefusedBeforeTheWork) {
 // speed where it would be; the fixed-step DEM must resolve the contact time.
 TEST(Cli, UnphysicalValuesAreRefusedWithTheirRange) {
   const std::string P = "collide --preset stainless-steel-smooth ";
-  struct Bad {
-    std::string args, needle;
-  };
-  const Bad cases[] = {
+  const Refusal cases[] = {
       {P + "--v0 1e10", "--v0 = 10000000000 is out of range; allowed: impact speeds 1e-06 <= v0 <= 100 m/s"},
       {P + "--St 1e12", "--St = 1000000000000 (v0 = "},
       {P + "--St 1e-300", "--St = 1e-300 (v0 = "},
@@ -270,11 +275,7 @@ TEST(Cli, UnphysicalValuesAreRefusedWithTheirRange) {
       {"table --preset stainless-steel-smooth --v0 0.1,50 --out " + temp_path("pendular_cli_unphysical.csv"),
        "--v0 = 50: the Hertz overlap"},
   };
-  for (const Bad& b : cases) {
-    const Result r = run(b.args);
-    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
-  }
+  for (const Refusal& b : cases) expect_refused(b);
   EXPECT_EQ(run(P + "--v0 20").status, 0);  // just inside the overlap limit (21.9 m/s for this pair)
 }
 
@@ -324,10 +325,7 @@ TEST(Cli, ValuesThatWouldWrapOrDoNothingAreRefused) {
     png.write(reinterpret_cast<const char*>(header), sizeof header);
   }
   const std::string out = temp_path("pendular_cli_refused_out.csv");
-  struct Bad {
-    std::string args, needle;
-  };
-  const Bad cases[] = {
+  const Refusal cases[] = {
       {"synthesize-track --preset stainless-steel-smooth --seed -1 --out " + out,
        "--seed: value \"-1\" is out of range"},
       {"synthesize --design " + std::string(PENDULAR_SOURCE_DIR) + "/validation/designs/clean.toml --seed -3 --out " +
@@ -347,11 +345,7 @@ TEST(Cli, ValuesThatWouldWrapOrDoNothingAreRefused) {
       {"film " + image + " " + image + " --pixel-size 1e-5 --radius 0.0127 --times 3,1", "does not come after 3"},
       {"collide --v0 0.2 --case " + std::filesystem::temp_directory_path().string(), "is a folder, not a file"},
   };
-  for (const Bad& b : cases) {
-    const Result r = run(b.args);
-    EXPECT_EQ(r.status, 2) << b.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(b.needle), std::string::npos) << b.args << "\n" << r.out;
-  }
+  for (const Refusal& b : cases) expect_refused(b);
   EXPECT_FALSE(std::filesystem::exists(out));
   const Result r = run("film " + image + " --pixel-size 1e-5 --radius 0.0127");
   EXPECT_EQ(r.status, 2) << r.out;
