@@ -48,6 +48,11 @@ if(PENDULAR_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# Everything is position independent: the static layers go into the shared library
+# (libpendular.so, api/) and the Python module (python/).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
+
 # The layers, bottom up (README, "Layout"): the model, the integrators, the sweeps over St, the
 # SPH film and the validation studies, and the command layer on top.
 add_subdirectory(src)
@@ -57,6 +62,8 @@ add_subdirectory(sweep)
 add_subdirectory(sph)
 add_subdirectory(validation)
 add_subdirectory(app)
+add_subdirectory(api)
+add_subdirectory(python)
 
 # Declared before the tests: the PySPH peer test runs the SPH study built with the benchmarks.
 option(PENDULAR_BUILD_BENCH "Build the Google Benchmark programs" ON)

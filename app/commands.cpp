@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "sweep/critical.hpp"
+#include "sweep/request.hpp"
 #include "sweep/sweep.hpp"
 #include "app/main_job.hpp"
 #include "app/option_checks.hpp"
@@ -16,7 +17,7 @@
 #include "app/validation_commands.hpp"
 #include "app/verify.hpp"
 #include "dem/dem.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"
 #include "src/presets.hpp"
@@ -30,70 +31,25 @@ struct CaseOptions {
   std::vector<std::string> sets;
   std::string solver = "reference";
   bool json = false;
-  std::optional<double> dt;
-  std::optional<long> stride;
-  std::optional<std::string> readout, scheme;
+  DemOptions dem;
 
   void add_to(CLI::App& cmd) {
-    cmd.add_option("--dt", dt, "DEM time step [s] (default 1e-8)");
-    cmd.add_option("--stride", stride, "DEM output stride in steps (default 1000)");
-    cmd.add_option("--readout", readout, "DEM read-out: paper | film-exit (default paper)");
-    cmd.add_option("--scheme", scheme, "DEM scheme: plain | event-aware (default plain)");
-    cmd.add_option("--case", file, "TOML case file (docs/case-file.md)");
+    cmd.add_option("--dt", dem.dt,
+                   "DEM time step [s], > 0 and at most a tenth of the Hertz contact time (default 1e-8)");
+    cmd.add_option("--stride", dem.stride, "DEM output stride in steps, >= 1 (default 1000)");
+    cmd.add_option("--readout", dem.readout, "DEM read-out: paper | film-exit (default paper)");
+    cmd.add_option("--scheme", dem.scheme, "DEM scheme: plain | event-aware (default plain)");
+    cmd.add_option("--case", file, "TOML case file (docs/case-file.md; default: the built-in default case)");
     cmd.add_option("--preset", preset, "built-in preset (see `pendular presets`)");
-    cmd.add_option("--set", sets, "override a case key, table.key=value (repeatable)");
-    cmd.add_option("--solver", solver, "reference | closed-form | dem");
+    cmd.add_option("--set", sets, "override a case key, table.key=value (repeatable; ranges in docs/case-file.md)");
+    cmd.add_option("--solver", solver, "reference | closed-form | dem (default reference)");
     cmd.add_flag("--json", json, "print one JSON object on stdout");
   }
   /// The case with the DEM options applied, validated.
   [[nodiscard]] Case load() const {
-    if (solver != "dem") {  // an option that would do nothing is refused, not ignored
-      for (const auto& [name, given] :
-           {std::pair{"--dt", dt.has_value()}, std::pair{"--stride", stride.has_value()},
-            std::pair{"--readout", readout.has_value()}, std::pair{"--scheme", scheme.has_value()}}) {
-        if (given) {
-          throw InputError(fmt::format("{} applies to --solver dem only; the solver here is {}", name, solver));
-        }
-      }
-    }
-    Case c = load_case({file, preset, sets});
-    DemSettings& d = c.solver.dem;
-    if (dt) d.dt = *dt;
-    if (stride) d.stride = *stride;
-    if (readout) {
-      if (*readout == "paper")
-        d.readout = DemReadout::paper;
-      else if (*readout == "film-exit")
-        d.readout = DemReadout::film_exit;
-      else
-        throw InputError("--readout = \"" + *readout + "\" is not allowed; allowed: paper, film-exit");
-    }
-    if (scheme) {
-      if (*scheme == "plain")
-        d.scheme = DemScheme::plain;
-      else if (*scheme == "event-aware")
-        d.scheme = DemScheme::event_aware;
-      else
-        throw InputError("--scheme = \"" + *scheme + "\" is not allowed; allowed: plain, event-aware");
-    }
-    if (c.model.time_limit) d.t_end = *c.model.time_limit;
-    validate(c);
-    return c;
+    return apply_dem_options(load_case({file, preset, sets}), dem, parse_solver(solver));
   }
 };
-
-/// The fixed-step DEM must resolve the contact: at least 10 steps in the Hertz contact time of
-/// the fastest impact (a wet impact's contact is slower, so this is the shortest).
-void check_dem_step(const Case& c, SolverKind solver, double fastest_v0) {
-  if (solver != SolverKind::dem || c.model.contact == ContactLaw::instantaneous) return;
-  const double t_c = hertz_contact_time(c, fastest_v0), dt = c.solver.dem.dt;
-  if (dt > 0.1 * t_c) {
-    throw InputError(fmt::format(
-        "--dt = {} s resolves the Hertz contact (t_c = {:.3g} s at v0 = {:.4g} m/s) in {:.3g} steps; allowed: dt <= "
-        "t_c / 10 = {:.3g} s",
-        dt, t_c, fastest_v0, t_c / dt, 0.1 * t_c));
-  }
-}
 
 void print_outcome_text(const Case& c, const Outcome& o) {
   fmt::print("case {}: St = {:.10g}, v0 = {:.10g} m/s, Ca = {:.4g}\n", c.name, o.St, o.v0, o.Ca);
@@ -126,16 +82,7 @@ void add_collide(CLI::App& app) {
     check_dem_step(c, solver, speed);
     const Outcome o = solve(c, speed, solver);
     if (opts->json) {
-      nlohmann::json j = to_json(o);
-      j["solver"] = std::string(to_string(solver));
-      if (solver == SolverKind::dem) {
-        j["dem"] = to_json(c)["solver"]["dem"];
-        j["dem"]["start_gap"] = dem_start_gap(c, o.v0);
-        j["dem"]["steps"] = o.stats.steps;
-      }
-      j["case"] = to_json(c);
-      j["build"] = io::build_metadata();
-      std::cout << j.dump(2) << '\n';
+      std::cout << solve_json(c, o, solver).dump(2) << '\n';
     } else {
       print_outcome_text(c, o);
     }
@@ -162,11 +109,7 @@ void add_table(CLI::App& app) {
     if (St->has_value() == v0->has_value()) throw InputError("give exactly one of --St and --v0");
     std::vector<double> speeds = St->has_value() ? parse_values(**St, *log, "--St") : parse_values(**v0, *log, "--v0");
     check_sweep_fits(speeds.size(), St->has_value() ? "--St" : "--v0");
-    for (double& s : speeds) {
-      const double given = s;
-      if (St->has_value()) s = impact_speed(c, s);
-      validate_impact_speed(c, s, speed_source(St->has_value(), given, s));
-    }
+    speeds = impact_speeds(c, std::move(speeds), St->has_value());
     check_dem_step(c, solver, *std::max_element(speeds.begin(), speeds.end()));
     ProgressReporter progress("table", false);
     const auto rows = sweep(c, speeds, solver, std::ref(progress));
@@ -188,9 +131,7 @@ void add_critical(CLI::App& app) {
   cmd->callback([opts, rel_tol] {
     const SolverKind solver = parse_solver(opts->solver);
     const Case c = opts->load();
-    if (!(*rel_tol >= 1e-15 && *rel_tol <= 1e-2)) {
-      throw InputError(fmt::format("--rel-tol = {} is out of range; allowed: 1e-15 <= rel-tol <= 1e-2", *rel_tol));
-    }
+    check_critical_tolerance(*rel_tol);
     const CriticalResult r = find_critical(c, solver, *rel_tol);
     if (opts->json) {
       std::cout << nlohmann::json{{"St_c", r.St_c},

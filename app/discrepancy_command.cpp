@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/option_checks.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "validation/discrepancy.hpp"
 #include "validation/discrepancy_report.hpp"

@@ -9,7 +9,7 @@
 
 #include "pendular/version.hpp"
 #include "app/commands.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 int main(int argc, char** argv) {
   gsl_set_error_handler_off();

@@ -9,13 +9,13 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "app/option_checks.hpp"
+#include "sweep/request.hpp"
 #include "app/progress.hpp"
 #include "sph/collision_plan.hpp"
 #include "sph/collision_run.hpp"
 #include "sph/study.hpp"
 #include "src/case_io.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
 
 namespace pendular::cli {

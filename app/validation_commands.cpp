@@ -19,7 +19,7 @@
 #include "app/discrepancy_command.hpp"
 #include "app/option_checks.hpp"
 #include "app/progress.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/metadata.hpp"
 #include "src/io/table.hpp"

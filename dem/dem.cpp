@@ -7,7 +7,7 @@
 
 #include "src/capabilities.hpp"
 #include "src/collision_model.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/outcome_builder.hpp"
 
 #include <fmt/format.h>

@@ -5,7 +5,7 @@
 
 #include "fuzz/fuzz_input.hpp"
 #include "src/case_io.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text = pendular::fuzz::as_text(data, size);

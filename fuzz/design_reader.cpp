@@ -1,6 +1,6 @@
 /// libFuzzer target: the synthetic-data design reader (`synthesize --design`).
 #include "fuzz/fuzz_input.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "validation/synthesize.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,6 +1,6 @@
 /// libFuzzer target: the measured-data CSV reader (`fit`, `discrepancy --data`).
 #include "fuzz/fuzz_input.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "validation/measured_data.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

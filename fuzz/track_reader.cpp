@@ -1,6 +1,6 @@
 /// libFuzzer target: the track reader (`track`), with and without a frame rate.
 #include "fuzz/fuzz_input.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "validation/tracking.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -11,7 +11,7 @@
 
 #include "src/capabilities.hpp"
 #include "src/damping_calibration.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/gsl_raii.hpp"
 #include "src/kernels/lubrication.hpp"
 #include "src/kernels/min_separation.hpp"

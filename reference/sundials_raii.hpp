@@ -10,7 +10,7 @@
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_nonlinearsolver.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 namespace pendular::sundials {
 

@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 
 #include "src/case_io.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/resources.hpp"
 #include "src/toml_text.hpp"
 

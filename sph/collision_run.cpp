@@ -21,7 +21,7 @@
 #include "src/outcome.hpp"
 #include "sph/vtk_output.hpp"
 #include "src/case_io.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/gnuplot.hpp"
 #include "src/io/metadata.hpp"

@@ -3,7 +3,7 @@
 /// record of the sphere every tenth of an output interval (with the reference solver on the
 /// same pair and truncated law for a free sphere-sphere run, sph/crosscheck.hpp), ParaView
 /// snapshots, and the results folder. Failures leave it as InputError (the set-up refuses the
-/// plan) or NumericalError (the solver fails), the errors of src/errors.hpp.
+/// plan) or NumericalError (the solver fails), the errors of pendular/errors.hpp.
 #include <cstddef>
 #include <filesystem>
 #include <functional>

@@ -22,6 +22,7 @@ add_library(pendular::core ALIAS pendular_core)
 add_dependencies(pendular_core pendular_revision)  # the version header of io/metadata.cpp
 target_include_directories(pendular_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/..
+  ${PROJECT_SOURCE_DIR}/include
   ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(pendular_core
   PUBLIC GSL::gsl fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 namespace pendular {
 

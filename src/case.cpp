@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/kernels/effects.hpp"
 
 namespace pendular {

@@ -5,7 +5,7 @@
 #include <toml++/toml.h>
 
 #include "src/effects.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/presets.hpp"
 #include "src/toml_text.hpp"
 

@@ -9,7 +9,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/gsl_raii.hpp"
 #include "src/kernels/contact.hpp"
 

@@ -9,7 +9,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 namespace pendular::gsl {
 

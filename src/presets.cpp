@@ -3,7 +3,7 @@
 #include <array>
 #include <string>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 namespace pendular {
 namespace {

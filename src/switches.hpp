@@ -178,7 +178,7 @@ Enum parse_choice(const ChoiceTable<Enum, Traits, N>& table, std::string_view fi
 
 }  // namespace pendular
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 namespace pendular {
 

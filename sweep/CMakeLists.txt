@@ -1,6 +1,7 @@
 # One solve by any solver, e(St) tables and St_c: the layer above the integrators.
 add_library(pendular_sweep
   solve.cpp
+  request.cpp
   sweep.cpp
   critical.cpp
 )

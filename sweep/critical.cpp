@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/gsl_raii.hpp"
 
 namespace pendular {

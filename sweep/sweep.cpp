@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "src/case_io.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/resources.hpp"
 #include "src/io/metadata.hpp"
 #include "src/io/parse.hpp"

@@ -68,3 +68,16 @@ if(PENDULAR_BUILD_BENCH)  # sph_study is built with the bench programs
                    --study $<TARGET_FILE:sph_study>)
   set_tests_properties(pysph_peer PROPERTIES LABELS peer TIMEOUT 900)
 endif()
+
+# The installed C++ package: cmake --install into a fresh prefix, examples/consumer built
+# against it, its numbers the program's to the last digit.
+add_test(NAME install_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install_consumer $<TARGET_FILE:pendular>)
+set_tests_properties(install_consumer PROPERTIES LABELS library TIMEOUT 300)
+
+# The Python module against the program (pytest from Debian): the same numbers, the same refusals.
+add_test(NAME python_module
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+set_tests_properties(python_module PROPERTIES LABELS library TIMEOUT 600
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PENDULAR_BIN=$<TARGET_FILE:pendular>;PENDULAR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

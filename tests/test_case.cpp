@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "src/case_io.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/presets.hpp"
 
 using namespace pendular;

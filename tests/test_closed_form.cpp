@@ -9,7 +9,7 @@
 
 #include "reference/closed_form.hpp"
 #include "reference/reference_solver.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/presets.hpp"
 
 using namespace pendular;

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/csv.hpp"
 
 using namespace pendular;

@@ -8,7 +8,7 @@
 
 #include "reference/reference_solver.hpp"
 #include "dem/dem.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/presets.hpp"
 
 using namespace pendular;

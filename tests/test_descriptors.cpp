@@ -9,7 +9,7 @@
 #include "src/capabilities.hpp"
 #include "src/case_io.hpp"
 #include "src/effects.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/switches.hpp"
 
 using namespace pendular;

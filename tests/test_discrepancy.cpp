@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "validation/discrepancy.hpp"
 #include "validation/synthesize.hpp"
 

@@ -15,7 +15,7 @@
 #include "src/case_io.hpp"
 #include "src/collision_model.hpp"
 #include "dem/dem.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/presets.hpp"
 
 using namespace pendular;

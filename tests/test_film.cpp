@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "validation/film.hpp"
 
 using namespace pendular;

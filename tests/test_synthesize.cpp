@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "reference/reference_solver.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/presets.hpp"
 #include "validation/synthesize.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/table.hpp"
 
 using namespace pendular;

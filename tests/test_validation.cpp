@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "reference/reference_solver.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/presets.hpp"
 #include "validation/fitting.hpp"
 #include "validation/measured_data.hpp"

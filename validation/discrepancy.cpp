@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "validation/gp_floor.hpp"
 
 namespace pendular::validation {

@@ -11,7 +11,7 @@
 #include "reference/reference_solver.hpp"
 #include "src/capabilities.hpp"
 #include "src/effects.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/kernels/effects.hpp"
 
 namespace pendular::validation {

@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/file_hash.hpp"
 #include "src/io/gnuplot.hpp"

@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/csv.hpp"
 
 namespace pendular::validation {

@@ -11,7 +11,7 @@
 #include <gsl/gsl_multifit_nlinear.h>
 
 #include "reference/closed_form.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/gsl_raii.hpp"
 
 namespace pendular::validation {

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/csv.hpp"
 #include "src/io/parse.hpp"
 #include "src/presets.hpp"

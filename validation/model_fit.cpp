@@ -10,7 +10,7 @@
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/gsl_raii.hpp"
 
 namespace pendular::validation {

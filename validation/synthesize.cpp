@@ -10,7 +10,7 @@
 
 #include "reference/reference_solver.hpp"
 #include "src/case_io.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/csv.hpp"
 #include "src/io/metadata.hpp"

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "dem/dem.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/csv.hpp"
 #include "src/io/parse.hpp"
 

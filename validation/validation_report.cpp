@@ -9,7 +9,7 @@
 
 #include "reference/closed_form.hpp"
 #include "reference/reference_solver.hpp"
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/gsl_raii.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/gnuplot.hpp"

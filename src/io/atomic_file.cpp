@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 namespace pendular::io {
 namespace {

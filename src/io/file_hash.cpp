@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <openssl/evp.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 
 namespace pendular::io {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/gnuplot.hpp"
 
 namespace pendular::io {

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
-#include "src/errors.hpp"
+#include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
 #include "src/io/csv.hpp"
 

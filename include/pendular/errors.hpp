@@ -1,6 +1,7 @@
 #pragma once
-/// The two kinds of failure the program tells apart. Library code throws them; only `main`
-/// prints the message and maps them to exit status 2 (input) and 1 (numerics).
+/// The two kinds of failure pendular tells apart, part of the installed interface. The library
+/// throws them; the program's `main` prints the message and maps them to exit status 2 (input)
+/// and 1 (numerics), and the Python module to ValueError and pendular.NumericalError.
 #include <stdexcept>
 #include <string>
 
