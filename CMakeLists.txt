@@ -48,6 +48,19 @@ if(PENDULAR_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# Sweeps across machines (README, "Sweeps across machines"): `table` and `sph-study` divided across
+# the ranks of mpirun, with Debian's OpenMPI where it is found; without it the program is the same
+# but for that.
+option(PENDULAR_MPI "Divide table and sph-study across the ranks of mpirun, where MPI is found" ON)
+set(PENDULAR_WITH_MPI OFF)
+if(PENDULAR_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(PENDULAR_WITH_MPI ON)
+  endif()
+endif()
+message(STATUS "pendular: built with MPI: ${PENDULAR_WITH_MPI}")
+
 # Everything is position independent: the static layers go into the shared library
 # (libpendular.so, api/) and the Python module (python/).
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)

@@ -8,7 +8,13 @@ add_executable(pendular
   progress.cpp
   sph_command.cpp
   discrepancy_command.cpp
+  ranks.cpp
+  distributed_sweep.cpp
 )
 target_link_libraries(pendular PRIVATE pendular_sph_crosscheck pendular_validation pendular_sweep pendular_core CLI11::CLI11 HDF5::HDF5 pendular_warnings)
 target_compile_definitions(pendular PRIVATE PENDULAR_DATA_DIR="${PROJECT_SOURCE_DIR}/validation/data")
+if(PENDULAR_WITH_MPI)  # the ranks of app/ranks.cpp
+  target_link_libraries(pendular PRIVATE MPI::MPI_C)
+  target_compile_definitions(pendular PRIVATE PENDULAR_WITH_MPI)
+endif()
 install(TARGETS pendular RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

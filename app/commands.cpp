@@ -10,6 +10,7 @@
 #include "sweep/critical.hpp"
 #include "sweep/request.hpp"
 #include "sweep/sweep.hpp"
+#include "app/distributed_sweep.hpp"
 #include "app/main_job.hpp"
 #include "app/option_checks.hpp"
 #include "app/progress.hpp"
@@ -111,8 +112,10 @@ void add_table(CLI::App& app) {
     check_sweep_fits(speeds.size(), St->has_value() ? "--St" : "--v0");
     speeds = impact_speeds(c, std::move(speeds), St->has_value());
     check_dem_step(c, solver, *std::max_element(speeds.begin(), speeds.end()));
-    ProgressReporter progress("table", false);
-    const auto rows = sweep(c, speeds, solver, std::ref(progress));
+    const Ranks& ranks = Ranks::world();
+    ProgressReporter progress("table", !ranks.root());
+    const auto rows = distributed_sweep(c, speeds, solver, std::ref(progress), ranks);
+    if (!ranks.root()) return;  // the root writes the one table
     io::write_table(*out, outcome_table(c, rows, solver));
     if (opts->json) {
       std::cout << nlohmann::json{{"out", *out}, {"rows", rows.size()}}.dump() << '\n';

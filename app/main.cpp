@@ -9,13 +9,26 @@
 
 #include "pendular/version.hpp"
 #include "app/commands.hpp"
+#include "app/ranks.hpp"
 #include "pendular/errors.hpp"
 
+namespace {
+
+/// The message of a failure, printed once: by the only process or by the root of an MPI run
+/// (every rank fails alike, with the same status).
+void report(const char* kind, const char* what) {
+  if (pendular::cli::Ranks::world().root()) std::cerr << "pendular: " << kind << what << '\n';
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  const pendular::cli::Ranks::Session mpi(argc, argv);
   gsl_set_error_handler_off();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   CLI::App app{"pendular: wet binary collisions of liquid-coated spheres, e(St) and St_c"};
-  app.set_version_flag("--version", std::string(pendular::build::version) + " (" + pendular::build::git_revision + ")");
+  app.set_version_flag("--version", std::string(pendular::build::version) + " (" + pendular::build::git_revision +
+                                        "; " + pendular::cli::mpi_description() + ")");
   app.require_subcommand(1);
   pendular::cli::register_commands(app);
   try {
@@ -27,16 +40,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "pendular: " << e.what() << '\n';
+    report("", e.what());
     return 2;
   } catch (const pendular::InputError& e) {
-    std::cerr << "pendular: bad input: " << e.what() << '\n';
+    report("bad input: ", e.what());
     return 2;
   } catch (const pendular::NumericalError& e) {
-    std::cerr << "pendular: numerical failure: " << e.what() << '\n';
+    report("numerical failure: ", e.what());
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "pendular: error: " << e.what() << '\n';
+    report("error: ", e.what());
     return 1;
   }
   return 0;

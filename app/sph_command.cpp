@@ -1,5 +1,6 @@
 #include "app/sph_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -11,6 +12,7 @@
 
 #include "sweep/request.hpp"
 #include "app/progress.hpp"
+#include "app/ranks.hpp"
 #include "sph/collision_plan.hpp"
 #include "sph/collision_run.hpp"
 #include "sph/study.hpp"
@@ -166,16 +168,30 @@ void register_sph_study_command(CLI::App& app) {
     const Planned p = read_inputs(*o);
     std::vector<sph::SphRun> plans =
         sph::plan_study(p.c, p.v0, p.settings, {o->spacings, o->c0_factors, o->density_scales});
-    if (!o->quiet) {
+    const Ranks& ranks = Ranks::world();
+    if (ranks.size() > 1) {  // the ranks on one machine share its cores
+      for (sph::SphRun& r : plans) {
+        if (r.settings.threads == 0) r.threads = std::max(1, r.threads / ranks.local_size());
+      }
+    }
+    const bool quiet = o->quiet || !ranks.root();
+    if (!quiet) {
       double particles = 0.0;
       for (const sph::SphRun& r : plans) particles += r.particles;
-      fmt::print(stderr, "sph-study: {} runs, about {:.3g} particles in all, {} OpenMP thread(s) for the largest\n",
-                 plans.size(), particles, plans.back().threads);
+      fmt::print(stderr,
+                 "sph-study: {} runs, about {:.3g} particles in all, {} OpenMP thread(s) for the largest, {} rank{}\n",
+                 plans.size(), particles, plans.back().threads, ranks.size(), ranks.size() == 1 ? "" : "s");
     }
-    io::OutputFolder out(o->out, "--out");
-    out.keep();  // checked before the runs; a study that stops keeps its finished runs for --reanalyse
-    ProgressReporter progress("sph-study", o->quiet);
-    print_study(sph::run_study(std::move(plans), o->out, std::ref(progress)), o->out, o->json);
+    if (ranks.root()) {
+      io::OutputFolder out(o->out, "--out");
+      out.keep();  // checked before the runs; a study that stops keeps its finished runs for --reanalyse
+    }
+    ProgressReporter progress("sph-study", quiet);
+    const sph::StudyShare share{ranks.rank(), ranks.size(),
+                                [&ranks](const std::string& bytes) { return ranks.gather(bytes); },
+                                [&ranks] { ranks.barrier(); }};
+    const sph::StudyResult result = sph::run_study(std::move(plans), o->out, std::ref(progress), share);
+    if (ranks.root()) print_study(result, o->out, o->json);
   });
 }
 

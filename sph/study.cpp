@@ -492,9 +492,65 @@ std::vector<SphRun> plan_study(const Case& c, double v0, const SphSettings& base
   return plans;
 }
 
-StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& folder, const StudyProgress& progress) {
-  io::make_output_folder(folder);
-  std::filesystem::create_directories(folder / "runs");
+std::vector<int> share_runs(const std::vector<SphRun>& plans, int ranks) {
+  std::vector<std::size_t> order(plans.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return estimated_work(plans[a]) > estimated_work(plans[b]); });
+  std::vector<double> load(static_cast<std::size_t>(std::max(ranks, 1)), 0.0);
+  std::vector<int> owner(plans.size(), 0);
+  for (std::size_t i : order) {
+    const auto least = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    owner[i] = static_cast<int>(least);
+    load[least] += estimated_work(plans[i]);
+  }
+  return owner;
+}
+
+namespace {
+
+/// A rank's rows for the root: CBOR (NaN, the e of a failed run, survives it; JSON text would not).
+std::string rows_message(const std::vector<std::pair<std::size_t, StudyRow>>& rows, const nlohmann::json& summary) {
+  nlohmann::json j{{"rows", nlohmann::json::array()}, {"summary", summary}};
+  for (const auto& [index, r] : rows) {
+    j["rows"].push_back({{"index", index},
+                         {"values",
+                          {r.spacing, r.c0_factor, r.density_scale, r.e, r.peak_pressure, r.peak_pressure_gap,
+                           r.closest_gap, r.particles, r.steps, r.wall_s, r.peak_centre_pressure}},
+                         {"outcome", r.outcome},
+                         {"folder", r.folder}});
+  }
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(j);
+  return {bytes.begin(), bytes.end()};
+}
+
+void read_rows_message(const std::string& message, std::vector<StudyRow>& rows, nlohmann::json& summary) {
+  const nlohmann::json j = nlohmann::json::from_cbor(message);
+  for (const nlohmann::json& e : j.at("rows")) {
+    const std::vector<double> v = e.at("values");
+    StudyRow& r = rows.at(e.at("index").get<std::size_t>());
+    r.spacing = v.at(0), r.c0_factor = v.at(1), r.density_scale = v.at(2), r.e = v.at(3);
+    r.peak_pressure = v.at(4), r.peak_pressure_gap = v.at(5), r.closest_gap = v.at(6), r.particles = v.at(7);
+    r.steps = v.at(8), r.wall_s = v.at(9), r.peak_centre_pressure = v.at(10);
+    r.outcome = e.at("outcome");
+    r.folder = e.at("folder");
+  }
+  for (const char* key : {"reference_by_run", "failures"}) {
+    const nlohmann::json part = j.at("summary").value(key, nlohmann::json::object());
+    for (const auto& [name, value] : part.items()) summary[key][name] = value;
+  }
+}
+
+}  // namespace
+
+StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& folder, const StudyProgress& progress,
+                      const StudyShare& share) {
+  if (share.rank == 0) {
+    io::make_output_folder(folder);
+    std::filesystem::create_directories(folder / "runs");
+  }
+  if (share.size > 1) share.barrier();
+  const std::vector<int> owner = share_runs(plans, share.size);
   // frames for the coarsest and the finest run of the first series
   const double coarsest = plans.front().spec.numerics.spacing;
   double finest_dx = coarsest;
@@ -507,11 +563,15 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
       times = frame_times(p);
     }
   }
-  double total = 0.0;
-  for (const SphRun& p : plans) total += estimated_work(p);
+  double total = 0.0;  // this rank's
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    if (owner[i] == share.rank) total += estimated_work(plans[i]);
+  }
   double done = 0.0;
   StudyResult result;
-  for (SphRun& p : plans) {
+  std::vector<std::pair<std::size_t, StudyRow>> mine;
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    SphRun& p = plans[i];
     const std::string name = run_name(p);
     const bool first_series = p.settings.c0_factor == plans.front().settings.c0_factor &&
                               p.settings.density_scale == plans.front().settings.density_scale;
@@ -521,6 +581,7 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
         frame_folders.push_back("runs/" + name);
       }
     }
+    if (owner[i] != share.rank) continue;
     StudyRow row;
     row.spacing = p.spec.numerics.spacing;
     row.c0_factor = p.settings.c0_factor;
@@ -551,9 +612,17 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
     }
     row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     done += work;
-    result.rows.push_back(row);
+    mine.emplace_back(i, row);
   }
   if (progress) progress(1000, 1000);
+  result.rows.resize(plans.size());
+  if (share.size > 1) {
+    const std::vector<std::string> parts = share.gather(rows_message(mine, result.summary));
+    if (share.rank != 0) return {};
+    for (const std::string& part : parts) read_rows_message(part, result.rows, result.summary);
+  } else {
+    for (auto& [i, row] : mine) result.rows[i] = std::move(row);
+  }
   const SphRun& first = plans.front();
   StudyContext ctx;
   ctx.case_json = to_json(first.c);

@@ -85,12 +85,27 @@ std::vector<SphRun> plan_study(const Case& c, double v0, const SphSettings& base
 /// Progress in units of the estimated work (particles times steps), (done, total).
 using StudyProgress = std::function<void(std::size_t done, std::size_t total)>;
 
+/// A study divided across processes (the ranks of an MPI run, on a file system they share): which
+/// runs are this process's and how its rows reach the root. The default is one process.
+struct StudyShare {
+  int rank = 0, size = 1;
+  /// Every rank's bytes, in rank order, on rank 0 (an empty list elsewhere).
+  std::function<std::vector<std::string>(const std::string&)> gather;
+  std::function<void()> barrier;  ///< waits for every rank
+};
+
+/// The runs of each rank: the plans dealt largest estimated work first to the least loaded rank
+/// (ties to the lowest), the same on every rank. owner[i] is plan i's rank.
+std::vector<int> share_runs(const std::vector<SphRun>& plans, int ranks);
+
 /// Runs the plans coarse to fine into `folder`/runs/, writes study.csv, study.h5, study.json and the
 /// plots (sph_e.png, sph_pressure.png, sph_fields.png with their gnuplot scripts). A run that fails
 /// (the fluid entering a wall, a state that is not finite) is a row with outcome "failed" and its
-/// message; the study goes on.
+/// message; the study goes on. Divided by `share`, each rank runs its runs (share_runs) and rank 0
+/// writes the study from every rank's rows, the same files as one process would write but for the
+/// wall times; the other ranks return an empty result.
 StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& folder,
-                      const StudyProgress& progress = {});
+                      const StudyProgress& progress = {}, const StudyShare& share = {});
 
 /// The analysis of a study already run into `folder` again, from its study.csv, study.json and
 /// runs/ (the extrapolation, summary and plots as run_study makes them now), without rerunning;

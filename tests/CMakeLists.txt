@@ -81,3 +81,11 @@ add_test(NAME python_module
          COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
 set_tests_properties(python_module PROPERTIES LABELS library TIMEOUT 600
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PENDULAR_BIN=$<TARGET_FILE:pendular>;PENDULAR_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# Sweeps across ranks: `mpirun -n 2` against the serial program (tables to the byte).
+if(PENDULAR_WITH_MPI)
+  add_test(NAME mpi_runs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_runs.sh $<TARGET_FILE:pendular> ${MPIEXEC_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_runs)
+  set_tests_properties(mpi_runs PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

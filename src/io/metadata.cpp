@@ -1,8 +1,5 @@
 #include "src/io/metadata.hpp"
 
-#include <chrono>
-
-#include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <gsl/gsl_version.h>
 #include <hdf5.h>
@@ -15,15 +12,13 @@ namespace pendular::io {
 nlohmann::json build_metadata() {
   unsigned major = 0, minor = 0, release = 0;
   H5get_libversion(&major, &minor, &release);
-  const auto now = std::chrono::floor<std::chrono::seconds>(std::chrono::system_clock::now());
   return {{"program", "pendular"},
           {"version", build::version},
           {"git_revision", build::git_revision},
           {"compiler", build::compiler},
           {"sundials", SUNDIALS_VERSION},
           {"gsl", GSL_VERSION},
-          {"hdf5", fmt::format("{}.{}.{}", major, minor, release)},
-          {"written_utc", fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", now)}};
+          {"hdf5", fmt::format("{}.{}.{}", major, minor, release)}};
 }
 
 }  // namespace pendular::io

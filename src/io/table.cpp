@@ -142,10 +142,13 @@ void write_hdf5(const std::filesystem::path& path, const Table& t) {
   }
   const hsize_t n = t.rows();
   Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "H5Screate_simple");
+  // no modification times in the datasets' headers: the same table is the same bytes
+  Handle created(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate");
+  check_h5(H5Pset_obj_track_times(created, false), "H5Pset_obj_track_times");
   for (const Column& c : t.columns) {
     if (const auto* numbers = std::get_if<std::vector<double>>(&c.values)) {
-      Handle set(H5Dcreate2(file, c.name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                 H5Dclose, "H5Dcreate2");
+      Handle set(H5Dcreate2(file, c.name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, created, H5P_DEFAULT), H5Dclose,
+                 "H5Dcreate2");
       check_h5(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, numbers->data()), "H5Dwrite");
       write_string_attribute(set, "unit", c.unit);
       write_string_attribute(set, "description", c.description);
@@ -157,7 +160,7 @@ void write_hdf5(const std::filesystem::path& path, const Table& t) {
       for (std::size_t i = 0; i < text.size(); ++i) buffer.replace(i * width, text[i].size(), text[i]);
       Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
       check_h5(H5Tset_size(type, width), "H5Tset_size");
-      Handle set(H5Dcreate2(file, c.name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+      Handle set(H5Dcreate2(file, c.name.c_str(), type, space, H5P_DEFAULT, created, H5P_DEFAULT), H5Dclose,
                  "H5Dcreate2");
       check_h5(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "H5Dwrite");
       write_string_attribute(set, "unit", c.unit);
