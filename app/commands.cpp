@@ -10,6 +10,7 @@
 #include "sweep/critical.hpp"
 #include "sweep/request.hpp"
 #include "sweep/sweep.hpp"
+#include "app/compare_command.hpp"
 #include "app/distributed_sweep.hpp"
 #include "app/main_job.hpp"
 #include "app/option_checks.hpp"
@@ -216,6 +217,7 @@ void register_commands(CLI::App& app) {
   register_validation_commands(app);
   register_sph_command(app);
   register_sph_study_command(app);
+  register_compare_command(app);
 }
 
 }  // namespace pendular::cli

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <sstream>
 #include <string>
@@ -611,4 +612,66 @@ TEST(Cli, DiscrepancyBadInput) {
   EXPECT_EQ(no_variation.status, 2);
   EXPECT_NE(no_variation.out.find("series ss has"), std::string::npos) << no_variation.out;
   EXPECT_FALSE(std::filesystem::exists(report));
+}
+
+// `pendular compare` on a synthetic integrator of known error: e = e_ref + C dt^p at two impacts
+// (orders 1 and 2), one row without dt, one row at the reference's own accuracy.
+TEST(Cli, CompareRecoversTheErrorsAndOrdersOfAKnownIntegrator) {
+  const std::string preset = "--preset chrome-steel-14um --set model.min_separation=constant";
+  const double e3 = json_of("collide " + preset + " --St 3.5")["e"];
+  const double e9 = json_of("collide " + preset + " --v0 0.6")["e"];
+  const std::string data = temp_path("pendular_compare.csv");
+  {
+    std::ofstream f(data);
+    f << "# an integrator's results\nv0,e,dt,label\n";
+    f << std::setprecision(17);
+    for (double dt : {4e-7, 2e-7, 1e-7, 5e-8}) f << 0.6 << "," << e9 + 2e4 * dt << "," << dt << ",first\n";
+  }
+  // the same impact given as St in a second file, order 2, and a point too close to tell
+  const std::string by_st = temp_path("pendular_compare_st.csv");
+  {
+    std::ofstream f(by_st);
+    f << std::setprecision(17) << "St,e,dt\n";
+    for (double dt : {1e-6, 5e-7, 2.5e-7}) f << 3.5 << "," << e3 - 5e9 * dt * dt << "," << dt << "\n";
+    f << 3.5 << "," << e3 + 1e-12 << "," << 1e-9 << "\n";
+    f << 3.5 << "," << e3 + 0.01 << ",\n";
+  }
+  const auto a = json_of("compare " + preset + " --data " + data);
+  ASSERT_EQ(a["rows"].size(), 4u);
+  for (const auto& row : a["rows"]) {
+    // the reference is solved again here: the same input gives the same double
+    EXPECT_EQ(row["e_reference"].get<double>(), e9);
+    EXPECT_NEAR(row["error"].get<double>(), 2e4 * row["dt"].get<double>(), 1e-15);  // e's rounding
+  }
+  ASSERT_EQ(a["orders"].size(), 1u);
+  EXPECT_NEAR(a["orders"][0]["order"].get<double>(), 1.0, 1e-9);  // exact power law up to rounding
+  EXPECT_EQ(a["orders"][0]["label"], "first");
+  EXPECT_NEAR(a["max_abs_error"].get<double>(), 2e4 * 4e-7, 1e-15);
+
+  const std::string plots = (std::filesystem::temp_directory_path() / "pendular_compare_plot").string();
+  std::filesystem::remove_all(plots);
+  const auto b = json_of("compare " + preset + " --data " + by_st + " --plot " + plots);
+  ASSERT_EQ(b["rows"].size(), 5u);
+  EXPECT_NEAR(b["rows"][4]["error"].get<double>(), 0.01, 1e-15);
+  ASSERT_EQ(b["orders"].size(), 1u);
+  EXPECT_NEAR(b["orders"][0]["order"].get<double>(), 2.0, 1e-9);
+  EXPECT_EQ(b["orders"][0]["points_fitted"], 3);  // the 1e-12 row is below what the reference resolves
+  EXPECT_EQ(b["max_abs_error_line"], 6);
+  EXPECT_TRUE(std::filesystem::exists(plots + "/compare.csv"));
+  EXPECT_TRUE(std::filesystem::exists(plots + "/compare_error.gp"));
+
+  const std::string bad = temp_path("pendular_compare_bad.csv");
+  for (const auto& [text, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"St,v0,e\n1,0.1,0.2\n", "exactly one of the columns St and v0 (it has both)"},
+           {"dt,e\n1e-8,0.2\n", "exactly one of the columns St and v0"},
+           {"St,dt\n3,1e-8\n", "has no column e"},
+           {"St,e,dt\n3,0.2,-1e-8\n", "line 2: dt = -1e-08 is out of range; allowed: 0 < dt <= 1 s"},
+           {"St,e\n3,x\n", "line 2: e = \"x\" is not a finite number"},
+           {"v0,e\n300,0.2\n", "line 2: v0 = 300"},
+           {"St,e,dt\n3,0.2,1e-8\n3,0.3,1e-8\n", "two rows with the same dt"},
+           {"St,e\n", "no data rows"},
+       }) {
+    std::ofstream(bad) << text;
+    expect_refused({"compare " + preset + " --data " + bad, needle});
+  }
 }

@@ -17,6 +17,7 @@ add_library(pendular_validation
   discrepancy.cpp
   discrepancy_report.cpp
   dem_convergence.cpp
+  integrator_comparison.cpp
   fit_plot.cpp
   drainage.cpp
   validation_report.cpp
