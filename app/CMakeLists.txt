@@ -10,6 +10,7 @@ add_executable(pendular
   discrepancy_command.cpp
   ranks.cpp
   compare_command.cpp
+  export_command.cpp
   distributed_sweep.cpp
 )
 target_link_libraries(pendular PRIVATE pendular_sph_crosscheck pendular_validation pendular_sweep pendular_core CLI11::CLI11 HDF5::HDF5 pendular_warnings)

@@ -12,6 +12,7 @@
 #include "sweep/sweep.hpp"
 #include "app/compare_command.hpp"
 #include "app/distributed_sweep.hpp"
+#include "app/export_command.hpp"
 #include "app/main_job.hpp"
 #include "app/option_checks.hpp"
 #include "app/progress.hpp"
@@ -218,6 +219,7 @@ void register_commands(CLI::App& app) {
   register_sph_command(app);
   register_sph_study_command(app);
   register_compare_command(app);
+  register_export_command(app);
 }
 
 }  // namespace pendular::cli

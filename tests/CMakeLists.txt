@@ -59,6 +59,11 @@ add_test(NAME liggghts_peer
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/validation/peers/liggghts/run_peer.py
                  --pendular $<TARGET_FILE:pendular> --workdir ${CMAKE_CURRENT_BINARY_DIR}/liggghts_peer)
 set_tests_properties(liggghts_peer PROPERTIES LABELS peer TIMEOUT 600)
+# `pendular export liggghts` inputs run through LIGGGHTS, against the DEM on the same cases.
+add_test(NAME liggghts_export
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/validation/peers/liggghts/run_export.py
+                 --pendular $<TARGET_FILE:pendular> --workdir ${CMAKE_CURRENT_BINARY_DIR}/liggghts_export)
+set_tests_properties(liggghts_export PROPERTIES LABELS peer TIMEOUT 600)
 
 # PySPH as a peer of the SPH module: Couette, Poiseuille and a planar squeeze film at the
 # coarse resolution in Debian's python3-pysph, against pendular's study of the same cases.

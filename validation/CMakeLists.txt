@@ -18,6 +18,7 @@ add_library(pendular_validation
   discrepancy_report.cpp
   dem_convergence.cpp
   integrator_comparison.cpp
+  liggghts_export.cpp
   fit_plot.cpp
   drainage.cpp
   validation_report.cpp
