@@ -38,8 +38,8 @@ struct CaseOptions {
 
   void add_to(CLI::App& cmd) {
     cmd.add_option("--dt", dem.dt,
-                   "DEM time step [s], > 0 and at most a tenth of the Hertz contact time (default 1e-8)");
-    cmd.add_option("--stride", dem.stride, "DEM output stride in steps, >= 1 (default 1000)");
+                   "DEM time step [s], 1e-12 to 1e-3 and at most a tenth of the Hertz contact time (default 1e-8)");
+    cmd.add_option("--stride", dem.stride, "DEM output stride in steps, 1 or more (default 1000)");
     cmd.add_option("--readout", dem.readout, "DEM read-out: paper | film-exit (default paper)");
     cmd.add_option("--scheme", dem.scheme, "DEM scheme: plain | event-aware (default plain)");
     cmd.add_option("--case", file, "TOML case file (docs/case-file.md; default: the built-in default case)");
@@ -76,8 +76,8 @@ void add_collide(CLI::App& app) {
   auto v0 = std::make_shared<std::optional<double>>();
   CLI::App* cmd = app.add_subcommand("collide", "solve one collision");
   opts->add_to(*cmd);
-  cmd->add_option("--St", *St, "Stokes number (Eq. 2)");
-  cmd->add_option("--v0", *v0, "impact speed [m/s]");
+  cmd->add_option("--St", *St, "Stokes number (Eq. 2), > 0, its v0 in range as for --v0");
+  cmd->add_option("--v0", *v0, kImpactSpeedHelp);
   cmd->callback([opts, St, v0] {
     const SolverKind solver = parse_solver(opts->solver);
     const Case c = opts->load();
@@ -100,10 +100,11 @@ void add_table(CLI::App& app) {
   auto log = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("table", "e(St) table to CSV or HDF5");
   opts->add_to(*cmd);
-  cmd->add_option("--St", *St, "start:stop:count or a comma list");
-  cmd->add_option("--v0", *v0, "impact speeds [m/s]: start:stop:count or a comma list");
-  cmd->add_flag("--log", *log, "log spacing for start:stop:count");
-  cmd->add_option("--out", *out, "output file, .csv or .h5")->required();
+  cmd->add_option("--St", *St, "Stokes numbers: start:stop:count (count 2 to 1e7) or a comma list, each > 0");
+  cmd->add_option("--v0", *v0,
+                  "impact speeds [m/s]: start:stop:count (count 2 to 1e7) or a comma list, each as for collide --v0");
+  cmd->add_flag("--log", *log, "log spacing for start:stop:count (default: linear)");
+  cmd->add_option("--out", *out, "output file, .csv or .h5 (written whole or not at all)")->required();
   cmd->callback([opts, St, v0, out, log] {
     const SolverKind solver = parse_solver(opts->solver);
     const Case c = opts->load();
@@ -132,7 +133,7 @@ void add_critical(CLI::App& app) {
   auto rel_tol = std::make_shared<double>(1e-11);
   CLI::App* cmd = app.add_subcommand("critical", "critical Stokes number St_c (GSL Brent)");
   opts->add_to(*cmd);
-  cmd->add_option("--rel-tol", *rel_tol, "relative accuracy of St_c (default 1e-11)");
+  cmd->add_option("--rel-tol", *rel_tol, "relative accuracy of St_c, 1e-15 to 1e-2 (default 1e-11)");
   cmd->callback([opts, rel_tol] {
     const SolverKind solver = parse_solver(opts->solver);
     const Case c = opts->load();
@@ -160,7 +161,7 @@ void add_critical(CLI::App& app) {
 void add_presets(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("presets", "list the built-in presets (seed Table I, III.B-C)");
-  cmd->add_flag("--json", *json, "print JSON");
+  cmd->add_flag("--json", *json, "print JSON (default: a table)");
   cmd->callback([json] {
     if (*json) {
       nlohmann::json all = nlohmann::json::array();
@@ -172,8 +173,8 @@ void add_presets(CLI::App& app) {
       std::cout << all.dump(2) << '\n';
       return;
     }
-    fmt::print("{:<28} {:>8} {:>6} {:>8} {:>6} {:>10} {:>6} {:>12}\n", "name", "rho", "E/GPa", "nu", "e_dry", "h0/um",
-               "mu", "roughness/um");
+    fmt::print("{:<28} {:>8} {:>6} {:>8} {:>6} {:>10} {:>6} {:>12}\n", "name", "rho", "E/GPa", "nu", "e_dry", "h0/µm",
+               "mu", "roughness/µm");
     for (const Preset& p : presets()) {
       const Case& c = p.value;
       fmt::print("{:<28} {:>8.0f} {:>6.0f} {:>8.3f} {:>6.2f} {:>10.0f} {:>6.1f} {:>12.1f}\n", p.name, c.striker.density,
@@ -186,9 +187,9 @@ void add_presets(CLI::App& app) {
 void add_verify(CLI::App& app) {
   auto options = std::make_shared<VerifyOptions>();
   CLI::App* cmd = app.add_subcommand("verify", "DEM against the reference: errors, orders, largest dt");
-  cmd->add_option("--preset", options->presets, "presets to study (repeatable; default: five of them)");
+  cmd->add_option("--preset", options->presets, "presets to study (repeatable; default: five of them, README)");
   cmd->add_option("--out", options->folder, "results folder (default: verify)");
-  cmd->add_flag("--quick", options->quick, "dt down to 1e-8 s only");
+  cmd->add_flag("--quick", options->quick, "dt down to 1e-8 s only (default: down to 1e-9 s)");
   cmd->callback([options] { run_verify(*options); });
 }
 
@@ -197,7 +198,7 @@ void add_run(CLI::App& app) {
   auto points = std::make_shared<int>(200);
   CLI::App* cmd = app.add_subcommand("run", "the main job: e(St) and St_c for every preset and criterion");
   cmd->add_option("--out", *out, "results folder (default: results)");
-  cmd->add_option("--points", *points, "St points per table, 0.5 to 20 (default 200)");
+  cmd->add_option("--points", *points, "points per e(St) table over St 0.5 to 20, 2 to 100000 (default 200)");
   cmd->callback([out, points] {
     if (*points < 2 || *points > 100000) {
       throw InputError(fmt::format("--points = {} is out of range; allowed: 2 <= points <= 100000", *points));

@@ -36,11 +36,12 @@ void add_discrepancy(CLI::App& app) {
   cmd->add_option("--effects", o->effects, "candidate ids, comma-separated, or all (default)");
   cmd->add_option("--report", o->report, "folder for report.md, report.json and the e(St) plot");
   cmd->add_option("--viscosity-offset", o->settings.noise.viscosity_offset,
-                  "prior sd of a series' ln viscosity offset (default 0.03)");
+                  "prior sd of a series' ln viscosity offset, 0 to 1 exclusive (default 0.03)");
   cmd->add_option("--film-offset", o->settings.noise.film_offset,
-                  "prior sd of a series' ln film offset (default 0.05)");
-  cmd->add_option("--alpha", o->settings.alpha, "family-wise false-alarm rate of the detection (default 0.05)");
-  cmd->add_option("--margin", o->settings.margin, "chi2 lead the named effect needs over a rival (default 2)");
+                  "prior sd of a series' ln film offset, 0 to 1 exclusive (default 0.05)");
+  cmd->add_option("--alpha", o->settings.alpha,
+                  "family-wise false-alarm rate of the detection, 0 to 0.5 exclusive (default 0.05)");
+  cmd->add_option("--margin", o->settings.margin, "chi2 lead the named effect needs over a rival, >= 0 (default 2)");
   cmd->add_option("--seed", o->settings.seed, "seed of the threshold's Monte Carlo draws, 0 to 2^64 - 1 (default 1)")
       ->check(seed_range());
   cmd->add_flag("--no-floor", o->no_floor, "skip the Gaussian-process floor");

@@ -35,9 +35,11 @@ void register_export_command(CLI::App& app) {
   cmd->add_option("--case", o->file, "TOML case file (docs/case-file.md; default: the built-in default case)");
   cmd->add_option("--preset", o->preset, "built-in preset (see `pendular presets`)");
   cmd->add_option("--set", o->sets, "override a case key, table.key=value (repeatable)");
-  cmd->add_option("--St", o->St, "Stokes number (Eq. 2)");
-  cmd->add_option("--v0", o->v0, "impact speed [m/s]");
-  cmd->add_option("--dt", o->dt, "LIGGGHTS' time step [s], at most a tenth of the Hertz contact time (default 1e-8)");
+  cmd->add_option("--St", o->St, "Stokes number (Eq. 2), > 0, its v0 in range as for --v0");
+  cmd->add_option("--v0", o->v0, kImpactSpeedHelp);
+  cmd->add_option(
+      "--dt", o->dt,
+      "LIGGGHTS' time step [s], 1e-12 to 1e-3 and at most a tenth of the Hertz contact time (default 1e-8)");
   cmd->add_option("--out", o->out, "the input file to write")->required();
   cmd->add_flag("--json", o->json, "print what was written as JSON");
   cmd->callback([o] {

@@ -26,11 +26,15 @@ int main(int argc, char** argv) {
   const pendular::cli::Ranks::Session mpi(argc, argv);
   gsl_set_error_handler_off();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  CLI::App app{"pendular: wet binary collisions of liquid-coated spheres, e(St) and St_c"};
+  CLI::App app{"pendular: wet binary collisions of liquid-coated spheres, e(St) and St_c", "pendular"};
   app.set_version_flag("--version", std::string(pendular::build::version) + " (" + pendular::build::git_revision +
                                         "; " + pendular::cli::mpi_description() + ")");
   app.require_subcommand(1);
   pendular::cli::register_commands(app);
+  if (argc == 1) {  // bare `pendular`: what it can do
+    std::cout << app.help();
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -61,7 +61,7 @@ void print_study(const sph::StudyResult& r, const std::string& folder, bool json
     fmt::print("{}\n", r.summary.dump());
     return;
   }
-  fmt::print("{:>12} {:>8} {:>6} {:>8} {:>13} {:>12} {:>10} {:>8}\n", "spacing[um]", "C0/v0", "k", "e", "outcome",
+  fmt::print("{:>12} {:>8} {:>6} {:>8} {:>13} {:>12} {:>10} {:>8}\n", "spacing[µm]", "C0/v0", "k", "e", "outcome",
              "p_peak[MPa]", "particles", "wall[s]");
   for (const sph::StudyRow& row : r.rows) {
     fmt::print("{:>12.4g} {:>8.4g} {:>6.3g} {:>8.4f} {:>13} {:>12.4g} {:>10.0f} {:>8.1f}\n", 1e6 * row.spacing,
@@ -114,11 +114,11 @@ void register_sph_command(CLI::App& app) {
                                      "SPH of the squeezed film (r-z) for a case's [sph] table; "
                                      "results, ParaView files and the reference cross-check in a folder");
   cmd->add_option("case", o->file, "TOML case file with an optional [sph] table")->required();
-  cmd->add_option("--v0", o->v0, "impact speed [m/s]");
-  cmd->add_option("--St", o->St, "Stokes number (instead of --v0)");
+  cmd->add_option("--v0", o->v0, kImpactSpeedHelp);
+  cmd->add_option("--St", o->St, "Stokes number (instead of --v0), > 0, its v0 in range as for --v0");
   cmd->add_option("--set", o->sets, "override a key, table.key=value (sph.* too; repeatable)");
   cmd->add_option("--out", o->out, "output folder (default sph-results)");
-  cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->add_flag("--quiet", o->quiet, "no progress line (default: progress on stderr)");
   cmd->add_flag("--json", o->json, "print the summary as one JSON object on stdout");
   cmd->callback([o] {
     const sph::SphRun run = plan_from(*o);
@@ -141,18 +141,25 @@ void register_sph_study_command(CLI::App& app) {
                                      "SPH collisions over a grid of spacings, C0 and density scales: e extrapolated "
                                      "to a vanishing spacing, peak pressures, pressure fields, the matched reference");
   cmd->add_option("case", o->file, "TOML case file with an optional [sph] table");
-  cmd->add_option("--v0", o->v0, "impact speed [m/s]");
-  cmd->add_option("--St", o->St, "Stokes number (instead of --v0)");
-  cmd->add_option("--spacings", o->spacings, "particle spacings [m], comma separated")->delimiter(',');
+  cmd->add_option("--v0", o->v0, kImpactSpeedHelp);
+  cmd->add_option("--St", o->St, "Stokes number (instead of --v0), > 0, its v0 in range as for --v0");
+  cmd->add_option(
+         "--spacings", o->spacings,
+         "particle spacings [m], comma separated, each resolving the film with three particles (sph.spacing's range)")
+      ->delimiter(',');
   cmd->add_option("--reanalyse", o->reanalyse,
                   "analyse the study in this folder again (extrapolation, summary, plots) without rerunning it");
-  cmd->add_option("--c0-factors", o->c0_factors, "C0 / v0 values (default: the case's sph.c0_factor)")->delimiter(',');
-  cmd->add_option("--density-scales", o->density_scales, "fluid density multipliers k (default: sph.density_scale)")
+  cmd->add_option("--c0-factors", o->c0_factors,
+                  "C0 / v0 values, comma separated, in sph.c0_factor's range (default: the case's sph.c0_factor)")
+      ->delimiter(',');
+  cmd->add_option(
+         "--density-scales", o->density_scales,
+         "fluid density multipliers k, comma separated, in sph.density_scale's range (default: sph.density_scale)")
       ->delimiter(',');
   cmd->add_option("--geometry", o->geometry, "sphere-sphere or sphere-plane (default: sph.geometry)");
   cmd->add_option("--set", o->sets, "override a key, table.key=value (sph.* too; repeatable)");
   cmd->add_option("--out", o->out, "output folder (default sph-study)");
-  cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->add_flag("--quiet", o->quiet, "no progress line (default: progress on stderr)");
   cmd->add_flag("--json", o->json, "print study.json on stdout");
   cmd->callback([o] {
     if (o->reanalyse) {

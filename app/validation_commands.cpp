@@ -46,13 +46,14 @@ void add_track(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("track", "v0, St and e from tracked positions (seed III.A, Eq. 18)");
   cmd->add_option("TRACKS", o->file, "CSV with columns t (or frame), x_striker, x_target [s, m]")->required();
-  cmd->add_option("--fps", o->fps, "frame rate, for a frame column [1/s]");
+  cmd->add_option("--fps", o->fps,
+                  "frame rate, > 0, for a frame column [1/s] (no default: needed with a frame column, refused with t)");
   cmd->add_option("--case", o->case_file, "case file (for St)");
   cmd->add_option("--preset", o->preset, "preset (for St)");
   cmd->add_option("--set", o->sets, "override a case key");
-  cmd->add_option("--sigma-x", o->settings.sigma_x, "position resolution [m] (default 50e-6)");
-  cmd->add_option("--window", o->settings.window, "frames averaged on each side (>= 50, default 50)");
-  cmd->add_option("--guard", o->settings.guard, "frames left out around the collision (default 25)");
+  cmd->add_option("--sigma-x", o->settings.sigma_x, "position resolution [m], > 0 (default 50e-6)");
+  cmd->add_option("--window", o->settings.window, "frames averaged on each side, 50 or more (default 50)");
+  cmd->add_option("--guard", o->settings.guard, "frames left out around the collision, 3 or more (default 25)");
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] {
     if (!o->case_file && !o->preset)
@@ -100,9 +101,9 @@ void add_synthesize_track(CLI::App& app) {
   cmd->add_option("--case", o->case_file, "case file");
   cmd->add_option("--preset", o->preset, "preset");
   cmd->add_option("--set", o->sets, "override a case key");
-  cmd->add_option("--v0", o->v0, "impact speed [m/s] (default 0.3)");
-  cmd->add_option("--fps", o->fps, "frame rate (default 5000)");
-  cmd->add_option("--sigma-x", o->sigma_x, "Gaussian position noise [m] (default 50e-6)");
+  cmd->add_option("--v0", o->v0, "impact speed [m/s], as for collide --v0 (default 0.3)");
+  cmd->add_option("--fps", o->fps, "frame rate [1/s], > 0 (default 5000)");
+  cmd->add_option("--sigma-x", o->sigma_x, "Gaussian position noise [m], >= 0 (default 50e-6)");
   cmd->add_option("--frames-before", o->before, "frames before film contact, 1 to 1000000 (default 120)");
   cmd->add_option("--frames-after", o->after, "frames after film contact, 1 to 1000000 (default 120)");
   cmd->add_option("--seed", o->seed, "random seed, 0 to 2^64 - 1 (default 1)")->check(seed_range());
@@ -240,12 +241,12 @@ void add_film(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("film", "film thickness from backlit silhouettes (seed III.C, Eq. 19)");
   cmd->add_option("IMAGE", o->images, "images in time order")->required();
-  cmd->add_option("--pixel-size", o->settings.pixel_size, "pixel scale [m/pixel]")->required();
-  cmd->add_option("--radius", o->settings.radius, "sphere radius R [m]")->required();
+  cmd->add_option("--pixel-size", o->settings.pixel_size, "pixel scale [m/pixel], > 0")->required();
+  cmd->add_option("--radius", o->settings.radius, "sphere radius R [m], > 0")->required();
   cmd->add_option("--microsphere-radius", o->settings.microsphere_radius,
-                  "median radius R_m of the microspheres [m]; adds R_m + 2R_m/3 (Eq. 19)");
+                  "median radius R_m of the microspheres [m], >= 0; adds R_m + 2R_m/3 (Eq. 19) (default 0)");
   cmd->add_option("--times", o->times, "image times [s], comma list (default: 0, interval, 2 interval, ...)");
-  cmd->add_option("--interval", o->interval, "time between images [s] (default 3, as in the seed)");
+  cmd->add_option("--interval", o->interval, "time between images [s], > 0 (default 3, as in the seed)");
   cmd->add_option("--out", o->out, "folder for the drainage curve h0(t) (CSV and plot)");
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o] {

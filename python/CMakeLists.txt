@@ -8,7 +8,7 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python COMPONENTS Interpreter Development.Module NumPy REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 
-pybind11_add_module(pendular_python pendular_module.cpp)
+pybind11_add_module(pendular_python NO_EXTRAS pendular_module.cpp)  # no LTO: the build stays quiet and quick
 set_target_properties(pendular_python PROPERTIES
   OUTPUT_NAME pendular
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

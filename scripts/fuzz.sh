@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 targets="${TARGETS:-case_reader measured_data track_reader design_reader}"
-bash scripts/install-deps.sh clang libomp-dev
+bash scripts/install-deps.sh --tests clang libomp-dev
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENDULAR_FUZZ=ON \
   -DBUILD_TESTING=OFF -DPENDULAR_BUILD_BENCH=OFF
 cmake --build build-fuzz -j"${JOBS:-2}" --target $(for t in $targets; do printf 'fuzz_%s ' "$t"; done)

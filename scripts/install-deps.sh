@@ -1,18 +1,34 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages pendular builds with, if any is missing, and the packages named
-# as arguments (the sanitizer and fuzzing scripts add clang). Idempotent; uses sudo when not run
-# as root.
+# Installs the Debian 12 packages pendular needs, if any is missing. Idempotent; uses sudo when
+# not run as root.
+#
+#   bash scripts/install-deps.sh            what the program, the library and the Python module
+#                                           need to build and to run the main job (README command 1)
+#   bash scripts/install-deps.sh --tests    that and what only the tests, the benchmarks and the
+#                                           peers need (README command 2): GoogleTest, Google
+#                                           Benchmark, pytest, OpenMPI, LIGGGHTS, PySPH
+#
+# Further arguments are packages to add (the sanitizer and fuzzing scripts add clang).
 set -euo pipefail
-packages=(
+main_packages=(
   build-essential cmake pkg-config git
-  libsundials-dev libgsl-dev libeigen3-dev libhdf5-dev
-  libgtest-dev libbenchmark-dev
+  libsundials-dev libgsl-dev libeigen3-dev libhdf5-dev hdf5-tools
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev libssl-dev
-  gnuplot-nox python3
   libopencv-imgproc-dev libopencv-imgcodecs-dev
-  liggghts python3-pysph
-  "$@"
+  gnuplot-nox
+  python3-dev python3-numpy pybind11-dev
 )
+test_packages=(
+  libgtest-dev libbenchmark-dev python3-pytest
+  libopenmpi-dev openmpi-bin
+  liggghts python3-pysph
+)
+packages=("${main_packages[@]}")
+if [ "${1:-}" = "--tests" ]; then
+  shift
+  packages+=("${test_packages[@]}")
+fi
+packages+=("$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${JOBS:-2}"
-bash scripts/install-deps.sh clang libomp-dev
+bash scripts/install-deps.sh --tests clang libomp-dev
 CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENDULAR_SANITIZE=ON -DPENDULAR_BUILD_BENCH=OFF
 cmake --build build-asan -j"$jobs"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"

@@ -396,8 +396,8 @@ void plot_run(const std::filesystem::path& folder, bool collision) {
     gp << "# SPH film force and approach, written by pendular sph; run: gnuplot sph.gp\n"
           "set datafile separator ','\nset datafile commentschars '#'\n";
     if (!collision) {
-      gp << "set terminal pngcairo size 1200,500\nset output 'sph.png'\nset multiplot layout 1,2\n"
-            "set xlabel 'gap [um]'\nset ylabel 'force on the sphere [N]'\nset logscale y\nset key top right\n"
+      gp << "set terminal pngcairo size 1200,500\nset encoding utf8\nset output 'sph.png'\nset multiplot layout 1,2\n"
+            "set xlabel 'gap [µm]'\nset ylabel 'force on the sphere [N]'\nset logscale y\nset key top right\n"
             "plot 'body.csv' every ::1 using ($2*1e6):4 with lines title 'SPH', "
             "'' every ::1 using ($2*1e6):5 with lines dt 2 title 'truncated lubrication law'\n"
             "unset logscale y\nset xlabel 'time [ms]'\nset ylabel 'approach speed [m/s]'\n"
@@ -405,9 +405,9 @@ void plot_run(const std::filesystem::path& folder, bool collision) {
             "'' every ::1 using ($1*1e3):7 with lines dt 2 title 'reference solver (truncated law)'\n"
             "unset multiplot\n";
     } else {
-      gp << "set terminal pngcairo size 1500,450\nset output 'sph.png'\nset multiplot layout 1,3\n"
+      gp << "set terminal pngcairo size 1500,450\nset encoding utf8\nset output 'sph.png'\nset multiplot layout 1,3\n"
             "set xlabel 'time [ms]'\nset key top right\n"
-            "set ylabel 'gap [um]'\n"
+            "set ylabel 'gap [µm]'\n"
             "plot 'body.csv' every ::1 using ($1*1e3):($2*1e6) with lines title 'SPH', "
             "'' every ::1 using ($1*1e3):($6*1e6) with lines dt 2 title 'reference (matched model)'\n"
             "set ylabel 'force on the sphere [N]'\n"

@@ -203,8 +203,8 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
     std::ofstream gp(folder / "sph_e.gp");
     gp << "# e against the SPH spacing per (C0, k) with the extrapolation to dx -> 0; written by pendular sph-study\n"
           "set datafile separator ','\nset datafile commentschars '#'\n"
-          "set terminal pngcairo size 900,600\nset output 'sph_e.png'\n"
-          "set xlabel 'SPH particle spacing [um]'\nset ylabel 'coefficient of restitution e'\nset key top left\n"
+          "set terminal pngcairo size 900,600\nset encoding utf8\nset output 'sph_e.png'\n"
+          "set xlabel 'SPH particle spacing [µm]'\nset ylabel 'coefficient of restitution e'\nset key top left\n"
           "set xrange [-1:*]\nset yrange [0:*]\n";
     std::string plot = "plot ";
     for (const Extrapolation& x : r.extrapolations) {
@@ -239,8 +239,8 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
     std::ofstream gp(folder / "sph_pressure.gp");
     gp << "# the SPH's peak film pressure against its spacing, beside the case's glass-transition pressure\n"
           "set datafile separator ','\nset datafile commentschars '#'\n"
-          "set terminal pngcairo size 900,600\nset output 'sph_pressure.png'\n"
-          "set xlabel 'SPH particle spacing [um]'\nset ylabel 'peak film pressure [MPa]'\nset key top right\n"
+          "set terminal pngcairo size 900,600\nset encoding utf8\nset output 'sph_pressure.png'\n"
+          "set xlabel 'SPH particle spacing [µm]'\nset ylabel 'peak film pressure [MPa]'\nset key top right\n"
           "set xrange [0:*]\nset yrange [0:*]\n"
        << fmt::format(
               "plot 'study.csv' using ($1*1e6):($6 > 0 ? $6*1e-6 : 1/0) with points pt 7 ps 1.3 "
@@ -259,10 +259,10 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
         "# below z = 0 is the other sphere's half. Written by pendular sph-study\n"
         "set datafile separator ','\nset datafile commentschars '#'\n"
         "set terminal pngcairo noenhanced size 2000,"
-     << 260 * frame_folders.size() + 60 << "\nset output 'sph_fields.png'\n"
+     << 260 * frame_folders.size() + 60 << "\nset encoding utf8\nset output 'sph_fields.png'\n"
      << fmt::format("set multiplot layout {},5\nset palette rgbformulae 33,13,10\nset cblabel 'p [MPa]'\n",
                     frame_folders.size())
-     << fmt::format("set xrange [0:{}]\nset yrange [{}:{}]\nset xlabel 'r [um]'\nset ylabel 'z [um]'\nunset key\n",
+     << fmt::format("set xrange [0:{}]\nset yrange [{}:{}]\nset xlabel 'r [µm]'\nset ylabel 'z [µm]'\nunset key\n",
                     1e6 * zoom, -0.6e6 * film, 0.6e6 * film)
      << fmt::format("set cbrange [0:{}]\n", 1e-6 * frames_peak_pressure(folder, frame_folders));
   for (const std::string& f : frame_folders) {

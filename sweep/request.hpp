@@ -26,6 +26,11 @@ struct DemOptions {
 /// (InputError naming it), as is a readout or scheme that does not exist.
 Case apply_dem_options(Case c, const DemOptions& options, SolverKind solver);
 
+/// The range of an impact speed, for the options' help: what validate_impact_speed allows.
+inline constexpr const char* kImpactSpeedHelp =
+    "impact speed [m/s], 1e-6 to 100 and below the speed whose dry Hertz overlap would pass 5 % of r* "
+    "(a refusal names it)";
+
 /// The input that gave an impact speed, for messages: "--v0 = 3" or "--St = 5 (v0 = 0.3 m/s)".
 std::string speed_source(bool from_St, double value, double v0);
 

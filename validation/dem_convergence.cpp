@@ -165,22 +165,50 @@ void write_convergence_plot(const std::filesystem::path& folder, const DemConver
   plot.columns.push_back({"dt", "s", "DEM time step", r.dts});
   for (const auto& [label, values] : r.curves) plot.columns.push_back({label, "-", "mean |de| over St", values});
   io::write_table((folder / "verify_convergence.csv").string(), plot);
+  // one panel per scheme; in each, one colour per preset and a line style per criterion (the
+  // labels are "preset/criterion/scheme")
+  std::vector<std::string> presets_seen;
+  struct Curve {
+    std::size_t column;
+    std::string preset, criterion, scheme;
+  };
+  std::vector<Curve> curves;
+  for (std::size_t i = 1; i < plot.columns.size(); ++i) {
+    const std::string& label = plot.columns[i].name;
+    const auto a = label.find('/'), b = label.rfind('/');
+    Curve c{i + 1, label.substr(0, a), label.substr(a + 1, b - a - 1), label.substr(b + 1)};
+    if (std::find(presets_seen.begin(), presets_seen.end(), c.preset) == presets_seen.end()) {
+      presets_seen.push_back(c.preset);
+    }
+    curves.push_back(c);
+  }
   {
     std::ofstream gp(folder / "verify_convergence.gp");
-    gp << "# |e_DEM - e_ref| against dt; run: gnuplot verify_convergence.gp\n"
-       << "set terminal pngcairo size 1100,700 font ',10'\nset output 'verify_convergence.png'\n"
-       << "set datafile separator ','\nset datafile commentschars '#'\nset logscale xy\nset format xy '%.0e'\n"
-       << "set xrange [1e-9:1e-6]\nset xlabel 'dt [s]'\nset ylabel 'mean |e_{DEM} - e_{ref}|'\nset key outside right "
-          "font ',8'\nset grid\n"
-       << "set title 'DEM convergence (film-exit read-out): plain (solid) and event-aware (dashed)'\n"
-       << "titles = \"";
-    for (std::size_t i = 1; i < plot.columns.size(); ++i) gp << (i > 1 ? " " : "") << plot.columns[i].name;
-    // columns alternate event-aware, plain (alphabetical), starting at 2
-    const std::size_t last = plot.columns.size();
-    gp << "\"\nplot for [i=2:" << last << ":2] 'verify_convergence.csv' every ::1 using 1:i with linespoints "
-       << "dashtype 2 title word(titles, i - 1), \\\n     for [i=3:" << last
-       << ":2] 'verify_convergence.csv' every ::1 "
-       << "using 1:i with linespoints dashtype 1 title word(titles, i - 1)\n";
+    gp << "# |e_DEM - e_ref| against dt, one panel per DEM scheme; run: gnuplot verify_convergence.gp\n"
+       << "set terminal pngcairo size 1400,620 font ',10'\nset encoding utf8\nset output 'verify_convergence.png'\n"
+       << "set datafile separator ','\nset datafile commentschars '#'\nset logscale xy\nset format xy '10^{%T}'\n"
+       << "set xrange [1e-9:1e-6]\nset xlabel 'time step dt [s]'\nset ylabel 'mean |e_{DEM} - e_{ref}| over St'\n"
+       << "set key top left font ',8'\nset grid\nset multiplot layout 1,2 title "
+       << io::gnuplot_quoted(
+              "DEM convergence (film-exit read-out): colour = preset, solid = glass transition, "
+              "dashed = constant minimum separation")
+       << "\n";
+    for (const char* scheme : {"plain", "event-aware"}) {
+      gp << "set title " << io::gnuplot_quoted(std::string("scheme: ") + scheme) << "\nplot ";
+      bool first = true;
+      for (const Curve& c : curves) {
+        if (c.scheme != scheme) continue;
+        const auto colour = std::find(presets_seen.begin(), presets_seen.end(), c.preset) - presets_seen.begin() + 1;
+        const bool constant = c.criterion == "constant";
+        gp << (first ? "" : ", \\\n     ")
+           << fmt::format("'verify_convergence.csv' every ::1 using 1:{} with linespoints lc {} dt {} pt {} title ",
+                          c.column, colour, constant ? 2 : 1, constant ? 9 : 7)
+           << io::gnuplot_quoted(c.preset + ", " + c.criterion) << " noenhanced";
+        first = false;
+      }
+      gp << "\n";
+    }
+    gp << "unset multiplot\n";
   }
   io::run_gnuplot(folder, "verify_convergence.gp");
 }
