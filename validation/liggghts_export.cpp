@@ -23,7 +23,8 @@ std::optional<std::string> liggghts_unsupported(const Case& c) {
   if (m.lubrication == Lubrication::washino && m.min_separation != MinSeparation::constant) {
     return fmt::format(
         "model.min_separation = {}: LIGGGHTS' washino law cuts the film off at a constant gap "
-        "(minSeparationDistanceRatio); allowed: constant",
+        "(minSeparationDistanceRatio); allowed: constant (--set model.min_separation=constant, h_min = "
+        "model.roughness)",
         to_string(m.min_separation));
   }
   if (m.contact != ContactLaw::hertz) {
