@@ -46,7 +46,7 @@ struct CaseOptions {
     cmd.add_option("--preset", preset, "built-in preset (see `pendular presets`)");
     cmd.add_option("--set", sets, "override a case key, table.key=value (repeatable; ranges in docs/case-file.md)");
     cmd.add_option("--solver", solver, "reference | closed-form | dem (default reference)");
-    cmd.add_flag("--json", json, "print one JSON object on stdout");
+    cmd.add_flag("--json", json, "print one JSON object on stdout (default: text)");
   }
   /// The case with the DEM options applied, validated.
   [[nodiscard]] Case load() const {

@@ -26,12 +26,15 @@ void register_compare_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "compare", "another integrator's e against the reference: errors per row, observed orders in dt, a plot");
-  cmd->add_option("--case", o->file, "TOML case file the results were computed for (docs/case-file.md)");
-  cmd->add_option("--preset", o->preset, "built-in preset instead of (or under) --case");
-  cmd->add_option("--set", o->sets, "override a case key, table.key=value (repeatable)");
+  cmd->add_option(
+      "--case", o->file,
+      "TOML case file the results were computed for (docs/case-file.md; default: the built-in default case)");
+  cmd->add_option("--preset", o->preset, "built-in preset, instead of --case (see `pendular presets`)");
+  cmd->add_option("--set", o->sets, "override a case key, table.key=value (repeatable; ranges in docs/case-file.md)");
   cmd->add_option("--data", o->data, "results CSV: St or v0, e, optional dt and label (docs/commands.md)")->required();
-  cmd->add_option("--plot", o->plot, "folder for compare.csv and compare_error.png (|error| against dt)");
-  cmd->add_flag("--json", o->json, "print one JSON object on stdout");
+  cmd->add_option("--plot", o->plot,
+                  "folder for compare.csv and compare_error.png, |error| against dt (default: no plot)");
+  cmd->add_flag("--json", o->json, "print one JSON object on stdout (default: a table)");
   cmd->callback([o] {
     const Case c = load_case({o->file, o->preset, o->sets});
     std::optional<io::OutputFolder> plot;
@@ -55,6 +58,12 @@ void register_compare_command(CLI::App& app) {
     }
     fmt::print("largest |error| {:.3e} (line {})\n", r.max_abs_error, r.max_line);
     for (const validation::OrderFit& f : r.orders) {
+      if (std::isnan(f.order)) {
+        fmt::print("no order at {}{}: fewer than two of its {} errors reach {:g}, what the reference resolves\n",
+                   f.St ? fmt::format("St = {:g}", *f.St) : fmt::format("v0 = {:g} m/s", f.v0),
+                   f.label.empty() ? "" : " (" + f.label + ")", f.dts.size(), validation::kResolvableError);
+        continue;
+      }
       fmt::print("observed order {:.4f}{} at {}{} ({} of {} time steps fitted)\n", f.order,
                  std::isnan(f.order_se) ? "" : fmt::format(" +- {:.2g}", f.order_se),
                  f.St ? fmt::format("St = {:g}", *f.St) : fmt::format("v0 = {:g} m/s", f.v0),

@@ -34,7 +34,8 @@ void add_discrepancy(CLI::App& app) {
   cmd->add_option("--data", o->data, "measured-data CSV")->required();
   cmd->add_option("--baseline", o->baseline, "glass-transition | constant (default glass-transition)");
   cmd->add_option("--effects", o->effects, "candidate ids, comma-separated, or all (default)");
-  cmd->add_option("--report", o->report, "folder for report.md, report.json and the e(St) plot");
+  cmd->add_option("--report", o->report,
+                  "folder for report.md, report.json and the e(St) plot (default: no report folder)");
   cmd->add_option("--viscosity-offset", o->settings.noise.viscosity_offset,
                   "prior sd of a series' ln viscosity offset, 0 to 1 exclusive (default 0.03)");
   cmd->add_option("--film-offset", o->settings.noise.film_offset,
@@ -45,7 +46,7 @@ void add_discrepancy(CLI::App& app) {
   cmd->add_option("--seed", o->settings.seed, "seed of the threshold's Monte Carlo draws, 0 to 2^64 - 1 (default 1)")
       ->check(seed_range());
   cmd->add_flag("--no-floor", o->no_floor, "skip the Gaussian-process floor");
-  cmd->add_flag("--json", o->json, "print the JSON report on stdout");
+  cmd->add_flag("--json", o->json, "print the JSON report on stdout (default: a summary)");
   cmd->add_flag("--quiet", o->quiet, "no progress lines on stderr");
   cmd->callback([o] {
     DiscrepancySettings s = o->settings;

@@ -28,7 +28,12 @@ class Writer {
     put(o.energy);
     put(o.stats);
     put(o.events.size());
-    for (const EventRecord& ev : o.events) put(ev);
+    for (const EventRecord& ev : o.events) {  // field by field: no padding bytes on the wire
+      put(ev.kind);
+      put(ev.t);
+      put(ev.h);
+      put(ev.v);
+    }
   }
   [[nodiscard]] const std::string& bytes() const { return bytes_; }
 
@@ -57,7 +62,12 @@ class Reader {
     std::size_t n = 0;
     get(n);
     o.events.resize(n);
-    for (EventRecord& ev : o.events) get(ev);
+    for (EventRecord& ev : o.events) {
+      get(ev.kind);
+      get(ev.t);
+      get(ev.h);
+      get(ev.v);
+    }
   }
   [[nodiscard]] bool done() const { return at_ == bytes_.size(); }
 
@@ -66,8 +76,8 @@ class Reader {
   std::size_t at_ = 0;
 };
 
-/// A rank's message: 'o' and its outcomes, or 'i' / 'n' / 'x' (input, numerical, other failure)
-/// and the message.
+/// A rank's message: 'o' and its outcomes, or 'i' / 'n' / 'x' (input, numerical, other failure),
+/// the index of the point that failed and the failure's text.
 enum class Status : char { ok = 'o', input = 'i', numerical = 'n', other = 'x' };
 
 [[noreturn]] void raise(Status s, const std::string& message) {
@@ -82,31 +92,45 @@ std::vector<Outcome> distributed_sweep(const Case& c, const std::vector<double>&
                                        const Progress& progress, const Ranks& ranks) {
   if (ranks.size() == 1) return sweep(c, speeds, solver, progress);
   const auto n = static_cast<std::size_t>(ranks.size()), r = static_cast<std::size_t>(ranks.rank());
-  std::string message;  // this rank's status, then its outcomes or the failure's text
+  std::string message;  // this rank's status, then its outcomes or its failure
+  std::size_t at = r;   // the point being solved
+  auto failure = [&](Status status, const char* what) {
+    Writer w;
+    w.put(status);
+    w.put(at);
+    message = w.bytes() + what;
+  };
   try {
     Writer mine;
     mine.put(Status::ok);
     std::size_t done = 0;
-    for (std::size_t i = r; i < speeds.size(); i += n) {
-      mine.put(solve(c, speeds[i], solver));
+    for (; at < speeds.size(); at += n) {
+      mine.put(solve(c, speeds[at], solver));
       ++done;
       if (progress && ranks.root()) progress(std::min(speeds.size(), done * n), speeds.size());
     }
     message = mine.bytes();
   } catch (const InputError& e) {
-    message = static_cast<char>(Status::input) + std::string(e.what());
+    failure(Status::input, e.what());
   } catch (const NumericalError& e) {
-    message = static_cast<char>(Status::numerical) + std::string(e.what());
+    failure(Status::numerical, e.what());
   } catch (const std::exception& e) {
-    message = static_cast<char>(Status::other) + std::string(e.what());
+    failure(Status::other, e.what());
   }
   const std::vector<std::string> parts = ranks.gather(message);
-  // the first failing rank's message, or "o", on every rank
+  // the failure of the lowest failing point (the serial run's), or "o", on every rank
   std::string verdict(1, static_cast<char>(Status::ok));
+  std::size_t first_failed = speeds.size();
   for (const std::string& p : parts) {
-    if (!p.empty() && p.front() != static_cast<char>(Status::ok)) {
-      verdict = p;
-      break;
+    if (p.front() == static_cast<char>(Status::ok)) continue;
+    Reader in(p);
+    Status status{};
+    std::size_t index = 0;
+    in.get(status);
+    in.get(index);
+    if (index < first_failed) {
+      first_failed = index;
+      verdict = static_cast<char>(status) + p.substr(1 + sizeof index);
     }
   }
   verdict = ranks.broadcast(verdict);

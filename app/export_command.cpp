@@ -34,14 +34,14 @@ void register_export_command(CLI::App& app) {
       "a LIGGGHTS 3.x input (Hertz, washino/capillary/viscous) that prints pendular-result e=... outcome=...");
   cmd->add_option("--case", o->file, "TOML case file (docs/case-file.md; default: the built-in default case)");
   cmd->add_option("--preset", o->preset, "built-in preset (see `pendular presets`)");
-  cmd->add_option("--set", o->sets, "override a case key, table.key=value (repeatable)");
+  cmd->add_option("--set", o->sets, "override a case key, table.key=value (repeatable; ranges in docs/case-file.md)");
   cmd->add_option("--St", o->St, "Stokes number (Eq. 2), > 0, its v0 in range as for --v0");
   cmd->add_option("--v0", o->v0, kImpactSpeedHelp);
   cmd->add_option(
       "--dt", o->dt,
       "LIGGGHTS' time step [s], 1e-12 to 1e-3 and at most a tenth of the Hertz contact time (default 1e-8)");
   cmd->add_option("--out", o->out, "the input file to write")->required();
-  cmd->add_flag("--json", o->json, "print what was written as JSON");
+  cmd->add_flag("--json", o->json, "print what was written as JSON (default: a line of text)");
   cmd->callback([o] {
     Case c =
         apply_dem_options(load_case({o->file, o->preset, o->sets}), DemOptions{o->dt, {}, {}, {}}, SolverKind::dem);

@@ -35,6 +35,15 @@ int main(int argc, char** argv) {
     std::cout << app.help();
     return 0;
   }
+  const pendular::cli::Ranks& ranks = pendular::cli::Ranks::world();
+  if (const std::string command = argv[1];
+      ranks.size() > 1 && command.front() != '-' && command != "table" && command != "sph-study") {
+    report("bad input: ",
+           ("under mpirun only table and sph-study divide their work across ranks; `pendular " + command +
+            "` would run whole on each of the " + std::to_string(ranks.size()) + " ranks: run it without mpirun")
+               .c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,5 +1,7 @@
 #include "app/ranks.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -18,9 +20,10 @@ Ranks& mutable_world() {
 }
 
 #ifdef PENDULAR_WITH_MPI
-/// Started by mpirun/mpiexec (OpenMPI, MPICH's Hydra) or srun (PMI, PMIx).
+/// Started by mpirun/mpiexec (OpenMPI, MPICH's Hydra) or by srun with an MPI plugin (PMI, PMIx).
+/// Slurm's own variables do not count: a plain `pendular` in a batch script has them too.
 bool started_by_a_launcher() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK", "SLURM_PROCID"}) {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK"}) {
     if (std::getenv(name) != nullptr) return true;
   }
   return false;
@@ -54,25 +57,32 @@ Ranks::Session::~Session() {
   if (started_) MPI_Finalize();
 }
 
+/// Point to point, in pieces of at most 1 GiB: MPI counts are `int`, and a large table's outcomes
+/// pass 2^31 bytes.
 std::vector<std::string> Ranks::gather(const std::string& bytes) const {
   if (size_ == 1) return {bytes};
-  const int mine = static_cast<int>(bytes.size());
-  std::vector<int> sizes(root() ? size_ : 0), offsets(root() ? size_ : 0);
-  check(MPI_Gather(&mine, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-  std::string all;
-  if (root()) {
-    int total = 0;
-    for (int r = 0; r < size_; ++r) {
-      offsets[r] = total;
-      total += sizes[r];
+  constexpr std::size_t piece = std::size_t{1} << 30;
+  const int tag = 7;
+  if (!root()) {
+    const std::uint64_t n = bytes.size();
+    check(MPI_Send(&n, 1, MPI_UINT64_T, 0, tag, MPI_COMM_WORLD), "MPI_Send");
+    for (std::size_t at = 0; at < bytes.size(); at += piece) {
+      const int count = static_cast<int>(std::min(piece, bytes.size() - at));
+      check(MPI_Send(bytes.data() + at, count, MPI_CHAR, 0, tag, MPI_COMM_WORLD), "MPI_Send");
     }
-    all.resize(static_cast<std::size_t>(total));
+    return {};
   }
-  check(
-      MPI_Gatherv(bytes.data(), mine, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD),
-      "MPI_Gatherv");
-  std::vector<std::string> parts;
-  for (int r = 0; r < static_cast<int>(sizes.size()); ++r) parts.push_back(all.substr(offsets[r], sizes[r]));
+  std::vector<std::string> parts{bytes};
+  for (int r = 1; r < size_; ++r) {
+    std::uint64_t n = 0;
+    check(MPI_Recv(&n, 1, MPI_UINT64_T, r, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+    std::string part(static_cast<std::size_t>(n), '\0');
+    for (std::size_t at = 0; at < part.size(); at += piece) {
+      const int count = static_cast<int>(std::min(piece, part.size() - at));
+      check(MPI_Recv(part.data() + at, count, MPI_CHAR, r, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+    }
+    parts.push_back(std::move(part));
+  }
   return parts;
 }
 

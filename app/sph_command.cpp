@@ -116,10 +116,11 @@ void register_sph_command(CLI::App& app) {
   cmd->add_option("case", o->file, "TOML case file with an optional [sph] table")->required();
   cmd->add_option("--v0", o->v0, kImpactSpeedHelp);
   cmd->add_option("--St", o->St, "Stokes number (instead of --v0), > 0, its v0 in range as for --v0");
-  cmd->add_option("--set", o->sets, "override a key, table.key=value (sph.* too; repeatable)");
+  cmd->add_option("--set", o->sets,
+                  "override a key, table.key=value (sph.* too; repeatable; ranges in docs/case-file.md)");
   cmd->add_option("--out", o->out, "output folder (default sph-results)");
   cmd->add_flag("--quiet", o->quiet, "no progress line (default: progress on stderr)");
-  cmd->add_flag("--json", o->json, "print the summary as one JSON object on stdout");
+  cmd->add_flag("--json", o->json, "print the summary as one JSON object on stdout (default: text)");
   cmd->callback([o] {
     const sph::SphRun run = plan_from(*o);
     if (!o->quiet) {
@@ -143,12 +144,13 @@ void register_sph_study_command(CLI::App& app) {
   cmd->add_option("case", o->file, "TOML case file with an optional [sph] table");
   cmd->add_option("--v0", o->v0, kImpactSpeedHelp);
   cmd->add_option("--St", o->St, "Stokes number (instead of --v0), > 0, its v0 in range as for --v0");
-  cmd->add_option(
-         "--spacings", o->spacings,
-         "particle spacings [m], comma separated, each resolving the film with three particles (sph.spacing's range)")
+  cmd->add_option("--spacings", o->spacings,
+                  "particle spacings [m], comma separated, each resolving the film with three particles (sph.spacing's "
+                  "range); required unless --reanalyse")
       ->delimiter(',');
   cmd->add_option("--reanalyse", o->reanalyse,
-                  "analyse the study in this folder again (extrapolation, summary, plots) without rerunning it");
+                  "analyse the study in this folder again (extrapolation, summary, plots) without rerunning it "
+                  "(default: run the study)");
   cmd->add_option("--c0-factors", o->c0_factors,
                   "C0 / v0 values, comma separated, in sph.c0_factor's range (default: the case's sph.c0_factor)")
       ->delimiter(',');
@@ -157,10 +159,11 @@ void register_sph_study_command(CLI::App& app) {
          "fluid density multipliers k, comma separated, in sph.density_scale's range (default: sph.density_scale)")
       ->delimiter(',');
   cmd->add_option("--geometry", o->geometry, "sphere-sphere or sphere-plane (default: sph.geometry)");
-  cmd->add_option("--set", o->sets, "override a key, table.key=value (sph.* too; repeatable)");
+  cmd->add_option("--set", o->sets,
+                  "override a key, table.key=value (sph.* too; repeatable; ranges in docs/case-file.md)");
   cmd->add_option("--out", o->out, "output folder (default sph-study)");
   cmd->add_flag("--quiet", o->quiet, "no progress line (default: progress on stderr)");
-  cmd->add_flag("--json", o->json, "print study.json on stdout");
+  cmd->add_flag("--json", o->json, "print study.json on stdout (default: a table)");
   cmd->callback([o] {
     if (o->reanalyse) {
       if (!o->file.empty() || !o->spacings.empty()) {
@@ -189,10 +192,18 @@ void register_sph_study_command(CLI::App& app) {
                  "sph-study: {} runs, about {:.3g} particles in all, {} OpenMP thread(s) for the largest, {} rank{}\n",
                  plans.size(), particles, plans.back().threads, ranks.size(), ranks.size() == 1 ? "" : "s");
     }
+    // rank 0 checks the folder and tells every rank, so that a bad --out stops them all alike
+    std::string refusal;
     if (ranks.root()) {
-      io::OutputFolder out(o->out, "--out");
-      out.keep();  // checked before the runs; a study that stops keeps its finished runs for --reanalyse
+      try {
+        io::OutputFolder out(o->out, "--out");
+        out.keep();  // checked before the runs; a study that stops keeps its finished runs for --reanalyse
+      } catch (const InputError& e) {
+        refusal = e.what();
+      }
     }
+    refusal = ranks.broadcast(refusal);
+    if (!refusal.empty()) throw InputError(refusal);
     ProgressReporter progress("sph-study", quiet);
     const sph::StudyShare share{ranks.rank(), ranks.size(),
                                 [&ranks](const std::string& bytes) { return ranks.gather(bytes); },

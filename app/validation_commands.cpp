@@ -48,13 +48,13 @@ void add_track(CLI::App& app) {
   cmd->add_option("TRACKS", o->file, "CSV with columns t (or frame), x_striker, x_target [s, m]")->required();
   cmd->add_option("--fps", o->fps,
                   "frame rate, > 0, for a frame column [1/s] (no default: needed with a frame column, refused with t)");
-  cmd->add_option("--case", o->case_file, "case file (for St)");
-  cmd->add_option("--preset", o->preset, "preset (for St)");
-  cmd->add_option("--set", o->sets, "override a case key");
+  cmd->add_option("--case", o->case_file, "case file, for St (default: the built-in default case)");
+  cmd->add_option("--preset", o->preset, "preset, for St, instead of --case");
+  cmd->add_option("--set", o->sets, "override a case key, table.key=value (repeatable; ranges in docs/case-file.md)");
   cmd->add_option("--sigma-x", o->settings.sigma_x, "position resolution [m], > 0 (default 50e-6)");
   cmd->add_option("--window", o->settings.window, "frames averaged on each side, 50 or more (default 50)");
   cmd->add_option("--guard", o->settings.guard, "frames left out around the collision, 3 or more (default 25)");
-  cmd->add_flag("--json", o->json, "print JSON");
+  cmd->add_flag("--json", o->json, "print JSON (default: text)");
   cmd->callback([o] {
     if (!o->case_file && !o->preset)
       throw InputError("track: give --case or --preset (St needs the spheres and the liquid)");
@@ -98,9 +98,9 @@ void add_synthesize_track(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
       app.add_subcommand("synthesize-track", "a tracked collision made by the reference solver, with noise");
-  cmd->add_option("--case", o->case_file, "case file");
-  cmd->add_option("--preset", o->preset, "preset");
-  cmd->add_option("--set", o->sets, "override a case key");
+  cmd->add_option("--case", o->case_file, "case file (default: the built-in default case)");
+  cmd->add_option("--preset", o->preset, "preset, instead of --case");
+  cmd->add_option("--set", o->sets, "override a case key, table.key=value (repeatable; ranges in docs/case-file.md)");
   cmd->add_option("--v0", o->v0, "impact speed [m/s], as for collide --v0 (default 0.3)");
   cmd->add_option("--fps", o->fps, "frame rate [1/s], > 0 (default 5000)");
   cmd->add_option("--sigma-x", o->sigma_x, "Gaussian position noise [m], >= 0 (default 50e-6)");
@@ -187,8 +187,8 @@ void add_fit(CLI::App& app) {
   cmd->add_option("--data", o->data, "measured-data CSV")->required();
   cmd->add_option("--param", o->param, "glass_transition_pressure | roughness")->required();
   cmd->add_flag("--per-series", o->per_series, "fit each series on its own");
-  cmd->add_option("--plot", o->plot_dir, "folder for the e(St) plot with the measured points");
-  cmd->add_flag("--json", o->json, "print JSON");
+  cmd->add_option("--plot", o->plot_dir, "folder for the e(St) plot with the measured points (default: no plot)");
+  cmd->add_flag("--json", o->json, "print JSON (default: text)");
   cmd->callback([o] {
     const auto param = validation::parse_fit_parameter(o->param);
     std::optional<io::OutputFolder> plot;
@@ -247,8 +247,8 @@ void add_film(CLI::App& app) {
                   "median radius R_m of the microspheres [m], >= 0; adds R_m + 2R_m/3 (Eq. 19) (default 0)");
   cmd->add_option("--times", o->times, "image times [s], comma list (default: 0, interval, 2 interval, ...)");
   cmd->add_option("--interval", o->interval, "time between images [s], > 0 (default 3, as in the seed)");
-  cmd->add_option("--out", o->out, "folder for the drainage curve h0(t) (CSV and plot)");
-  cmd->add_flag("--json", o->json, "print JSON");
+  cmd->add_option("--out", o->out, "folder for the drainage curve h0(t), CSV and plot (default: none)");
+  cmd->add_flag("--json", o->json, "print JSON (default: text)");
   cmd->callback([o] {
     std::vector<double> times;
     if (o->times) {
@@ -330,7 +330,7 @@ void add_synthesize(CLI::App& app) {
   cmd->add_option("--out", o->out, "measured-data CSV to write")->required();
   cmd->add_option("--seed", o->seed, "random seed, 0 to 2^64 - 1 (overrides the design's)")->check(seed_range());
   cmd->add_option("--set", o->sets, "override the truth model, model.key=value or model.effects.id=value");
-  cmd->add_flag("--json", o->json, "print a JSON summary");
+  cmd->add_flag("--json", o->json, "print a JSON summary (default: a line of text)");
   cmd->callback([o] {
     if (std::filesystem::path(o->out).extension() != ".csv") {
       throw InputError("--out " + o->out + " must end in .csv (the measured-data format)");

@@ -604,7 +604,7 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
       row.particles = static_cast<double>(r.particles);
       row.steps = static_cast<double>(r.steps);
       result.summary["reference_by_run"][name] = r.summary.value("reference", nlohmann::json::object());
-    } catch (const NumericalError& e) {
+    } catch (const std::exception& e) {  // NumericalError, or the machine (memory, disk): the study goes on
       row.e = std::numeric_limits<double>::quiet_NaN();
       row.outcome = "failed";
       row.particles = p.particles;

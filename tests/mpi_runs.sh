@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `mpirun -n 2` against the serial program: the same table to the byte (CSV and HDF5, reference
-# and DEM), a failure on one rank reported once with the serial run's status and no file, and an
-# SPH study whose files hold the same rows but for the wall times.
+# and DEM), failures on the ranks reported once as the serial run reports them and no file, a
+# command that does not divide its work refused, and an SPH study whose files hold the same rows
+# but for the wall times.
 # Usage: mpi_runs.sh PENDULAR_BIN MPIEXEC SOURCE_DIR WORK_DIR
 set -euo pipefail
 pendular=$1 mpiexec=$2 source=$3 work=$4
@@ -23,8 +24,9 @@ for args in "--preset alumina-44um --St 0.5:40:57 --log" \
   done
 done
 
-# the second point (rank 1's) fails: CVODE's step budget, exit 1, one message, no table
-bad=(--preset stainless-steel-smooth --St 3,2.2806923 --set solver.max_steps=1000 --set solver.rtol=1e-14)
+# the second point (rank 1's) and the third (rank 0's) fail on CVODE's step budget: exit 1, the
+# second point's message once (the serial run's), no table
+bad=(--preset stainless-steel-smooth --St 3,2.2806923,2.2806924 --set solver.max_steps=1000 --set solver.rtol=1e-14)
 set +e
 "$pendular" table "${bad[@]}" --out serial_bad.csv 2> serial.err; serial_status=$?
 "${mpi[@]}" "$pendular" table "${bad[@]}" --out ranks_bad.csv > /dev/null 2> ranks.err; ranks_status=$?
@@ -34,7 +36,15 @@ set -e
 [ "$(grep -c '^pendular: numerical failure:' ranks.err)" -eq 1 ] || fail "the failure was not reported once: $(cat ranks.err)"
 grep -q "$(cat serial.err)" ranks.err || fail "2-rank message differs: $(cat ranks.err) vs $(cat serial.err)"
 [ ! -e ranks_bad.csv ] || fail "a failed 2-rank table left a file"
-echo "a failure on rank 1: status 1, reported once, no file"
+echo "failures on both ranks: status 1, the first failing point's message once, no file"
+
+# a command that does not divide its work is refused under mpirun, once
+set +e
+"${mpi[@]}" "$pendular" collide --v0 0.2 > /dev/null 2> collide.err; collide_status=$?
+set -e
+[ $collide_status -eq 2 ] || fail "collide under mpirun: status $collide_status"
+[ "$(grep -c 'only table and sph-study divide their work' collide.err)" -eq 1 ] || fail "collide under mpirun: $(cat collide.err)"
+echo "collide under mpirun -n 2: refused once, status 2"
 
 # the SPH study: the same rows in study.csv, study.json and the runs, wall times aside
 study=("$source/cases/sph-seed.toml" --v0 0.205 --quiet --spacings 28e-6,26e-6 --set sph.end_time=0.012)

@@ -532,8 +532,10 @@ TEST(Cli, HostileSeriesNamesFitAndPlot) {
   }
   std::ifstream script(std::filesystem::path(plot) / "fit.gp");
   const std::string text((std::istreambuf_iterator<char>(script)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("title 'a,b \"q\" it''s'"), std::string::npos) << text;
-  EXPECT_NE(text.find("title '#two lines'"), std::string::npos) << text;
+  // each series' title: its name quoted for gnuplot, then its own fitted P_gt with its error
+  EXPECT_NE(text.find("title 'a,b \"q\" it''s: P_gt = "), std::string::npos) << text;
+  EXPECT_NE(text.find("title '#two lines: P_gt = "), std::string::npos) << text;
+  EXPECT_NE(text.find(" MPa, χ²/dof = "), std::string::npos) << text;
 }
 
 TEST(Cli, DiscrepancyJsonKeysAndReport) {
@@ -660,10 +662,17 @@ TEST(Cli, CompareRecoversTheErrorsAndOrdersOfAKnownIntegrator) {
   EXPECT_TRUE(std::filesystem::exists(plots + "/compare.csv"));
   EXPECT_TRUE(std::filesystem::exists(plots + "/compare_error.gp"));
 
+  // pendular's own table (St and v0 both): its own e, so every error is zero
+  const std::string table = temp_path("pendular_compare_table.csv");
+  ASSERT_EQ(run("table " + preset + " --St 2,5,9 --out " + table).status, 0);
+  const auto own = json_of("compare " + preset + " --data " + table);
+  ASSERT_EQ(own["rows"].size(), 3u);
+  EXPECT_EQ(own["max_abs_error"].get<double>(), 0.0);
+
   const std::string bad = temp_path("pendular_compare_bad.csv");
   for (const auto& [text, needle] : std::vector<std::pair<std::string, std::string>>{
-           {"St,v0,e\n1,0.1,0.2\n", "exactly one of the columns St and v0 (it has both)"},
-           {"dt,e\n1e-8,0.2\n", "exactly one of the columns St and v0"},
+           {"St,v0,e\n3,0.1,0.2\n", "line 2: St = 3 is not the Stokes number of v0 = 0.1 m/s"},
+           {"dt,e\n1e-8,0.2\n", "the header needs a column St or v0"},
            {"St,dt\n3,1e-8\n", "has no column e"},
            {"St,e,dt\n3,0.2,-1e-8\n", "line 2: dt = -1e-08 is out of range; allowed: 0 < dt <= 1 s"},
            {"St,e\n3,x\n", "line 2: e = \"x\" is not a finite number"},

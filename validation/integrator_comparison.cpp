@@ -33,9 +33,8 @@ Header read_header(const std::vector<std::string>& cells, const std::string& pat
       throw InputError(fmt::format("--data {} line {}: column {} appears twice", path, line, io::excerpt(cells[i])));
     }
   }
-  if (h.has("St") == h.has("v0")) {
-    throw InputError(fmt::format("--data {} line {}: the header needs exactly one of the columns St and v0{}", path,
-                                 line, h.has("St") ? " (it has both)" : ""));
+  if (!h.has("St") && !h.has("v0")) {
+    throw InputError(fmt::format("--data {} line {}: the header needs a column St or v0", path, line));
   }
   if (!h.has("e")) throw InputError(fmt::format("--data {} line {}: the header has no column e", path, line));
   return h;
@@ -63,14 +62,24 @@ ResultRow read_row(const std::vector<std::string>& cells, const Header& h, const
   };
   ResultRow r;
   r.line = line;
-  if (h.has("St")) {
+  if (h.has("v0")) {
+    r.v0 = number("v0", 1e-300, 1e300, "v0 > 0 m/s");
+    validate_impact_speed(c, r.v0, fmt::format("--data {} line {}: v0 = {}", path, line, r.v0));
+    if (h.has("St")) {  // both, as a `pendular table` file has them: the speed is what was solved
+      const double St = number("St", 1e-300, 1e300, "St > 0"), expected = stokes_number(c, r.v0);
+      if (std::abs(St - expected) > 1e-9 * expected) {
+        throw InputError(fmt::format(
+            "--data {} line {}: St = {} is not the Stokes number of v0 = {} m/s on this case ({:.10g}); allowed: "
+            "the same impact to 1e-9, or one of the two columns",
+            path, line, St, r.v0, expected));
+      }
+      r.St = St;
+    }
+  } else {
     r.St = number("St", 1e-300, 1e300, "St > 0");
     r.v0 = impact_speed(c, *r.St);
     validate_impact_speed(c, r.v0,
                           fmt::format("--data {} line {}: St = {} (v0 = {:.4g} m/s)", path, line, *r.St, r.v0));
-  } else {
-    r.v0 = number("v0", 1e-300, 1e300, "v0 > 0 m/s");
-    validate_impact_speed(c, r.v0, fmt::format("--data {} line {}: v0 = {}", path, line, r.v0));
   }
   // a broken integrator may give e > 1 or e < 0, which is what the comparison is for
   r.e = number("e", -1.0, 2.0, "-1 <= e <= 2");
@@ -156,7 +165,12 @@ Comparison compare_with_reference(const Case& c, std::vector<ResultRow> rows) {
           fmt::format("--data: {} has two rows with the same dt; give each time step once", group_title(f)));
     }
     f.points_fitted = static_cast<int>(x.size());
-    if (x.size() < 2) continue;
+    if (f.dts.size() < 2) continue;
+    if (x.size() < 2) {  // listed and plotted, not fitted
+      f.order = f.order_se = f.constant = std::nan("");
+      out.orders.push_back(std::move(f));
+      continue;
+    }
     double c0 = 0, c1 = 0, cov00 = 0, cov01 = 0, cov11 = 0, sumsq = 0;
     gsl_fit_linear(x.data(), 1, y.data(), 1, x.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
     f.order = c1;
@@ -183,11 +197,12 @@ nlohmann::json comparison_json(const Case& c, const Comparison& r, const std::st
   }
   nlohmann::json orders = nlohmann::json::array();
   for (const OrderFit& f : r.orders) {
+    auto number = [](double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); };
     nlohmann::json j{{"St", f.St ? *f.St : stokes_number(c, f.v0)},
                      {"v0", f.v0},
-                     {"order", f.order},
-                     {"order_se", std::isnan(f.order_se) ? nlohmann::json() : nlohmann::json(f.order_se)},
-                     {"constant", f.constant},
+                     {"order", number(f.order)},
+                     {"order_se", number(f.order_se)},
+                     {"constant", number(f.constant)},
                      {"points_fitted", f.points_fitted},
                      {"dt", f.dts},
                      {"error", f.errors}};
@@ -201,7 +216,8 @@ nlohmann::json comparison_json(const Case& c, const Comparison& r, const std::st
           {"orders", orders},
           {"order_fit",
            fmt::format("|e - e_reference| = C dt^order, least squares in log-log on the rows with |error| >= {:g} "
-                       "(ten times the reference's accuracy); order_se from the scatter (null with two points)",
+                       "(ten times the reference's accuracy); order_se from the scatter (null with two points); "
+                       "order null where fewer than two errors are that large",
                        kResolvableError)},
           {"reference", {{"solver", "reference"}, {"rtol", c.solver.rtol}}},
           {"case", to_json(c)},
@@ -247,12 +263,16 @@ void write_comparison_plot(const std::filesystem::path& folder, const Comparison
     gp << "plot ";
     for (std::size_t k = 0; k < r.orders.size(); ++k) {
       const OrderFit& f = r.orders[k];
-      const std::string title = group_title(f) + fmt::format(": order {:.3f}", f.order) +
+      const std::string title = group_title(f) +
+                                (std::isnan(f.order) ? std::string(": below what the reference resolves, not fitted")
+                                                     : fmt::format(": order {:.3f}", f.order)) +
                                 (std::isnan(f.order_se) ? std::string() : fmt::format(" ± {:.2g}", f.order_se));
       gp << (k ? ", \\\n     " : "")
          << fmt::format("'compare_error.dat' index {} with linespoints lc {} pt 7 title ", k, k + 1)
-         << io::gnuplot_quoted(title)
-         << fmt::format(", {:.17g}*x**{:.17g} with lines dt 2 lc {} notitle", f.constant, f.order, k + 1);
+         << io::gnuplot_quoted(title);
+      if (!std::isnan(f.order)) {
+        gp << fmt::format(", {:.17g}*x**{:.17g} with lines dt 2 lc {} notitle", f.constant, f.order, k + 1);
+      }
     }
     gp << "\n";
   }

@@ -45,12 +45,13 @@ struct OrderFit {
 
 struct Comparison {
   std::vector<ResultRow> rows;
-  std::vector<OrderFit> orders;  ///< groups with two time steps or more that could be fitted
+  std::vector<OrderFit> orders;  ///< groups with two time steps or more (order NaN: too few resolvable errors)
   double max_abs_error = 0.0;
   int max_line = 0;  ///< the line of the largest |error|
 };
 
-/// Reads the results file: a header with `St` or `v0` (not both), `e`, and optionally `dt` and
+/// Reads the results file: a header with `St` or `v0` (both, as in a `pendular table` file: v0 is
+/// solved and St must agree with it to 1e-9), `e`, and optionally `dt` and
 /// `label` (other columns are ignored); `#` comments. InputError names the file, line, column and
 /// value for anything missing or out of range (the impact speed through validate_impact_speed).
 std::vector<ResultRow> read_results(const std::string& path, const Case& c);

@@ -116,23 +116,22 @@ std::string liggghts_input(const Case& c, double v0) {
   in += fmt::format(
       "variable gap equal x[2]-x[1]-{0:.17g}\n"
       "variable e equal (vx[2]-vx[1])/{1:.17g}\n"
-      "variable infilm equal 0\n"
       "thermo_modify format float %20.16g\n"
       "thermo {2}\n"
-      "# pendular's paper read-out: every {2} steps, separated once the film has acted and the gap is\n"
-      "# back at h0 (the bridge, and so every force, gone); else agglomerated at the end time\n"
+      "# pendular's paper read-out: every {2} steps, separated once the spheres move apart with the gap\n"
+      "# back at h0 (the film acted: nothing else turns the approach round; the bridge and every force\n"
+      "# are gone there); else agglomerated at the end time\n"
       "run 0\n"
       "variable chunk loop {3}\n"
       "label next_output\n"
       "run {2} pre no post no\n"
-      "if \"${{gap}} < {4:.17g}\" then \"variable infilm equal 1\"\n"
-      "if \"${{infilm}} == 1 && ${{gap}} >= {4:.17g}\" then \"jump SELF separated\"\n"
+      "if \"${{gap}} >= {4:.17g} && ${{e}} > 0\" then \"jump SELF separated\"\n"
       "next chunk\n"
       "jump SELF next_output\n",
       r1 + r2, v0, s.stride, chunks, h0);
   if (rest > 0) {
     in += fmt::format("run {} pre no post no\n", rest);
-    in += fmt::format("if \"${{infilm}} == 1 && ${{gap}} >= {:.17g}\" then \"jump SELF separated\"\n", h0);
+    in += fmt::format("if \"${{gap}} >= {:.17g} && ${{e}} > 0\" then \"jump SELF separated\"\n", h0);
   }
   in +=
       "print \"pendular-result e=${e} outcome=agglomerated\"\n"

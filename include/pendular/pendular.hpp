@@ -41,8 +41,8 @@ class Case {
   static Case preset(const std::string& name);
   /// A TOML case file (docs/case-file.md); InputError names the file, the key and its range.
   static Case from_file(const std::string& path);
-  /// The general form of the program's --preset / --case / --set: the preset (empty: the
-  /// default case), overlaid by the case file (empty: none), then by each `table.key=value`.
+  /// The general form of the program's --preset / --case / --set: the preset or the case file
+  /// (not both; both empty: the default case), then each `table.key=value` in order.
   static Case load(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
 
   /// A new case with one key changed, exactly as `--set key=value` (the same keys, the same
@@ -104,7 +104,7 @@ struct Event {
 struct Statistics {
   long steps = 0, rhs_evals = 0, root_evals = 0, error_test_failures = 0;
   long nonlinear_iterations = 0, nonlinear_convergence_failures = 0, restarts = 0;
-  double rtol = 0.0;  ///< the relative tolerance it ran at (0 for the DEM and closed form)
+  double rtol = 0.0;  ///< the relative tolerance it ran at (NaN for the DEM, 0 for the closed form)
 };
 
 /// What one collision gives: the same quantities as `pendular collide --json`.

@@ -20,8 +20,8 @@ import sys
 import tempfile
 
 WASHINO = ["--set", "model.lubrication=washino", "--set", "model.min_separation=constant"]
-# (arguments of the case and impact): wet rebounds and a stick, dry, unequal spheres of two
-# materials, another time step
+# (arguments of the case and impact): wet rebounds and sticks, dry, unequal spheres of two
+# materials, other time steps, a rebound faster than the output stride
 CASES = [
     ["--preset", "stainless-steel-smooth", "--St", "12", *WASHINO, "--set", "model.roughness=2e-5"],
     ["--preset", "alumina-smooth", "--v0", "0.35", *WASHINO, "--set", "model.roughness=8e-6"],
@@ -32,6 +32,8 @@ CASES = [
      "--set", "target.radius=0.008", "--set", "target.density=3900", "--set", "target.youngs_modulus=3.7e11",
      "--set", "target.poisson_ratio=0.22"],
     ["--preset", "stainless-steel-14um", "--St", "20", *WASHINO, "--set", "model.roughness=1.4e-5", "--dt", "4e-8"],
+    # fast: out of the film again before the first output instant
+    ["--preset", "stainless-steel-smooth", "--v0", "20", *WASHINO, "--set", "model.roughness=2e-5", "--dt", "1e-7"],
 ]
 REFUSED = [  # (arguments, a text the reason must contain)
     (["--preset", "stainless-steel-smooth", "--St", "5"], "model.lubrication = davis"),
