@@ -543,11 +543,15 @@ TEST(Cli, DiscrepancyJsonKeysAndReport) {
   const std::string report = temp_path("pendular_cli_disc_report_" + std::to_string(::getpid()));
   std::error_code ignored;
   std::filesystem::remove_all(report, ignored);
-  const auto j = json_of("discrepancy --quiet --no-floor --data " + data + " --report " + report);
-  for (const char* key :
-       {"decision", "effect", "candidates", "gap_before", "gap_after", "fitted", "provenance", "confusion"}) {
+  const auto j = json_of("discrepancy --quiet --no-gp --data " + data + " --report " + report);
+  for (const char* key : {"decision", "effect", "effects", "remaining_discrepancy", "candidates", "gap_before",
+                          "gap_after", "gap_gp", "gap_in_sample", "fitted", "provenance", "confusion"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
+  EXPECT_TRUE(j["fitted"].contains("gof_p_low"));
+  // clean data: nothing remains unexplained, and the held-out gaps are out of sample (three series)
+  EXPECT_FALSE(j["remaining_discrepancy"].get<bool>());
+  EXPECT_FALSE(j["gap_in_sample"].get<bool>());
   EXPECT_EQ(j["candidates"].size(), 8u);
   EXPECT_TRUE(j["candidates"][0].contains("id"));
   EXPECT_EQ(j["provenance"]["data_sha256"].get<std::string>().size(), 64u);

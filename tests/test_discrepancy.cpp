@@ -5,6 +5,7 @@
 // not given a confident wrong name, and the seed's story names roughness. The designs are the
 // files in validation/designs (README, "Discrepancy workflow").
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,8 @@ std::string design_path(const std::string& name) {
 DiscrepancySettings fast_settings(Baseline b) {
   DiscrepancySettings s;
   s.baseline = b;
-  s.draws = 4000;   // the 96 % quantile to about +-0.2 in chi2: enough at these margins
-  s.floor = false;  // the floor has its own test
+  s.draws = 4000;           // the 96 % quantile to about +-0.2 in chi2: enough at these margins
+  s.gp_correction = false;  // the Gaussian-process correction has its own test
   return s;
 }
 
@@ -87,11 +88,11 @@ TEST(Discrepancy, CleanDataNameNoEffect) {
   }
   EXPECT_LE(named, 1);
   EXPECT_LE(alarms, 3);  // binomial(20, 0.05): P(> 3) = 1.6 %
-  // mean held-out chi2 per point of 20 x 30 points: no excess over the noise (it sits below 1:
-  // stuck points, e = 0 measured and modelled, add nothing, and the offset priors are wider
-  // than the truth's 2 % and 3 %)
+  // mean held-out chi2 per point of 20 x 30 points: at the noise, 1 (stuck points, e = 0
+  // measured and modelled, are no degrees of freedom and are not counted; the offset priors,
+  // wider than the truth's 2 % and 3 %, pull it a little below 1)
   EXPECT_LT(gap, 1.25);
-  EXPECT_GT(gap, 0.4);
+  EXPECT_GT(gap, 0.75);
 }
 
 TEST(Discrepancy, NamesRoughnessTheSeedsStory) {
@@ -188,13 +189,13 @@ TEST(Discrepancy, AmbiguousDataProposeTheMeasurementThatSeparates) {
 
 TEST(Discrepancy, FloorIsAtMostTheGapBefore) {
   DiscrepancySettings s = fast_settings(Baseline::glass_transition);
-  s.floor = true;
+  s.gp_correction = true;
   const DiscrepancyResult r = analyse_design("seed-story", 2026, s);
-  ASSERT_TRUE(r.gap_floor.has_value());
+  ASSERT_TRUE(r.gap_gp.has_value());
   // the seed story's baseline misses roughness by far (gap ~38): a process fitted to the other
   // series' residuals predicts much of a held-out series' misfit
-  EXPECT_LE(*r.gap_floor, r.gap_before);
-  EXPECT_GT(*r.gap_floor, 0.3);
+  EXPECT_LE(*r.gap_gp, r.gap_before);
+  EXPECT_GT(*r.gap_gp, 0.3);
 }
 
 TEST(Discrepancy, BadInputIsRefusedByName) {
@@ -234,6 +235,49 @@ TEST(Discrepancy, ThresholdMatchesTheClosedFormNull) {
   EXPECT_NEAR(screen_threshold({u, w}, alpha, 200000, 3), 2.0 * a * z2 - a * a, 0.05);
   // a second copy of the same signature changes nothing (perfectly confusable candidates)
   EXPECT_NEAR(screen_threshold({u, u}, alpha, 200000, 3), 2.0 * a * z1 - a * a, 0.05);
+}
+
+TEST(Discrepancy, EffectiveSigmaOfIndependentErrorsIsTheirSpread) {
+  // 400 collisions whose e is measured apart from v0 (e = f(v0_true) + noise, v0 read with its
+  // own noise): with e_error = independent the pulls have unit spread, and read as tracked ratios
+  // the sigma is wrong (here on the steep part of e(v0), where the covariance term is large)
+  Design d = read_design(design_path("clean"));
+  d.series.resize(1);
+  d.series[0].points = 400;
+  d.series[0].v0_min = d.series[0].v0_max = 0.45;
+  d.noise.viscosity_offset = d.noise.film_offset = 0.0;
+  std::vector<Measurement> points = synthesize(d);
+  DataSet probe = make_data_set(points);
+  ModelSpec spec = baseline_spec(Baseline::glass_transition, probe);
+  std::vector<double> theta(spec.size(), 0.0);
+  theta[0] = std::log(d.series[0].collision.model.glass_transition_pressure);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  for (Measurement& m : points) {
+    const Case c = point_case(probe, 0, spec, theta);
+    const double v0_true = 0.45;
+    m.e = restitution(c, v0_true) + m.e_sigma * normal(rng);
+    m.v0 = v0_true + m.v0_sigma * normal(rng);
+    m.e_error = ErrorModel::independent;
+  }
+  const DataSet data = make_data_set(points);
+  const auto sigma = effective_sigmas(data, spec, theta);
+  double sum2 = 0.0;
+  for (std::size_t i = 0; i < data.points.size(); ++i) {
+    const double pull = (data.points[i].e - predict(data, i, spec, theta)) / sigma[i];
+    sum2 += pull * pull;
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / 400.0), 1.0, 0.1);  // SE of a standard deviation from 400 draws: 0.035
+  for (Measurement& m : points) m.e_error = ErrorModel::ratio;
+  const auto ratio_sigma = effective_sigmas(make_data_set(points), spec, theta);
+  double ratio2 = 0.0;
+  for (std::size_t i = 0; i < data.points.size(); ++i) {
+    const double pull = (data.points[i].e - predict(data, i, spec, theta)) / ratio_sigma[i];
+    ratio2 += pull * pull;
+  }
+  // read as ratios, sigma gains the (positive, e and f' > 0) covariance term: over-stated, pulls
+  // of spread ~0.86, more than 2 SE below 1
+  EXPECT_LT(std::sqrt(ratio2 / 400.0), 0.92);
 }
 
 TEST(Discrepancy, EffectiveSigmaIsTheSpreadOfTheResiduals) {

@@ -56,8 +56,9 @@ TEST(MeasuredData, BadFilesNameTheProblem) {
   EXPECT_NE(message("series,radius\nx,1\n").find("column 'density' is missing"), std::string::npos);
   const std::string negative = with_header("s,0.0127,7960,2e11,0.265,0.9,-3,168e-6,1e-6,0.2,,0.4,\n");
   EXPECT_NE(message(negative).find("liquid.viscosity = -3"), std::string::npos) << message(negative);
-  const std::string bad_e = with_header("s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,1.4,\n");
-  EXPECT_NE(message(bad_e).find("e = 1.4"), std::string::npos);
+  const std::string bad_e = with_header("s,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.2,,1.6,\n");
+  EXPECT_NE(message(bad_e).find("e = 1.6 is out of range; allowed: -0.5 <= e <= 1.5"), std::string::npos)
+      << message(bad_e);
   EXPECT_NE(message(with_header("")).find("no data rows"), std::string::npos);
   // the same name on two pairs of spheres would be fitted as one series
   const std::string twins = with_header(
@@ -87,6 +88,34 @@ TEST(MeasuredData, QuotesCrLfAndAByteOrderMarkRead) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].series, "a,\"b\"");
   EXPECT_EQ(rows[0].e, 0.4);
+}
+
+TEST(MeasuredData, NoiseAroundAStickAndTheErrorModelRead) {
+  // `track` does not clip e at 0: a stick measured at e = -0.02 is data; the e_error column says
+  // how e's error relates to v0's (ratio by default)
+  const std::string text =
+      "series,radius,density,youngs_modulus,poisson_ratio,restitution_dry,viscosity,film_thickness,roughness,v0,"
+      "v0_sigma,e,e_sigma,e_error\n"
+      "a,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.1,0.002,-0.02,0.01,independent\n"
+      "a,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.3,0.002,0.4,0.01,\n"
+      "a,0.0127,7960,2e11,0.265,0.9,3,168e-6,1e-6,0.3,0.002,0.4,0.01,ratio\n";
+  const auto rows = read_measurements(write_temp("pendular_error_models.csv", text));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].e, -0.02);
+  EXPECT_EQ(rows[0].e_error, ErrorModel::independent);
+  EXPECT_EQ(rows[1].e_error, ErrorModel::ratio);
+  EXPECT_EQ(rows[2].e_error, ErrorModel::ratio);
+  std::string bad = text;
+  bad.replace(bad.find("independent"), 11, "correlated");
+  try {
+    read_measurements(write_temp("pendular_error_models_bad.csv", bad));
+    ADD_FAILURE() << "an unknown error model was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("line 2: e_error = \"correlated\" is not allowed; allowed: ratio, independent"),
+        std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(MeasuredData, OptionalBridgeColumnsReadOrDefault) {

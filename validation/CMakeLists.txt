@@ -13,7 +13,7 @@ add_library(pendular_validation
   synthesize.cpp
   discrepancy_model.cpp
   model_fit.cpp
-  gp_floor.cpp
+  gp_correction.cpp
   discrepancy.cpp
   discrepancy_report.cpp
   dem_convergence.cpp

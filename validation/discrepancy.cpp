@@ -10,7 +10,7 @@
 #include <gsl/gsl_cdf.h>
 
 #include "pendular/errors.hpp"
-#include "validation/gp_floor.hpp"
+#include "validation/gp_correction.hpp"
 
 namespace pendular::validation {
 namespace {
@@ -91,6 +91,7 @@ ModelSummary summarise(const Fit& fit, const DataSet& data) {
   m.chi2 = fit.chi2;
   m.dof = fit.dof;
   m.gof_p = chi2_q(fit.chi2, fit.dof);
+  m.gof_p_low = fit.dof > 0 ? gsl_cdf_chisq_P(fit.chi2, fit.dof) : 1.0;
   m.e_model = fit.e_model;
   return m;
 }
@@ -162,9 +163,10 @@ double linear_cv_gap(const DataSet& data, const Fit& base, const NoiseModel& noi
 }
 
 /// Leave-one-series-out refits of a model from its full-data fit: the gap and its per-series
-/// parts; the held-out predictions for the floor.
+/// parts; the held-out predictions for the Gaussian-process correction.
 struct CrossValidation {
   double gap = 0.0;
+  int points = 0;  ///< held-out points the gap counts: all but the sticks predicted to stick
   std::vector<double> per_series;
   std::vector<HeldOut> held;
   std::vector<Fit> folds;
@@ -184,11 +186,18 @@ CrossValidation cross_validate(const DataSet& data, const Fit& full, const Noise
     HeldOut h = held_out(data, fold, noise, sigma, s);
     const double score = h.score();
     total += score;
-    cv.per_series.push_back(score / static_cast<double>(h.points.size()));
+    // a measured stick the held-out model also sticks at (a zero residual whatever the noise) is
+    // no degree of freedom: counted, it would pull the gap of a model at the noise below 1
+    int counted = 0;
+    for (std::size_t a = 0; a < h.points.size(); ++a) {
+      counted += data.points[h.points[a]].e == 0.0 && h.residual(static_cast<Eigen::Index>(a)) == 0.0 ? 0 : 1;
+    }
+    cv.points += counted;
+    cv.per_series.push_back(counted > 0 ? score / static_cast<double>(counted) : 0.0);
     cv.held.push_back(std::move(h));
     cv.folds.push_back(std::move(fold));
   }
-  cv.gap = total / static_cast<double>(data.points.size());
+  cv.gap = cv.points > 0 ? total / static_cast<double>(cv.points) : 0.0;
   return cv;
 }
 
@@ -396,8 +405,9 @@ std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& 
     c.bic = f.chi2 + static_cast<double>(ks.global_count()) * std::log(npts);
     c.gof_p = chi2_q(f.chi2, f.dof);
     c.plausible = c.strength >= candidates[k]->plausible_lo && c.strength <= candidates[k]->plausible_hi;
+    c.identified = std::isfinite(c.strength) && std::isfinite(c.strength_se) && c.strength_se > 0.0;
     // the refit must confirm the screen: its own chi2 gain past the threshold
-    c.viable = c.plausible && c.gof_p >= settings.gof_level && c.delta_chi2 > out.threshold;
+    c.viable = c.plausible && c.identified && c.gof_p >= settings.gof_level && c.delta_chi2 > out.threshold;
     c.e_model = f.e_model;
   }
   return refits;
@@ -416,9 +426,12 @@ std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, co
     if (c.viable && (!chosen || c.delta_chi2 > chosen->delta_chi2)) chosen = &c;
   }
   auto describe = [&](const CandidateScore& c) {
-    return fmt::format("{}: chi2 gain {:.2f}{}, strength {:.3g} +- {:.2g}{}, goodness-of-fit p = {:.3g}", c.id,
-                       c.delta_chi2, c.delta_chi2 > out.threshold ? "" : " (below the threshold)", c.strength,
-                       c.strength_se, c.plausible ? "" : " (implausible)", c.gof_p);
+    return fmt::format(
+        "{}: chi2 gain {:.2f}{}, strength {}{}, goodness-of-fit p = {:.3g}", c.id, c.delta_chi2,
+        c.delta_chi2 > out.threshold ? "" : " (below the threshold)",
+        c.identified ? fmt::format("{:.3g} +- {:.2g}", c.strength, c.strength_se)
+                     : fmt::format("{:.3g}, not identified (the refit ran away along a flat direction)", c.strength),
+        c.plausible ? "" : " (implausible)", c.gof_p);
   };
   auto index_of = [&](const CandidateScore* c) { return static_cast<std::size_t>(c - out.candidates.data()); };
   if (!out.discrepancy) {
@@ -434,6 +447,20 @@ std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, co
           fmt::format("the baseline fails its goodness of fit (chi2 = {:.1f} on {} dof, p = {:.3g} < "
                       "{:.3g}) but no candidate's signature passes the threshold {:.2f}",
                       base.chi2, base.dof, gof_p, out.alpha_gof, out.threshold));
+    } else if (best->delta_chi2 <= out.threshold && gof_p >= out.alpha_gof) {
+      // the screen is linearised (near St_c, where e(v0) bends within a point's v0 error, it can
+      // see what the model does not): a discrepancy that no refit confirms, with the baseline
+      // fitting, is not one
+      out.decision = Decision::none;
+      out.discrepancy = false;
+      out.reasons.push_back(
+          fmt::format("the linearised screen passed (largest statistic {:.2f} > threshold {:.2f}) but no refit "
+                      "confirms it (largest refit gain {:.2f}) and the baseline fits (chi2 = {:.1f} on {} dof, "
+                      "p = {:.3g}): no discrepancy",
+                      out.max_statistic, out.threshold, best->delta_chi2, base.chi2, base.dof, gof_p));
+      for (const CandidateScore& c : out.candidates) {
+        if (c.refitted && c.passes) out.reasons.push_back("not confirmed: " + describe(c));
+      }
     } else {
       for (const CandidateScore& c : out.candidates) {
         if (c.refitted && c.passes) out.reasons.push_back("not viable: " + describe(c));
@@ -480,7 +507,7 @@ std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, co
 }
 
 /// Step 5: the gaps on held-out series, before (the baseline) and after (the named model), and
-/// the floor of a Gaussian-process discrepancy (out.gap_*, final_model).
+/// the gap with a Gaussian-process correction of the baseline (out.gap_*, final_model).
 void held_out_gaps(const DataSet& data, const Fit& base, const std::optional<Fit>& named,
                    const DiscrepancySettings& settings, DiscrepancyResult& out) {
   const std::size_t n = data.points.size();
@@ -488,9 +515,15 @@ void held_out_gaps(const DataSet& data, const Fit& base, const std::optional<Fit
   const CrossValidation before = cross_validate(data, base, settings.noise, out.sigma);
   out.gap_before = before.gap;
   out.gap_before_series = before.per_series;
+  if (data.series.size() == 1) {
+    out.gap_in_sample = true;
+    out.notes.push_back(
+        "one series: there is no other series to hold out, so gap_before and gap_after are the full fits' "
+        "whitened chi2 per point (in-sample), not predictions; give two series or more for a held-out gap");
+  }
   if (!out.discrepancy) {
     // the held-out chi2 is a predictive check the detection does not use; where it fails, say so
-    const int points = static_cast<int>(n);
+    const int points = before.points;
     const double predictive_p = chi2_q(before.gap * points, points);
     if (predictive_p < 0.01) {
       out.notes.push_back(
@@ -507,12 +540,23 @@ void held_out_gaps(const DataSet& data, const Fit& base, const std::optional<Fit
       const CrossValidation after = cross_validate(data, *named, settings.noise, out.sigma);
       out.gap_after = after.gap;
       out.gap_after_series = after.per_series;
+      // naming one effect does not explain the data where the named model still misses them
+      const double after_p = chi2_q(after.gap * after.points, after.points);
+      const double fit_p = chi2_q(named->chi2, named->dof);
+      if (after_p < 0.01 || fit_p < settings.gof_level) {
+        out.remaining_discrepancy = true;
+        out.notes.push_back(fmt::format(
+            "a significant discrepancy remains with {} named: held-out gap {:.2f} on {} points (p = {:.2g} for a "
+            "model at the noise), chi2 = {:.1f} on {} dof (p = {:.2g}); a second effect is at work, or one outside "
+            "the catalogue",
+            named->spec.name(), after.gap, after.points, after_p, named->chi2, named->dof, fit_p));
+      }
     } catch (const NumericalError& e) {
       out.notes.push_back("the held-out refits of " + named->spec.name() + " failed (no gap after): " + e.what());
     }
   }
-  if (settings.floor) {
-    say(settings, "Gaussian-process floor");
+  if (settings.gp_correction) {
+    say(settings, "Gaussian-process correction");
     std::vector<GpFold> folds;
     for (std::size_t s = 0; s < data.series.size(); ++s) {
       GpFold f;
@@ -527,7 +571,7 @@ void held_out_gaps(const DataSet& data, const Fit& base, const std::optional<Fit
     }
     std::vector<double> full_residual(n);
     for (std::size_t i = 0; i < n; ++i) full_residual[i] = base.residual(idx(i));
-    out.gap_floor = gp_floor(data, full_residual, folds);
+    out.gap_gp = gp_corrected_gap(data, full_residual, folds);
   }
 }
 
@@ -586,6 +630,13 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   for (const Measurement& m : data.points) out.St.push_back(stokes_number(m.collision, m.v0));
 
   const Fit base = fit_baseline(data, spec, settings, out);
+  if (out.baseline.gof_p_low < out.alpha_gof) {
+    out.notes.push_back(fmt::format(
+        "the baseline fits better than the stated errors allow (chi2 = {:.1f} on {} dof, P(chi2 this small) = "
+        "{:.2g} < {:.3g}): the errors look over-stated, which takes the screen's power to see an effect (an e "
+        "measured apart from v0 read as a tracked ratio? see the e_error column and --e-error)",
+        base.chi2, base.dof, out.baseline.gof_p_low, out.alpha_gof));
+  }
   const Screening sc = screen(data, base, candidates, settings, out);
   confusion(data, base, sc, settings, out);
   std::vector<std::optional<Fit>> refits = refit_all(data, spec, base, candidates, sc, settings, out);

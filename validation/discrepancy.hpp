@@ -29,7 +29,9 @@
 ///     exists but no candidate is viable or the data prefer a non-viable one; `none` otherwise;
 ///  5. gaps: leave-one-series-out refits of the baseline and of the named model (the gap G is
 ///     the held-out whitened chi^2 per point with its predictive covariance, 1 at the noise), and
-///     the floor a Gaussian-process discrepancy on the baseline's residuals reaches.
+///     the gap of the baseline with a smooth, effect-free Gaussian-process correction of its
+///     residuals (a yardstick: an effect whose gap is below it explains more than any smooth
+///     correction does; the floor itself is 1, the noise).
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
@@ -60,15 +62,15 @@ struct DiscrepancySettings {
   Baseline baseline = Baseline::glass_transition;
   std::vector<const Candidate*> candidates;  ///< empty: the whole catalogue
   NoiseModel noise;
-  double alpha = 0.05;      ///< family-wise false-alarm rate of "a discrepancy exists"
-  double gof_share = 0.2;   ///< part of alpha given to the baseline's goodness of fit
-  double gof_level = 0.01;  ///< a model whose chi^2 p-value is below this does not explain the data
-  double margin = 2.0;      ///< chi^2 (= BIC) lead the named candidate needs over any rival
-  int grid = 9;             ///< strengths per candidate in the screening (a factor of about 2 apart)
-  int draws = 20000;        ///< Monte Carlo draws for the threshold
-  std::uint64_t seed = 1;   ///< of those draws
-  double rtol = 1e-9;       ///< reference solver tolerance of the fits
-  bool floor = true;        ///< compute the Gaussian-process floor
+  double alpha = 0.05;        ///< family-wise false-alarm rate of "a discrepancy exists"
+  double gof_share = 0.2;     ///< part of alpha given to the baseline's goodness of fit
+  double gof_level = 0.01;    ///< a model whose chi^2 p-value is below this does not explain the data
+  double margin = 2.0;        ///< chi^2 (= BIC) lead the named candidate needs over any rival
+  int grid = 9;               ///< strengths per candidate in the screening (a factor of about 2 apart)
+  int draws = 20000;          ///< Monte Carlo draws for the threshold
+  std::uint64_t seed = 1;     ///< of those draws
+  double rtol = 1e-9;         ///< reference solver tolerance of the fits
+  bool gp_correction = true;  ///< compute the gap with a Gaussian-process correction
   std::function<void(const std::string&)> progress;  ///< one line per stage, may be empty
 };
 
@@ -85,6 +87,9 @@ struct CandidateScore {
   double strength = 0.0, strength_se = 0.0;  ///< refit
   double chi2 = 0.0, delta_chi2 = 0.0, aic = 0.0, bic = 0.0, gof_p = 0.0;
   bool plausible = false;
+  /// the refit pins the strength down: a finite, non-zero standard error (a runaway refit to an
+  /// enormous strength along a flat direction reports an SE of 0, which is no error at all)
+  bool identified = false;
   bool viable = false;          ///< refitted, plausible and gof_p >= gof_level
   std::vector<double> e_model;  ///< refit, per point
   std::vector<double> theta;    ///< refit parameters
@@ -106,7 +111,8 @@ struct ModelSummary {
   std::vector<double> theta, theta_se;
   double chi2 = 0.0;
   int dof = 0;
-  double gof_p = 0.0;
+  double gof_p = 0.0;      ///< P(chi2 this large or larger): small when the model misses the data
+  double gof_p_low = 1.0;  ///< P(chi2 this small or smaller): small when the stated errors are too large
   std::vector<double> e_model;
 };
 
@@ -128,7 +134,11 @@ struct DiscrepancyResult {
   double gap_before = 0.0;
   double gap_before_linear = 0.0;  ///< the baseline's gap by the screening's linearisation
   std::optional<double> gap_after;
-  std::optional<double> gap_floor;
+  std::optional<double> gap_gp;  ///< baseline + Gaussian-process correction, held out (see step 5)
+  bool gap_in_sample = false;    ///< one series: the gaps are in-sample, not held out
+  /// the named model still misses the data: its held-out gap improbable for a model at the noise
+  /// (p < 0.01), or its chi^2 failing the goodness of fit (p < gof_level)
+  bool remaining_discrepancy = false;
   std::vector<double> gap_before_series, gap_after_series;  ///< per series
   std::vector<double> sigma;                                ///< per point
   std::vector<double> St;                                   ///< per point, nominal

@@ -37,7 +37,8 @@ nlohmann::json parameters_json(const ModelSummary& m) {
 }
 
 nlohmann::json model_json(const ModelSummary& m) {
-  return {{"model", m.name}, {"parameters", parameters_json(m)}, {"chi2", m.chi2}, {"dof", m.dof}, {"gof_p", m.gof_p}};
+  return {{"model", m.name},  {"parameters", parameters_json(m)}, {"chi2", m.chi2}, {"dof", m.dof},
+          {"gof_p", m.gof_p}, {"gof_p_low", m.gof_p_low}};
 }
 
 void write_atomically(const std::filesystem::path& path, const std::string& text) {
@@ -184,9 +185,10 @@ std::string refits_section(const DiscrepancyResult& r) {
       "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.candidates) {
     if (!c.refitted) continue;
-    md += fmt::format("| {} | {} | {:.4g} | {:.2g} | {:.2f} | {:.2f} | {:.2f} | {:.3g} | {} | {} |\n", c.id,
-                      c.passes ? "yes" : "no", c.strength, c.strength_se, c.delta_chi2, c.aic, c.bic, c.gof_p,
-                      c.plausible ? "yes" : "no", c.viable ? "yes" : "no");
+    md += fmt::format("| {} | {} | {:.4g} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3g} | {} | {} |\n", c.id,
+                      c.passes ? "yes" : "no", c.strength,
+                      c.identified ? fmt::format("{:.2g}", c.strength_se) : std::string("not identified"), c.delta_chi2,
+                      c.aic, c.bic, c.gof_p, c.plausible ? "yes" : "no", c.viable ? "yes" : "no");
   }
   md += fmt::format(
       "\nConfusion (cosine of the projected signatures where |P d| ~ 4, a 4-sigma effect; |C| > {}: this "
@@ -217,12 +219,14 @@ std::string gaps_section(const DataSet& data, const DiscrepancyResult& r, const 
   std::string md;
   md += fmt::format(
       "\n## 5. Gap on held-out series (leave-one-series-out refits; 1 = the noise)\n\n"
-      "- before (baseline): **{:.3f}**\n- after (+ named effect): **{}**\n- floor (baseline + Gaussian-process "
-      "discrepancy): {}\n- closure (before - after) / (before - floor): {}\n\n| series | before | after "
-      "|\n|---|---|---|\n",
+      "- before (baseline): **{:.3f}**\n- after (+ named effect): **{}**\n- with a smooth correction (baseline + "
+      "a Gaussian-process correction learnt from the other series; a yardstick, not a floor): {}\n- closure "
+      "(before - after) / (before - 1), the share of the gap above the noise that the effect closes: {}\n{}\n"
+      "| series | before | after |\n|---|---|---|\n",
       r.gap_before, r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "—",
-      r.gap_floor ? fmt::format("{:.3f}", *r.gap_floor) : "—",
-      j["closure"].is_null() ? "—" : fmt::format("{:.2f}", j["closure"].get<double>()));
+      r.gap_gp ? fmt::format("{:.3f}", *r.gap_gp) : "—",
+      j["closure"].is_null() ? "—" : fmt::format("{:.2f}", j["closure"].get<double>()),
+      r.gap_in_sample ? "\nOne series: nothing to hold out, so these gaps are in-sample.\n" : "");
   for (std::size_t k = 0; k < data.series.size(); ++k) {
     md += fmt::format("| {} | {:.3f} | {} |\n", data.series[k], r.gap_before_series[k],
                       r.gap_after_series.empty() ? "—" : fmt::format("{:.3f}", r.gap_after_series[k]));
@@ -266,7 +270,8 @@ nlohmann::json candidates_json(const DiscrepancyResult& r) {
     if (!c.refit_error.empty()) j["refit_error"] = c.refit_error;
     if (c.refitted) {
       j["strength"] = c.strength;
-      j["strength_stderr"] = c.strength_se;
+      j["strength_stderr"] = c.identified ? nlohmann::json(c.strength_se) : nlohmann::json();
+      j["identified"] = c.identified;
       j["delta_chi2"] = c.delta_chi2;
       j["chi2"] = c.chi2;
       j["aic"] = c.aic;
@@ -322,12 +327,11 @@ nlohmann::json points_json(const DataSet& data, const DiscrepancyResult& r) {
   return points;
 }
 
-/// (before - after) / (before - floor) where all three exist.
+/// (before - after) / (before - 1): the share of the gap above the noise (1) the named effect
+/// closes, where there is a gap after and the baseline's is above the noise.
 std::optional<double> closure_of(const DiscrepancyResult& r) {
   std::optional<double> closure;
-  if (r.gap_after && r.gap_floor && r.gap_before - *r.gap_floor > 0.0) {
-    closure = (r.gap_before - *r.gap_after) / (r.gap_before - *r.gap_floor);
-  }
+  if (r.gap_after && r.gap_before > 1.0) closure = (r.gap_before - *r.gap_after) / (r.gap_before - 1.0);
   return closure;
 }
 
@@ -351,7 +355,7 @@ nlohmann::json provenance_json(const DataSet& data, const DiscrepancySettings& s
             {"grid", s.grid},
             {"draws", s.draws},
             {"rtol", s.rtol},
-            {"floor", s.floor}}},
+            {"gp_correction", s.gp_correction}}},
           {"seeds", {{"threshold_monte_carlo", s.seed}}},
           {"build", io::build_metadata()}};
 }
@@ -364,6 +368,8 @@ nlohmann::json discrepancy_json(const DataSet& data, const DiscrepancyResult& r,
   for (const auto& c : r.candidates) ids.push_back(c.id);
   return {{"decision", to_string(r.decision)},
           {"effect", r.effect ? nlohmann::json(*r.effect) : nlohmann::json()},
+          {"effects", r.effect ? nlohmann::json::array({*r.effect}) : nlohmann::json::array()},
+          {"remaining_discrepancy", r.discrepancy && (!r.effect || r.remaining_discrepancy)},
           {"ambiguous", r.ambiguous_set},
           {"reasons", r.reasons},
           {"notes", r.notes},
@@ -380,7 +386,8 @@ nlohmann::json discrepancy_json(const DataSet& data, const DiscrepancyResult& r,
           {"separating_measurement", separating_json(r)},
           {"gap_before", r.gap_before},
           {"gap_after", optional_number(r.gap_after)},
-          {"gap_floor", optional_number(r.gap_floor)},
+          {"gap_gp", optional_number(r.gap_gp)},
+          {"gap_in_sample", r.gap_in_sample},
           {"gap_before_linearised", r.gap_before_linear},
           {"closure", optional_number(closure_of(r))},
           {"gap_per_series", gap_per_series_json(data, r)},

@@ -26,9 +26,18 @@ const std::vector<std::string>& measurement_columns() {
 }
 
 const std::vector<std::string>& optional_measurement_columns() {
-  static const std::vector<std::string> names = {"surface_tension", "liquid_density", "contact_angle", "bridge_volume"};
+  static const std::vector<std::string> names = {"surface_tension", "liquid_density", "contact_angle", "bridge_volume",
+                                                 "e_error"};
   return names;
 }
+
+ErrorModel parse_error_model(const std::string& text, const std::string& field) {
+  if (text == "ratio") return ErrorModel::ratio;
+  if (text == "independent") return ErrorModel::independent;
+  throw InputError(fmt::format("{} = \"{}\" is not allowed; allowed: ratio, independent", field, io::excerpt(text)));
+}
+
+std::string to_string(ErrorModel m) { return m == ErrorModel::ratio ? "ratio" : "independent"; }
 
 namespace {
 
@@ -128,7 +137,12 @@ Measurement read_row(const std::vector<std::string>& cells, const ColumnIndex& i
   validate_impact_speed(m.collision, m.v0, fmt::format("--data {} line {}: v0 = {}", path, number, m.v0));
   check(cell("v0_sigma").empty() || (std::isfinite(m.v0_sigma) && m.v0_sigma > 0.0), "v0_sigma", m.v0_sigma,
         "empty or > 0 m/s");
-  check(std::isfinite(m.e) && m.e >= 0.0 && m.e <= 1.0, "e", m.e, "0 <= e <= 1");
+  // tracking noise puts a stick's e a little below 0 (`track` does not clip it) and a lively
+  // rebound's a little above 1; e_sigma must cover it
+  check(std::isfinite(m.e) && m.e >= -0.5 && m.e <= 1.5, "e", m.e, "-0.5 <= e <= 1.5 (outside 0..1 by noise only)");
+  if (const std::string model = cell("e_error"); !model.empty()) {
+    m.e_error = parse_error_model(model, fmt::format("--data {} line {}: e_error", path, number));
+  }
   check(cell("e_sigma").empty() || (std::isfinite(m.e_sigma) && m.e_sigma > 0.0), "e_sigma", m.e_sigma, "empty or > 0");
   return m;
 }

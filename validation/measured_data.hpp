@@ -8,7 +8,8 @@
 /// liquid-inertia effects use them)
 ///   surface_tension [N/m], liquid_density [kg/m^3], contact_angle [rad],
 ///   bridge_volume [-] (c_V: the bridge's volume in units of pi r* h0^2, the film in the wetted cap),
-/// each defaulting, where the column is absent or the cell empty, to the default case's value.
+/// each defaulting, where the column is absent or the cell empty, to the default case's value; and
+///   e_error: how e's error relates to v0's (ErrorModel: `ratio`, the default, or `independent`).
 /// Every row carries its whole case, so series with different spheres and films mix.
 #include <string>
 #include <vector>
@@ -17,6 +18,14 @@
 
 namespace pendular::validation {
 
+/// How a point's e error relates to its v0 error. `ratio`: e = v_f / v0 from tracked speeds that
+/// share the v0 measurement, so the two errors are correlated (the covariance term of e's
+/// variance); `independent`: e measured apart from v0 (e.g. from rebound heights), uncorrelated.
+enum class ErrorModel { ratio, independent };
+/// "ratio" | "independent"; InputError naming `field` otherwise.
+ErrorModel parse_error_model(const std::string& text, const std::string& field);
+std::string to_string(ErrorModel m);
+
 struct Measurement {
   std::string series;
   Case collision;         ///< both spheres from the row; model switches from the default case
@@ -24,7 +33,8 @@ struct Measurement {
   double v0_sigma = 0.0;  ///< standard error [m/s]; NaN when not given
   double e = 0.0;
   double e_sigma = 0.0;  ///< standard error; NaN when not given
-  int line = 0;          ///< line in the file, for messages
+  ErrorModel e_error = ErrorModel::ratio;
+  int line = 0;  ///< line in the file, for messages
 };
 
 /// Reads and validates a data file; throws InputError naming the file, line, column and value.

@@ -140,8 +140,10 @@ std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec,
       const double slope = (restitution(c, m.v0 + dv) - restitution(c, m.v0)) / dv;
       const double sv2 = m.v0_sigma * m.v0_sigma;
       const double independent = var + slope * slope * sv2;
-      // the covariance term cannot make the variance vanish for a ratio e = v_f / v0; floor it
-      var = std::max(independent + 2.0 * slope * m.e * sv2 / m.v0, 0.1 * independent);
+      // e = v_f / v0 shares v0's error: the covariance term, which cannot make the variance
+      // vanish (floored); an e measured apart from v0 has none
+      var = m.e_error == ErrorModel::ratio ? std::max(independent + 2.0 * slope * m.e * sv2 / m.v0, 0.1 * independent)
+                                           : independent;
     }
     sigma.push_back(std::sqrt(var));
     if (sigma.back() > 0.0) positive.push_back(sigma.back());
@@ -248,13 +250,14 @@ Fit fit_model(const DataSet& data, const ModelSpec& spec, const NoiseModel& nois
   for (std::size_t i = 0; i < n; ++i) {
     if (used[i]) fit.residual(static_cast<Eigen::Index>(i)) = (data.points[i].e - fit.e_model[i]) / sigma[i];
     fit.points += used[i] ? 1 : 0;
+    fit.agreeing_sticks += used[i] && data.points[i].e == 0.0 && fit.e_model[i] == 0.0 ? 1 : 0;
   }
   for (std::size_t s = 0; s < spec.series_count; ++s) {
     fit.residual(static_cast<Eigen::Index>(n + 2 * s)) = -fit.theta[spec.viscosity_index(s)] / noise.viscosity_offset;
     fit.residual(static_cast<Eigen::Index>(n + 2 * s + 1)) = -fit.theta[spec.film_index(s)] / noise.film_offset;
   }
   fit.chi2 = fit.residual.squaredNorm();
-  fit.dof = fit.points - static_cast<int>(spec.global_count());
+  fit.dof = fit.points - fit.agreeing_sticks - static_cast<int>(spec.global_count());
   fit.jacobian = whitened_jacobian(data, spec, noise, sigma, fit.theta, fit.e_model, used);
   const Eigen::MatrixXd info_matrix = fit.jacobian.transpose() * fit.jacobian;
   const Eigen::MatrixXd cov = info_matrix.completeOrthogonalDecomposition().pseudoInverse();

@@ -46,7 +46,10 @@ struct Fit {
   Eigen::MatrixXd jacobian;  ///< whitened d(model)/d theta, same rows
   double chi2 = 0.0;         ///< |residual|^2
   int points = 0;            ///< points used
-  int dof = 0;               ///< points - global parameters
+  /// of those, sticks the model also sticks at: measured e = 0 and model e = 0 exactly, a zero
+  /// residual whatever the noise, so no degree of freedom (a censored observation)
+  int agreeing_sticks = 0;
+  int dof = 0;  ///< points - agreeing sticks - global parameters
   int iterations = 0;
   FitStop stop = FitStop::converged;  ///< why GSL's iteration ended
   int failed_trials = 0;              ///< trial steps rejected because their solve failed

@@ -31,6 +31,8 @@ DESIGNS = os.path.join(HERE, '..', 'designs')
 # design -> (hidden effect or None, baseline, extra options)
 CASES = {
     'clean': (None, 'glass-transition', []),
+    # clean, a third of the points within +-15 % of St_c: no false alarm from the bend of e(v0)
+    'clean-near-stc': (None, 'glass-transition', []),
     'roughness': ('roughness', 'glass-transition', []),
     'seed-story': ('roughness', 'glass-transition', []),
     'capillary': ('capillary', 'glass-transition', []),
@@ -107,7 +109,7 @@ def one_run(pendular, work, name, seed, scale):
     subprocess.run([pendular, 'synthesize', '--design', design, '--seed', str(seed), '--out', csv],
                    check=True, capture_output=True)
     r = subprocess.run([pendular, 'discrepancy', '--data', csv, '--baseline', baseline, '--json', '--quiet',
-                        '--no-floor'] + extra, capture_output=True, text=True)
+                        '--no-gp'] + extra, capture_output=True, text=True)
     if r.returncode != 0:
         row = {'seed': seed, 'error': r.stderr.strip()[-300:]}
     else:

@@ -1,4 +1,4 @@
-#include "validation/gp_floor.hpp"
+#include "validation/gp_correction.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -50,7 +50,7 @@ MatrixXd kernel(const MatrixXd& Z, const std::vector<std::size_t>& a, const std:
 
 }  // namespace
 
-double gp_floor(const DataSet& data, const std::vector<double>& residual, const std::vector<GpFold>& folds) {
+double gp_corrected_gap(const DataSet& data, const std::vector<double>& residual, const std::vector<GpFold>& folds) {
   const MatrixXd Z = covariates(data);
   const std::size_t n = data.points.size();
   std::vector<std::size_t> all(n);
