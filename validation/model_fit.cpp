@@ -4,10 +4,12 @@
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_integration.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
 #include "pendular/errors.hpp"
@@ -128,6 +130,53 @@ std::string to_string(FitStop s) {
   return "unknown";
 }
 
+namespace {
+
+/// Gauss-Hermite nodes and weights for E[g(V)], V ~ N(0, 1): GSL's fixed rule for the weight
+/// exp(-x^2), rescaled (x -> sqrt 2 x, w -> w / sqrt pi). Seven nodes: exact for polynomials to
+/// degree 13, so on a straight e(v0) the spread below is the linearised one to rounding.
+struct StandardNormalRule {
+  std::vector<double> x, w;
+  StandardNormalRule() {
+    const std::unique_ptr<gsl_integration_fixed_workspace, decltype(&gsl_integration_fixed_free)> rule(
+        gsl_integration_fixed_alloc(gsl_integration_fixed_hermite, 7, 0.0, 1.0, 0.0, 0.0), gsl_integration_fixed_free);
+    if (!rule) throw std::runtime_error("gsl_integration_fixed_alloc failed");
+    const double* nodes = gsl_integration_fixed_nodes(rule.get());
+    const double* weights = gsl_integration_fixed_weights(rule.get());
+    for (std::size_t k = 0; k < gsl_integration_fixed_n(rule.get()); ++k) {
+      x.push_back(std::sqrt(2.0) * nodes[k]);
+      w.push_back(weights[k] / std::sqrt(std::numbers::pi));
+    }
+  }
+};
+
+/// How e(v0) moves over a point's own v0 error, without linearising it: the variance of f(V)
+/// and its covariance with V for V ~ N(v0, v0_sigma^2), by quadrature. Where e(v0) is straight
+/// over +-3 v0_sigma they are f'^2 v0_sigma^2 and f' v0_sigma^2; near St_c, where e(v0) bends
+/// from 0 within the point's error, the spread is the real one (the linearised slope can be 0
+/// just below St_c and collapse the sigma to e_sigma).
+struct SpeedSpread {
+  double variance = 0.0, covariance = 0.0;
+};
+
+SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
+  static const StandardNormalRule rule;
+  std::vector<double> f(rule.x.size());
+  double mean = 0.0;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    f[k] = restitution(c, std::max(v0 + v0_sigma * rule.x[k], 1e-3 * v0));
+    mean += rule.w[k] * f[k];
+  }
+  SpeedSpread s;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    s.variance += rule.w[k] * (f[k] - mean) * (f[k] - mean);
+    s.covariance += rule.w[k] * (f[k] - mean) * v0_sigma * rule.x[k];
+  }
+  return s;
+}
+
+}  // namespace
+
 std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta) {
   std::vector<double> sigma, positive;
   for (std::size_t i = 0; i < data.points.size(); ++i) {
@@ -135,15 +184,13 @@ std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec,
     const double se = std::isnan(m.e_sigma) ? 0.0 : m.e_sigma;
     double var = se * se;
     if (!std::isnan(m.v0_sigma)) {
-      const Case c = point_case(data, i, spec, theta);
-      const double dv = 1e-4 * m.v0;
-      const double slope = (restitution(c, m.v0 + dv) - restitution(c, m.v0)) / dv;
-      const double sv2 = m.v0_sigma * m.v0_sigma;
-      const double independent = var + slope * slope * sv2;
-      // e = v_f / v0 shares v0's error: the covariance term, which cannot make the variance
-      // vanish (floored); an e measured apart from v0 has none
-      var = m.e_error == ErrorModel::ratio ? std::max(independent + 2.0 * slope * m.e * sv2 / m.v0, 0.1 * independent)
-                                           : independent;
+      const SpeedSpread spread = speed_spread(point_case(data, i, spec, theta), m.v0, m.v0_sigma);
+      const double independent = var + spread.variance;
+      // e = v_f / v0 shares v0's error: the covariance term (f' v0_sigma^2 on a straight e(v0)),
+      // which cannot make the variance vanish (floored); an e measured apart from v0 has none
+      var = m.e_error == ErrorModel::ratio
+                ? std::max(independent + 2.0 * spread.covariance * m.e / m.v0, 0.1 * independent)
+                : independent;
     }
     sigma.push_back(std::sqrt(var));
     if (sigma.back() > 0.0) positive.push_back(sigma.back());
