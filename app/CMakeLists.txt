@@ -10,6 +10,7 @@ add_executable(pendular
   discrepancy_command.cpp
   ranks.cpp
   compare_command.cpp
+  data_files.cpp
   export_command.cpp
   distributed_sweep.cpp
 )
@@ -20,3 +21,5 @@ if(PENDULAR_WITH_MPI)  # the ranks of app/ranks.cpp
   target_compile_definitions(pendular PRIVATE PENDULAR_WITH_MPI)
 endif()
 install(TARGETS pendular RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# the seed's stated measurements, found beside the installed program (app/data_files.hpp)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/validation/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pendular/data)

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "app/data_files.hpp"
 #include "app/progress.hpp"
 #include "validation/main_job.hpp"
 #include "src/io/atomic_file.hpp"
@@ -14,8 +15,8 @@ namespace pendular::cli {
 void run_main_job(const std::string& folder, int points) {
   io::OutputFolder out(folder, "--out");
   ProgressReporter progress("main job", false);
-  const validation::MainJobResult r = validation::run_main_job(
-      folder, points, std::string(PENDULAR_DATA_DIR) + "/seed_measurements.csv", std::ref(progress));
+  const validation::MainJobResult r =
+      validation::run_main_job(folder, points, data_file("seed_measurements.csv"), std::ref(progress));
   fmt::print("wrote {} (report.md, report.json, fig3_hgt.png)\n",
              (std::filesystem::path(folder) / "validation").string());
   fmt::print("\n{:<28} {:>18} {:>14} {:>12}\n", "preset", "criterion", "St_c", "e(St=20)");

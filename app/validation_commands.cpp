@@ -16,6 +16,7 @@
 
 #include "reference/closed_form.hpp"
 #include "src/case_io.hpp"
+#include "app/data_files.hpp"
 #include "app/discrepancy_command.hpp"
 #include "app/option_checks.hpp"
 #include "app/progress.hpp"
@@ -356,7 +357,7 @@ void add_synthesize(CLI::App& app) {
 
 void run_validation_report(const std::string& folder) {
   io::OutputFolder out(folder, "--out");
-  validation::write_validation_report(folder, std::string(PENDULAR_DATA_DIR) + "/seed_measurements.csv");
+  validation::write_validation_report(folder, data_file("seed_measurements.csv"));
   out.keep();
   fmt::print("wrote {} (report.md, report.json, fig3_hgt.png)\n", folder);
 }
