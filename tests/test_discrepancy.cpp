@@ -187,7 +187,7 @@ TEST(Discrepancy, AmbiguousDataProposeTheMeasurementThatSeparates) {
   }
 }
 
-TEST(Discrepancy, FloorIsAtMostTheGapBefore) {
+TEST(Discrepancy, GpCorrectedGapIsAtMostTheGapBefore) {
   DiscrepancySettings s = fast_settings(Baseline::glass_transition);
   s.gp_correction = true;
   const DiscrepancyResult r = analyse_design("seed-story", 2026, s);
@@ -278,6 +278,32 @@ TEST(Discrepancy, EffectiveSigmaOfIndependentErrorsIsTheirSpread) {
   // read as ratios, sigma gains the (positive, e and f' > 0) covariance term: over-stated, pulls
   // of spread ~0.86, more than 2 SE below 1
   EXPECT_LT(std::sqrt(ratio2 / 400.0), 0.92);
+}
+
+TEST(Discrepancy, EffectiveSigmaCoversTheBendOfEAtStc) {
+  // a point just below the model's critical speed: e(v0) is flat at 0 there, so the linearised
+  // slope is 0 and its sigma would be e_sigma alone; the spread of e over the point's own v0 error
+  // (part of it above v0_c, where e rises) is not
+  Design d = read_design(design_path("clean"));
+  d.series.resize(1);
+  d.series[0].points = 1;
+  const double v0_c = 0.3475514826064449;  // stainless-steel-smooth at P_gt = 400 MPa (pendular critical)
+  d.series[0].v0_min = d.series[0].v0_max = 0.995 * v0_c;
+  d.noise.viscosity_offset = d.noise.film_offset = 0.0;
+  std::vector<Measurement> points = synthesize(d);
+  points[0].v0 = 0.995 * v0_c;
+  points[0].v0_sigma = 0.02 * v0_c;
+  points[0].e_sigma = 0.01;
+  const DataSet data = make_data_set(points);
+  ModelSpec spec = baseline_spec(Baseline::glass_transition, data);
+  std::vector<double> theta(spec.size(), 0.0);
+  theta[0] = std::log(4e8);
+  ASSERT_EQ(predict(data, 0, spec, theta), 0.0);  // below St_c: the model sticks
+  const double sigma = effective_sigmas(data, spec, theta)[0];
+  // linearised (slope 0 at a stick) sigma would be e_sigma exactly; the nodes above v0_c, where
+  // e rises (read as a camera reads it), add a spread of about 0.013 (measured 0.0163 in all)
+  EXPECT_GT(sigma, 1.3 * points[0].e_sigma);
+  EXPECT_LT(sigma, 0.2);  // and no more than e itself reaches there
 }
 
 TEST(Discrepancy, EffectiveSigmaIsTheSpreadOfTheResiduals) {

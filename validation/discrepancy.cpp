@@ -46,7 +46,10 @@ void check_data(const DataSet& data, const ModelSpec& spec) {
   }
 }
 
-double chi2_q(double chi2, int dof) { return dof > 0 ? gsl_cdf_chisq_Q(chi2, dof) : 1.0; }
+/// P(chi^2 >= chi2) on dof degrees of freedom; NaN where dof <= 0 (nothing left to test the fit
+/// with: every comparison with a level is then false, so such a model is never viable and
+/// raises no alarm)
+double chi2_q(double chi2, int dof) { return dof > 0 ? gsl_cdf_chisq_Q(chi2, dof) : std::nan(""); }
 
 /// The starting baseline: a scan of each baseline parameter (the closed form is cheap), the
 /// offsets at 0. e(St) is flat where the spheres stick, so a local method needs this start.
@@ -91,7 +94,7 @@ ModelSummary summarise(const Fit& fit, const DataSet& data) {
   m.chi2 = fit.chi2;
   m.dof = fit.dof;
   m.gof_p = chi2_q(fit.chi2, fit.dof);
-  m.gof_p_low = fit.dof > 0 ? gsl_cdf_chisq_P(fit.chi2, fit.dof) : 1.0;
+  m.gof_p_low = fit.dof > 0 ? gsl_cdf_chisq_P(fit.chi2, fit.dof) : std::nan("");
   m.e_model = fit.e_model;
   return m;
 }
@@ -159,7 +162,10 @@ double linear_cv_gap(const DataSet& data, const Fit& base, const NoiseModel& noi
     const MatrixXd Sigma = predictive_covariance(base.jacobian, held, JT, spec, s, noise);
     total += r.dot(Sigma.ldlt().solve(r));
   }
-  return total / static_cast<double>(n);
+  // per counted point, as the held-out gap (agreeing sticks keep a zero residual here too)
+  int counted = 0;
+  for (std::size_t i = 0; i < n; ++i) counted += data.points[i].e == 0.0 && base.e_model[i] == 0.0 ? 0 : 1;
+  return counted > 0 ? total / static_cast<double>(counted) : 0.0;
 }
 
 /// Leave-one-series-out refits of a model from its full-data fit: the gap and its per-series
@@ -447,16 +453,21 @@ std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, co
           fmt::format("the baseline fails its goodness of fit (chi2 = {:.1f} on {} dof, p = {:.3g} < "
                       "{:.3g}) but no candidate's signature passes the threshold {:.2f}",
                       base.chi2, base.dof, gof_p, out.alpha_gof, out.threshold));
-    } else if (best->delta_chi2 <= out.threshold && gof_p >= out.alpha_gof) {
+    } else if (gof_p >= out.alpha_gof &&
+               std::all_of(out.candidates.begin(), out.candidates.end(),
+                           [&](const CandidateScore& c) { return !c.passes || c.refitted; }) &&
+               std::none_of(out.candidates.begin(), out.candidates.end(),
+                            [&](const CandidateScore& c) { return c.refitted && c.delta_chi2 > out.threshold; })) {
       // the screen is linearised (near St_c, where e(v0) bends within a point's v0 error, it can
       // see what the model does not): a discrepancy that no refit confirms, with the baseline
       // fitting, is not one
       out.decision = Decision::none;
       out.discrepancy = false;
+      out.screen_unconfirmed = true;
       out.reasons.push_back(
           fmt::format("the linearised screen passed (largest statistic {:.2f} > threshold {:.2f}) but no refit "
                       "confirms it (largest refit gain {:.2f}) and the baseline fits (chi2 = {:.1f} on {} dof, "
-                      "p = {:.3g}): no discrepancy",
+                      "p = {:.3g}): no discrepancy (every refit's gain is below the threshold)",
                       out.max_statistic, out.threshold, best->delta_chi2, base.chi2, base.dof, gof_p));
       for (const CandidateScore& c : out.candidates) {
         if (c.refitted && c.passes) out.reasons.push_back("not confirmed: " + describe(c));
@@ -630,6 +641,12 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   for (const Measurement& m : data.points) out.St.push_back(stokes_number(m.collision, m.v0));
 
   const Fit base = fit_baseline(data, spec, settings, out);
+  if (base.dof <= 0) {
+    out.notes.push_back(fmt::format(
+        "the baseline's fit cannot be tested: {} points, {} of them sticks the model also sticks at, for {} "
+        "parameters (no degree of freedom left); give more points off the sticks",
+        base.points, base.agreeing_sticks, base.points - base.agreeing_sticks - base.dof));
+  }
   if (out.baseline.gof_p_low < out.alpha_gof) {
     out.notes.push_back(fmt::format(
         "the baseline fits better than the stated errors allow (chi2 = {:.1f} on {} dof, P(chi2 this small) = "

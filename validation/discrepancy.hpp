@@ -139,6 +139,8 @@ struct DiscrepancyResult {
   /// the named model still misses the data: its held-out gap improbable for a model at the noise
   /// (p < 0.01), or its chi^2 failing the goodness of fit (p < gof_level)
   bool remaining_discrepancy = false;
+  /// the screen passed but no refit confirmed it, so no discrepancy (decide()'s rule)
+  bool screen_unconfirmed = false;
   std::vector<double> gap_before_series, gap_after_series;  ///< per series
   std::vector<double> sigma;                                ///< per point
   std::vector<double> St;                                   ///< per point, nominal

@@ -159,7 +159,10 @@ std::string detection_section(const DiscrepancyResult& r) {
       "\n## 3. Detection\n\nFamily-wise threshold on the screen statistic (linearised chi2 gain, max over "
       "strengths and candidates) at alpha = {:.3g}: **{:.2f}**; largest: {:.2f}. Baseline goodness of fit "
       "tested at {:.3g}. Discrepancy: **{}**.\n\n",
-      r.alpha_screen, r.threshold, r.max_statistic, r.alpha_gof, r.discrepancy ? "yes" : "no");
+      r.alpha_screen, r.threshold, r.max_statistic, r.alpha_gof,
+      r.discrepancy          ? "yes"
+      : r.screen_unconfirmed ? "no (the linearised screen passed, but no refit confirmed it: section 4)"
+                             : "no");
   md +=
       "| candidate | screen stat | at strength | noncentrality | identifiability | passes | LOSO gap (lin.) "
       "|\n|---|---|---|---|---|---|---|\n";
@@ -370,6 +373,7 @@ nlohmann::json discrepancy_json(const DataSet& data, const DiscrepancyResult& r,
           {"effect", r.effect ? nlohmann::json(*r.effect) : nlohmann::json()},
           {"effects", r.effect ? nlohmann::json::array({*r.effect}) : nlohmann::json::array()},
           {"remaining_discrepancy", r.discrepancy && (!r.effect || r.remaining_discrepancy)},
+          {"screen_unconfirmed", r.screen_unconfirmed},
           {"ambiguous", r.ambiguous_set},
           {"reasons", r.reasons},
           {"notes", r.notes},

@@ -75,6 +75,7 @@ double gp_corrected_gap(const DataSet& data, const std::vector<double>& residual
     }
   }
   double total = 0.0;
+  std::size_t counted = 0;
   for (const GpFold& f : folds) {
     const VectorXd rt =
         Eigen::Map<const VectorXd>(f.train_residual.data(), static_cast<Index>(f.train_residual.size()));
@@ -85,10 +86,21 @@ double gp_corrected_gap(const DataSet& data, const std::vector<double>& residual
     const Eigen::LLT<MatrixXd> llt(Ktt);
     const VectorXd mean = Kht * llt.solve(rt);
     const MatrixXd post = Khh - Kht * llt.solve(Kht.transpose());
-    const VectorXd d = f.held.residual - mean;
-    total += d.dot((f.held.covariance + post).ldlt().solve(d));
+    // the points the held-out gap counts: not the sticks the baseline also sticks at (a zero
+    // residual whatever the noise), which the process's mean would move off zero
+    std::vector<Index> keep;
+    for (std::size_t a = 0; a < f.held.points.size(); ++a) {
+      if (!(data.points[f.held.points[a]].e == 0.0 && f.held.residual(static_cast<Index>(a)) == 0.0)) {
+        keep.push_back(static_cast<Index>(a));
+      }
+    }
+    counted += keep.size();
+    if (keep.empty()) continue;
+    const VectorXd d = (f.held.residual - mean)(keep);
+    const MatrixXd cov = (f.held.covariance + post)(keep, keep);
+    total += d.dot(cov.ldlt().solve(d));
   }
-  return total / static_cast<double>(n);
+  return counted > 0 ? total / static_cast<double>(counted) : 0.0;
 }
 
 }  // namespace pendular::validation

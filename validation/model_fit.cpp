@@ -156,7 +156,7 @@ struct StandardNormalRule {
 /// from 0 within the point's error, the spread is the real one (the linearised slope can be 0
 /// just below St_c and collapse the sigma to e_sigma).
 struct SpeedSpread {
-  double variance = 0.0, covariance = 0.0;
+  double mean = 0.0, variance = 0.0, covariance = 0.0;
 };
 
 SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
@@ -168,6 +168,7 @@ SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
     mean += rule.w[k] * f[k];
   }
   SpeedSpread s;
+  s.mean = mean;
   for (std::size_t k = 0; k < f.size(); ++k) {
     s.variance += rule.w[k] * (f[k] - mean) * (f[k] - mean);
     s.covariance += rule.w[k] * (f[k] - mean) * v0_sigma * rule.x[k];
@@ -186,10 +187,11 @@ std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec,
     if (!std::isnan(m.v0_sigma)) {
       const SpeedSpread spread = speed_spread(point_case(data, i, spec, theta), m.v0, m.v0_sigma);
       const double independent = var + spread.variance;
-      // e = v_f / v0 shares v0's error: the covariance term (f' v0_sigma^2 on a straight e(v0)),
+      // e = v_f / v0 shares v0's error: Cov(e_measured, v0_measured) = -E[e] v0_sigma^2 / v0, the
+      // covariance term (with the model's mean e: a noisy stick's measured e may be below 0),
       // which cannot make the variance vanish (floored); an e measured apart from v0 has none
       var = m.e_error == ErrorModel::ratio
-                ? std::max(independent + 2.0 * spread.covariance * m.e / m.v0, 0.1 * independent)
+                ? std::max(independent + 2.0 * spread.covariance * spread.mean / m.v0, 0.1 * independent)
                 : independent;
     }
     sigma.push_back(std::sqrt(var));
