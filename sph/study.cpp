@@ -18,6 +18,7 @@
 #include "src/io/atomic_file.hpp"
 #include "src/io/gnuplot.hpp"
 #include "src/io/metadata.hpp"
+#include "src/io/row_table.hpp"
 
 namespace pendular::sph {
 namespace {
@@ -509,17 +510,11 @@ std::vector<int> share_runs(const std::vector<SphRun>& plans, int ranks) {
 
 namespace {
 
-/// A rank's rows for the root: CBOR (NaN, the e of a failed run, survives it; JSON text would not).
+/// A rank's rows for the root, by the study's schema, as CBOR (NaN, the e of a failed run,
+/// survives it; JSON text would not).
 std::string rows_message(const std::vector<std::pair<std::size_t, StudyRow>>& rows, const nlohmann::json& summary) {
   nlohmann::json j{{"rows", nlohmann::json::array()}, {"summary", summary}};
-  for (const auto& [index, r] : rows) {
-    j["rows"].push_back({{"index", index},
-                         {"values",
-                          {r.spacing, r.c0_factor, r.density_scale, r.e, r.peak_pressure, r.peak_pressure_gap,
-                           r.closest_gap, r.particles, r.steps, r.wall_s, r.peak_centre_pressure}},
-                         {"outcome", r.outcome},
-                         {"folder", r.folder}});
-  }
+  for (const auto& [index, r] : rows) j["rows"].push_back({{"index", index}, {"row", io::row_json(r, study_schema())}});
   const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(j);
   return {bytes.begin(), bytes.end()};
 }
@@ -527,13 +522,7 @@ std::string rows_message(const std::vector<std::pair<std::size_t, StudyRow>>& ro
 void read_rows_message(const std::string& message, std::vector<StudyRow>& rows, nlohmann::json& summary) {
   const nlohmann::json j = nlohmann::json::from_cbor(message);
   for (const nlohmann::json& e : j.at("rows")) {
-    const std::vector<double> v = e.at("values");
-    StudyRow& r = rows.at(e.at("index").get<std::size_t>());
-    r.spacing = v.at(0), r.c0_factor = v.at(1), r.density_scale = v.at(2), r.e = v.at(3);
-    r.peak_pressure = v.at(4), r.peak_pressure_gap = v.at(5), r.closest_gap = v.at(6), r.particles = v.at(7);
-    r.steps = v.at(8), r.wall_s = v.at(9), r.peak_centre_pressure = v.at(10);
-    r.outcome = e.at("outcome");
-    r.folder = e.at("folder");
+    rows.at(e.at("index").get<std::size_t>()) = io::row_from_json(e.at("row"), study_schema());
   }
   for (const char* key : {"reference_by_run", "failures"}) {
     const nlohmann::json part = j.at("summary").value(key, nlohmann::json::object());

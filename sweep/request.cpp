@@ -23,22 +23,8 @@ Case apply_dem_options(Case c, const DemOptions& options, SolverKind solver) {
   DemSettings& d = c.solver.dem;
   if (options.dt) d.dt = *options.dt;
   if (options.stride) d.stride = *options.stride;
-  if (options.readout) {
-    if (*options.readout == "paper")
-      d.readout = DemReadout::paper;
-    else if (*options.readout == "film-exit")
-      d.readout = DemReadout::film_exit;
-    else
-      throw InputError("--readout = \"" + *options.readout + "\" is not allowed; allowed: paper, film-exit");
-  }
-  if (options.scheme) {
-    if (*options.scheme == "plain")
-      d.scheme = DemScheme::plain;
-    else if (*options.scheme == "event-aware")
-      d.scheme = DemScheme::event_aware;
-    else
-      throw InputError("--scheme = \"" + *options.scheme + "\" is not allowed; allowed: plain, event-aware");
-  }
+  if (options.readout) d.readout = parse_choice(dem_readouts, "--readout", *options.readout);
+  if (options.scheme) d.scheme = parse_choice(dem_schemes, "--scheme", *options.scheme);
   if (c.model.time_limit) d.t_end = *c.model.time_limit;
   validate(c);
   return c;

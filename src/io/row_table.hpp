@@ -46,4 +46,25 @@ Table row_table(const std::vector<Row>& rows, const RowSchema<Row>& schema, nloh
   return table;
 }
 
+/// One row as a JSON object keyed by the schema's column names (NaN survives a binary encoding
+/// such as CBOR, not JSON text).
+template <class Row>
+nlohmann::json row_json(const Row& row, const RowSchema<Row>& schema) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const RowColumn<Row>& column : schema) {
+    std::visit([&](auto member) { j[column.name] = row.*member; }, column.member);
+  }
+  return j;
+}
+
+/// The row row_json wrote.
+template <class Row>
+Row row_from_json(const nlohmann::json& j, const RowSchema<Row>& schema) {
+  Row row{};
+  for (const RowColumn<Row>& column : schema) {
+    std::visit([&](auto member) { j.at(column.name).get_to(row.*member); }, column.member);
+  }
+  return row;
+}
+
 }  // namespace pendular::io
