@@ -5,8 +5,12 @@
 /// e = 0 where this is <= 0 or v reaches zero first. For the glass-transition and max criteria
 /// h_in and h_out are roots of h = h_gt(v(h)) (GSL Brent). This generalises Ennis, Tardos &
 /// Pfeffer (1991), St_c = (1 + 1/e_dry) ln(h0/h_a), to the Davis factor.
-/// Valid for contact laws whose restitution does not depend on the impact speed: instantaneous
-/// and Hertz in both damping modes (`limited` is calibrated to realise e_dry).
+/// The contact enters through its restitution at the speed of solid contact: e_dry for
+/// instantaneous and Hertz in both damping modes (`limited` is calibrated to realise e_dry), the
+/// Kuwabara-Kono law's own e(v). Of [model.effects] it carries those that keep the film's force:
+/// the gap effects (roughness, ehd: h_min = max(criterion, effect gap), switch-off and switch-on
+/// as roots of h = h_min(v(h))), liquid-inertia (the approach starts at V = 1 - loss, so
+/// V(u) = 1 - loss - I(u)/St) and edry-velocity (e_dry(v) at the contact speed).
 #include "src/case.hpp"
 #include "src/outcome.hpp"
 

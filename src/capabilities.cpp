@@ -3,16 +3,21 @@
 #include <fmt/format.h>
 
 #include "pendular/errors.hpp"
+#include "src/effects.hpp"
 
 namespace pendular {
 
 std::optional<std::string> unsupported(const Case& c, SolverKind solver) {
   const std::string_view name = to_string(solver);
-  const bool effects = c.model.effects.any();
   switch (solver) {
     case SolverKind::reference: return std::nullopt;
     case SolverKind::closed_form: {
-      if (effects) break;
+      if (const EffectSpec* effect = first_reference_only_effect(c.model.effects)) {
+        return fmt::format(
+            "--solver {}: model.effects.{} changes the force in or beyond the film, which only the reference "
+            "solver integrates (the closed form carries the effects {}); use --solver reference",
+            name, effect->key, closed_form_effect_keys());
+      }
       if (c.model.time_limit) {
         return fmt::format(
             "--solver {}: model.time_limit is not supported (the closed form has no time); "
@@ -30,7 +35,7 @@ std::optional<std::string> unsupported(const Case& c, SolverKind solver) {
       return std::nullopt;
     }
     case SolverKind::dem:
-      if (effects) break;
+      if (c.model.effects.any()) break;
       return std::nullopt;
   }
   return fmt::format(

@@ -235,18 +235,9 @@ inline double CollisionModel::criterion_gap(double speed) const noexcept {
 }
 
 inline double CollisionModel::min_separation(double speed) const noexcept {
-  double h = criterion_gap(speed);
-  if (effects_on_) {  // effects that set a larger gap where the film stops acting (kind gap, barus)
-    const Effects& e = case_.model.effects;
-    for_each_effect_spec([&]<std::size_t I>() {
-      constexpr const EffectSpec& spec = effect_specs[I];
-      if constexpr (spec.gap != nullptr) {
-        const double strength = e.*spec.value;
-        if (strength > 0.0) h = std::max(h, spec.gap(effect_context_, strength, speed));
-      }
-    });
-  }
-  return h;
+  const double h = criterion_gap(speed);
+  // effects that set a larger gap where the film stops acting (kind gap, barus)
+  return effects_on_ ? effect_gap(case_.model.effects, effect_context_, speed, h) : h;
 }
 
 inline double CollisionModel::viscous_force(double h, double v) const noexcept {

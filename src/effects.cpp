@@ -22,6 +22,21 @@ const EffectSpec* find_effect_id(std::string_view id) noexcept {
   return nullptr;
 }
 
+const EffectSpec* first_reference_only_effect(const Effects& e) noexcept {
+  for (const EffectSpec& s : effect_specs) {
+    if (s.is_effect() && !s.in_closed_form() && e.*s.value > 0.0) return &s;
+  }
+  return nullptr;
+}
+
+std::string closed_form_effect_keys() {
+  std::string keys;
+  for (const EffectSpec& s : effect_specs) {
+    if (s.is_effect() && s.in_closed_form()) keys += fmt::format("{}{}", keys.empty() ? "" : ", ", s.key);
+  }
+  return keys;
+}
+
 bool in_range(const EffectSpec& spec, double value, double film_thickness) noexcept {
   const double upper = spec.upper_is_film_thickness ? film_thickness : spec.upper;
   if (!std::isfinite(value)) return false;

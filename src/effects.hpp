@@ -10,6 +10,7 @@
 /// (kind `film`): its kernel in src/kernels/effects.hpp, its value in `Effects` and its row in
 /// `effect_specs`. A bridge, entry or contact effect also needs its place in the phase logic of
 /// src/collision_model.cpp, as capillary, bridge-stretch, liquid-inertia and edry-velocity have.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <string>
@@ -45,12 +46,13 @@ struct Effects {
 
 /// What an effect acts on; the collision model applies each kind at its own place.
 enum class EffectKind {
-  gap,        ///< raises h_min (the gap where the film stops acting)
-  film,       ///< changes the film's force (and may also set a gap: barus)
-  bridge,     ///< the liquid bridge's force (during and after the film)
-  entry,      ///< an impulse on film entry
-  contact,    ///< the dry contact itself
-  parameter,  ///< not an effect: a parameter of the effects above
+  gap,          ///< raises h_min (the gap where the film stops acting)
+  film,         ///< changes the film's force (and may also set a gap: barus)
+  bridge,       ///< the liquid bridge's capillary force (during and after the film)
+  bridge_drag,  ///< the viscous drag of the bridge stretched past h0, linear in the speed
+  entry,        ///< an impulse on film entry
+  contact,      ///< the dry contact itself
+  parameter,    ///< not an effect: a parameter of the effects above
 };
 
 /// The case quantities an effect's hook needs.
@@ -100,6 +102,14 @@ struct EffectSpec {
   [[nodiscard]] constexpr bool is_effect() const noexcept { return kind != EffectKind::parameter; }
   /// A film effect changes a film's pressure field: it needs a film law (davis, reynolds, truncated).
   [[nodiscard]] constexpr bool needs_film_law() const noexcept { return film != nullptr; }
+  /// The closed form carries it: a gap set by the speed alone (the film's force unchanged), an
+  /// impulse on film entry, a dry restitution that depends on the impact speed, or a drag past
+  /// h0 linear in the speed (a quadrature in the gap, like the film's). Film effects and the
+  /// capillary bridge make the force nonlinear in v and need the reference solver.
+  [[nodiscard]] constexpr bool in_closed_form() const noexcept {
+    return (kind == EffectKind::gap && film == nullptr) || kind == EffectKind::entry || kind == EffectKind::contact ||
+           kind == EffectKind::bridge_drag;
+  }
 };
 
 namespace effect_hooks {
@@ -176,7 +186,7 @@ inline constexpr std::array effect_specs{
                nullptr, effect_hooks::cavitation_film,
                {true, "1/p_c", "1/Pa", 1e-7, 1e-4, 1e-8, 1e-3,
                 "film tension limited to p_c on separation: e raised, more at high mu v"}},
-    EffectSpec{"bridge-stretch", "bridge_stretch", "bridge-stretch", &Effects::bridge_stretch, EffectKind::bridge,
+    EffectSpec{"bridge-stretch", "bridge_stretch", "bridge-stretch", &Effects::bridge_stretch, EffectKind::bridge_drag,
                "", 0.0, false, 100.0, false, false, "",
                nullptr, nullptr,
                {true, "c_b", "-", 0.3, 3.0, 0.1, 30.0,
@@ -213,7 +223,9 @@ inline bool Effects::bridge() const noexcept {
   bool on = false;
   for_each_effect_spec([&]<std::size_t I>() {
     constexpr const EffectSpec& spec = effect_specs[I];
-    if constexpr (spec.kind == EffectKind::bridge) on = on || this->*spec.value > 0.0;
+    if constexpr (spec.kind == EffectKind::bridge || spec.kind == EffectKind::bridge_drag) {
+      on = on || this->*spec.value > 0.0;
+    }
   });
   return on;
 }
@@ -227,9 +239,29 @@ inline bool Effects::any() const noexcept {
   return on;
 }
 
+/// h_min raised by the effects that set a gap (kind gap, barus): max(h, each one's gap at speed
+/// v). Unrolled over the rows, as the collision model's right-hand side calls it.
+[[nodiscard]] inline double effect_gap(const Effects& e, const EffectContext& context, double speed,
+                                       double h) noexcept {
+  for_each_effect_spec([&]<std::size_t I>() {
+    constexpr const EffectSpec& spec = effect_specs[I];
+    if constexpr (spec.gap != nullptr) {
+      const double strength = e.*spec.value;
+      if (strength > 0.0) h = std::max(h, spec.gap(context, strength, speed));
+    }
+  });
+  return h;
+}
+
 /// The key of `capillary_form` (an enum, not a number) and its alias.
 inline constexpr std::string_view capillary_form_key = "capillary_form";
 inline constexpr std::string_view capillary_form_alias = "capillary-form";
+
+/// The row of the first effect on in `e` that the closed form does not carry (see
+/// EffectSpec::in_closed_form), or nullptr if there is none.
+[[nodiscard]] const EffectSpec* first_reference_only_effect(const Effects& e) noexcept;
+/// The keys of the effects the closed form carries, "roughness, ehd, ...".
+[[nodiscard]] std::string closed_form_effect_keys();
 
 /// The row whose key or alias is `key`, or nullptr.
 [[nodiscard]] const EffectSpec* find_effect_key(std::string_view key) noexcept;

@@ -185,7 +185,14 @@ TEST(Effects, ParsedFromTheCaseAndRefusedWhereTheyCannotAct) {
   Case dem = smooth_steel();
   dem.model.effects.roughness = 1e-6;
   EXPECT_THROW(solve_dem(dem, 0.2), InputError);
-  EXPECT_THROW(solve_closed_form(dem, 0.2), InputError);
+  EXPECT_NO_THROW(solve_closed_form(dem, 0.2));  // a gap effect keeps the film's force
+  dem.model.effects.cavitation = 1e-5;           // a film effect does not
+  try {
+    solve_closed_form(dem, 0.2);
+    ADD_FAILURE() << "the closed form took a film effect";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.effects.cavitation"), std::string::npos) << e.what();
+  }
 }
 
 namespace {

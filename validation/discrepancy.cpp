@@ -367,20 +367,23 @@ void confusion(const DataSet& data, const Fit& base, const Screening& sc, const 
   out.gap_before_linear = linear_cv_gap(data, base, settings.noise, {});
 }
 
-/// Step 3, the refits: every candidate once a discrepancy exists (its scores are reported), none
-/// on data that show none; only those that pass the threshold take part in the decision. The
-/// fits by candidate (empty where none was made or it failed).
+/// Step 3, the refits, once a discrepancy exists (none on data that show none): first the
+/// candidates that pass the threshold, which alone take part in the decision; the others only
+/// when no passing one is viable, where their refits say whether the linearised screen missed
+/// what a full refit sees (the screen-only `none` needs none of them past the threshold) and
+/// what an `unexplained` report should show. The fits by candidate (empty where none was made
+/// or it failed).
 std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& spec, const Fit& base,
                                           const std::vector<const Candidate*>& candidates, const Screening& sc,
                                           const DiscrepancySettings& settings, DiscrepancyResult& out) {
   const std::size_t K = candidates.size();
   std::vector<std::optional<Fit>> refits(K);
-  for (std::size_t k = 0; k < K; ++k) {
+  if (!out.discrepancy) return refits;
+  auto refit = [&](std::size_t k) {
     CandidateScore& c = out.candidates[k];
-    if (!out.discrepancy) break;
     say(settings, "refitting " + spec.name() + " + " + c.id);
     const ModelSpec ks = with_effect(spec, *candidates[k]);
-    if (sc.projected[k].empty()) continue;  // every strength of its scan failed: nothing to start from
+    if (sc.projected[k].empty()) return;  // every strength of its scan failed: nothing to start from
     std::vector<double> s0 = base.theta;
     s0.insert(s0.begin() + static_cast<std::ptrdiff_t>(ks.strength_index()), std::log(c.screen_strength));
     Fit f;
@@ -389,7 +392,7 @@ std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& 
     } catch (const NumericalError& e) {
       c.refit_error = e.what();
       out.notes.push_back("refit of " + c.id + " failed: " + c.refit_error);
-      continue;
+      return;
     }
     c.refitted = true;
     refits[k] = f;
@@ -415,6 +418,19 @@ std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& 
     // the refit must confirm the screen: its own chi2 gain past the threshold
     c.viable = c.plausible && c.identified && c.gof_p >= settings.gof_level && c.delta_chi2 > out.threshold;
     c.e_model = f.e_model;
+  };
+  for (std::size_t k = 0; k < K; ++k) {
+    if (out.candidates[k].passes) refit(k);
+  }
+  const bool decided = std::any_of(out.candidates.begin(), out.candidates.end(),
+                                   [](const CandidateScore& c) { return c.passes && c.viable; });
+  for (std::size_t k = 0; k < K; ++k) {
+    if (!out.candidates[k].passes && !decided) refit(k);
+  }
+  if (decided) {
+    out.notes.push_back(
+        "the candidates below the screen's threshold were not refitted: a passing one is viable, and only "
+        "passing candidates can be named");
   }
   return refits;
 }

@@ -16,9 +16,10 @@
 ///     strength 0, for the strengths that exist only under the alternative and for the
 ///     correlations between candidates. A discrepancy exists if a candidate passes it or the
 ///     baseline's chi^2 fails its goodness of fit at alpha_gof (alpha_screen + alpha_gof = alpha);
-///  3. once a discrepancy exists every candidate is refitted (strength and all baseline
-///     parameters, GSL): strength with standard error, chi^2 gain, AIC, BIC, goodness of fit,
-///     plausibility (only those that pass the threshold take part in the decision); every
+///  3. once a discrepancy exists the candidates that pass the threshold are refitted (strength
+///     and all baseline parameters, GSL): strength with standard error, chi^2 gain, AIC, BIC,
+///     goodness of fit, plausibility (only they take part in the decision); the others too when
+///     no passing one is viable (a full refit can see what the linearised screen missed); every
 ///     candidate gets a linearised leave-one-series-out gap and its identifiability (the part of
 ///     its signature the baseline cannot absorb); the confusion matrix is the cosine between
 ///     projected signatures where |P d| is about 4 (an effect 4 sigma strong);

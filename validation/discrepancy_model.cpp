@@ -171,6 +171,7 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
     // pathological extremes, e.g. a film with no tension at all); there the strength is flat
     const double x = std::min(std::exp(theta.at(spec.strength_index())), beyond_scan_factor * spec.effect->scan_hi);
     apply_effect(c, *spec.effect, x, m);
+    if (spec.effect->spec->in_closed_form()) return c;  // exact, with no time to run out
     // Near St_c a pair can creep through the last of the film (where the Davis factor
     // vanishes), or through a stretched bridge, for seconds of model time and millions of
     // steps. It is given the time to settle and to cross the film (or stretch the bridge to

@@ -183,7 +183,7 @@ std::string detection_section(const DiscrepancyResult& r) {
 std::string refits_section(const DiscrepancyResult& r) {
   std::string md;
   md +=
-      "\n## 4. Refits (every candidate once a discrepancy exists; those that pass decide)\n\n"
+      "\n## 4. Refits (those that pass, which decide; the others too when none of them is viable)\n\n"
       "| candidate | passes | strength | stderr | chi2 gain | AIC | BIC | GOF p | plausible | viable |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.candidates) {
