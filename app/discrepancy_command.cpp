@@ -7,6 +7,7 @@
 #include <memory>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "app/option_checks.hpp"
@@ -100,7 +101,8 @@ void add_discrepancy(CLI::App& app) {
     if (o->json) {
       std::cout << j.dump(2) << '\n';
     } else {
-      fmt::print("decision: {}{}\n", to_string(r.decision), r.effect ? " (" + *r.effect + ")" : std::string());
+      fmt::print("decision: {}{}\n", to_string(r.decision),
+                 r.effects.empty() ? std::string() : fmt::format(" ({})", fmt::join(r.effects, " + ")));
       for (const auto& line : r.reasons) fmt::print("  {}\n", line);
       fmt::print("gap before {:.3f}, after {}, with a smooth correction {} (1 = the noise)\n", r.gap_before,
                  r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "-",

@@ -57,6 +57,7 @@ void expect_named(const std::string& effect, const std::string& design, Baseline
     const DiscrepancyResult r = analyse_design(design, seed, fast_settings(baseline));
     SCOPED_TRACE(effect + " seed " + std::to_string(seed) + ": " + r.decision);
     EXPECT_TRUE(r.discrepancy);
+    EXPECT_LE(r.effects.size(), 1u) << "a second effect named in data with one";
     if (r.effect && *r.effect == effect) {
       ++correct;
       ASSERT_TRUE(r.gap_after.has_value());
@@ -118,6 +119,39 @@ TEST(Discrepancy, NamesCavitation) { expect_named("cavitation", "cavitation", Ba
 TEST(Discrepancy, NamesLiquidInertia) { expect_named("liquid-inertia", "liquid-inertia", Baseline::glass_transition); }
 TEST(Discrepancy, NamesBridgeStretch) { expect_named("bridge-stretch", "bridge-stretch", Baseline::glass_transition); }
 TEST(Discrepancy, NamesRoughnessOnRoughSeries) { expect_named("roughness", "roughness", Baseline::glass_transition); }
+
+TEST(Discrepancy, TwoEffectsAreNotLeftAtOne) {
+  // asperity contact on two rough series and a capillary bridge on every series: neither alone
+  // fits, so after the first is named (or fitted) its residuals must be screened again, the
+  // second must pass that screen, and the result must either name the pair with the gap falling
+  // in two steps or say that a significant discrepancy remains and which candidate passes (one
+  // seed here, ~20 s; the study in validation/studies runs the design over many)
+  for (std::uint64_t seed : {11u}) {
+    const DiscrepancyResult r =
+        analyse_design("roughness-and-capillary", seed, fast_settings(Baseline::glass_transition));
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + r.decision);
+    EXPECT_TRUE(r.discrepancy);
+    ASSERT_TRUE(r.second_look.has_value());
+    EXPECT_EQ(r.second_look->after, "roughness");
+    const auto capillary = std::find_if(r.second_look->candidates.begin(), r.second_look->candidates.end(),
+                                        [](const CandidateScore& c) { return c.id == "capillary"; });
+    ASSERT_NE(capillary, r.second_look->candidates.end());
+    EXPECT_TRUE(capillary->passes) << "statistic " << capillary->screen_statistic << ", threshold "
+                                   << r.second_look->threshold;
+    if (r.decision == "named") {
+      EXPECT_EQ(r.effects, (std::vector<std::string>{"roughness", "capillary"}));
+      ASSERT_TRUE(r.gap_after_first && r.gap_after);
+      EXPECT_LT(*r.gap_after_first, r.gap_before);
+      EXPECT_LT(*r.gap_after, *r.gap_after_first);
+    } else {
+      EXPECT_EQ(r.decision, "unexplained");
+      EXPECT_TRUE(r.remaining_discrepancy);
+      EXPECT_TRUE(std::any_of(r.notes.begin(), r.notes.end(), [](const std::string& n) {
+        return n.find("remains after roughness") != std::string::npos && n.find("capillary") != std::string::npos;
+      }));
+    }
+  }
+}
 
 TEST(Discrepancy, EffectOutsideTheLibraryIsNotConfidentlyNamed) {
   // a velocity-dependent dry restitution hidden in the data, and a library without it: a

@@ -1,6 +1,7 @@
 #include "validation/discrepancy.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -375,7 +376,9 @@ void confusion(const DataSet& data, const Fit& base, const Screening& sc, const 
 /// or it failed).
 std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& spec, const Fit& base,
                                           const std::vector<const Candidate*>& candidates, const Screening& sc,
-                                          const DiscrepancySettings& settings, DiscrepancyResult& out) {
+                                          const DiscrepancySettings& settings, DiscrepancyResult& out,
+                                          bool passing_only = false,
+                                          const std::function<std::vector<double>(std::size_t)>& other_start = {}) {
   const std::size_t K = candidates.size();
   std::vector<std::optional<Fit>> refits(K);
   if (!out.discrepancy) return refits;
@@ -393,6 +396,15 @@ std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& 
       c.refit_error = e.what();
       out.notes.push_back("refit of " + c.id + " failed: " + c.refit_error);
       return;
+    }
+    // a second start where the caller has one (a pair: from the baseline, not only from the
+    // first effect's own fit, whose parameters may have absorbed the second's); the lower chi2 wins
+    if (const std::vector<double> s1 = other_start ? other_start(k) : std::vector<double>{}; !s1.empty()) {
+      try {
+        Fit g = fit_model(data, ks, settings.noise, out.sigma, s1);
+        if (g.chi2 < f.chi2) f = std::move(g);
+      } catch (const NumericalError&) {  // the first start's fit stands
+      }
     }
     c.refitted = true;
     refits[k] = f;
@@ -413,8 +425,13 @@ std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& 
     c.aic = f.chi2 + 2.0 * static_cast<double>(ks.global_count());
     c.bic = f.chi2 + static_cast<double>(ks.global_count()) * std::log(npts);
     c.gof_p = chi2_q(f.chi2, f.dof);
-    c.plausible = c.strength >= candidates[k]->plausible_lo && c.strength <= candidates[k]->plausible_hi;
-    c.identified = std::isfinite(c.strength) && std::isfinite(c.strength_se) && c.strength_se > 0.0;
+    // every strength of the model (with a second effect, the first's too): plausible and pinned down
+    c.plausible = c.identified = true;
+    for (std::size_t j = 0; j < ks.effects.size(); ++j) {
+      const double x = std::exp(f.theta[ks.strength_index(j)]), se = x * f.theta_se[ks.strength_index(j)];
+      c.plausible = c.plausible && x >= ks.effects[j]->plausible_lo && x <= ks.effects[j]->plausible_hi;
+      c.identified = c.identified && std::isfinite(x) && std::isfinite(se) && se > 0.0;
+    }
     // the refit must confirm the screen: its own chi2 gain past the threshold
     c.viable = c.plausible && c.identified && c.gof_p >= settings.gof_level && c.delta_chi2 > out.threshold;
     c.e_model = f.e_model;
@@ -425,9 +442,9 @@ std::vector<std::optional<Fit>> refit_all(const DataSet& data, const ModelSpec& 
   const bool decided = std::any_of(out.candidates.begin(), out.candidates.end(),
                                    [](const CandidateScore& c) { return c.passes && c.viable; });
   for (std::size_t k = 0; k < K; ++k) {
-    if (!out.candidates[k].passes && !decided) refit(k);
+    if (!out.candidates[k].passes && !decided && !passing_only) refit(k);
   }
-  if (decided) {
+  if (decided && !passing_only) {
     out.notes.push_back(
         "the candidates below the screen's threshold were not refitted: a passing one is viable, and only "
         "passing candidates can be named");
@@ -530,6 +547,80 @@ std::optional<std::size_t> decide(const DataSet& data, const ModelSpec& spec, co
     say(settings, "searching the measurement that separates " + chosen->id + " from " + rivals.front()->id);
     out.separating = separate(data, *chosen, *rivals.front(), spec);
   }
+  return std::nullopt;
+}
+
+/// Step 4b: the residuals of `first` (the baseline with one effect) screened for a second
+/// candidate among the others, with a family-wise threshold of its own, and the passing ones
+/// refitted as pairs (out.second_look). Returns the pair's fit where one is viable and no other
+/// viable pair comes within the margin; otherwise a passing screen leaves a remaining
+/// discrepancy, said in the notes.
+std::optional<Fit> look_for_second(const DataSet& data, const Fit& base, const Fit& first,
+                                   const std::vector<const Candidate*>& candidates, const DiscrepancySettings& settings,
+                                   DiscrepancyResult& out) {
+  const std::string first_id = first.spec.effects.front()->id;
+  std::vector<const Candidate*> rest;
+  for (const Candidate* c : candidates) {
+    if (c != first.spec.effects.front()) rest.push_back(c);
+  }
+  if (rest.empty()) return std::nullopt;
+  DiscrepancyResult look;
+  look.sigma = out.sigma;
+  look.alpha_screen = out.alpha_screen;
+  look.alpha_gof = out.alpha_gof;
+  look.baseline.gof_p = 1.0;  // the second look is decided by its own screen
+  say(settings, "screening the residuals of " + first.spec.name() + " for a second effect");
+  const Screening sc = screen(data, first, rest, settings, look);
+  // each pair also from the baseline's fit with both effects at their first screen's strengths
+  auto screened_strength = [&](const std::string& id) {
+    for (const CandidateScore& c : out.candidates) {
+      if (c.id == id) return c.screen_strength;
+    }
+    return 0.0;
+  };
+  auto from_baseline = [&](std::size_t k) {
+    std::vector<double> start = base.theta;
+    const std::size_t at = base.spec.global_count();
+    const double x1 = screened_strength(first_id), x2 = screened_strength(rest[k]->id);
+    if (!(x1 > 0.0 && x2 > 0.0)) return std::vector<double>{};
+    start.insert(start.begin() + static_cast<std::ptrdiff_t>(at), {std::log(x1), std::log(x2)});
+    return start;
+  };
+  std::vector<std::optional<Fit>> pairs;
+  if (look.discrepancy) pairs = refit_all(data, first.spec, first, rest, sc, settings, look, true, from_baseline);
+  for (const std::string& note : look.notes) out.notes.push_back("second look after " + first_id + ": " + note);
+  out.second_look = DiscrepancyResult::SecondLook{first_id, look.threshold, look.max_statistic, look.candidates};
+  if (!look.discrepancy) return std::nullopt;
+  const CandidateScore* chosen = nullptr;
+  for (const CandidateScore& c : look.candidates) {
+    if (c.passes && c.viable && (!chosen || c.delta_chi2 > chosen->delta_chi2)) chosen = &c;
+  }
+  std::string passing, rivals;
+  for (const CandidateScore& c : look.candidates) {
+    if (!c.passes) continue;
+    passing += (passing.empty() ? "" : ", ") + c.id;
+    if (chosen && &c != chosen && c.viable && chosen->delta_chi2 - c.delta_chi2 <= settings.margin) {
+      rivals += (rivals.empty() ? "" : ", ") + c.id;
+    }
+  }
+  if (chosen && rivals.empty()) {
+    const std::size_t k = static_cast<std::size_t>(chosen - look.candidates.data());
+    out.effects.push_back(chosen->id);
+    out.reasons.push_back(fmt::format(
+        "and a second effect in the residuals of {}: {} (screen statistic {:.2f} > its threshold {:.2f}; the pair's "
+        "chi2 gain over {} alone {:.2f}, strength {:.3g} +- {:.2g}, goodness-of-fit p = {:.3g})",
+        first.spec.name(), chosen->id, chosen->screen_statistic, look.threshold, first_id, chosen->delta_chi2,
+        chosen->strength, chosen->strength_se, chosen->gof_p));
+    return pairs[k];
+  }
+  out.remaining_discrepancy = true;
+  out.notes.push_back(fmt::format(
+      "a significant discrepancy remains after {}: its residuals pass the screen again for {} (largest statistic "
+      "{:.2f} > threshold {:.2f}) but {}",
+      first_id, passing, look.max_statistic, look.threshold,
+      chosen ? fmt::format("{} and {} explain them about equally (within {:.1f} in chi2)", chosen->id, rivals,
+                           settings.margin)
+             : std::string("no pair's refit is viable (plausible, identified, fitting, gaining past the threshold)")));
   return std::nullopt;
 }
 
@@ -674,7 +765,39 @@ DiscrepancyResult analyse(const DataSet& data, const DiscrepancySettings& settin
   confusion(data, base, sc, settings, out);
   std::vector<std::optional<Fit>> refits = refit_all(data, spec, base, candidates, sc, settings, out);
   const std::optional<std::size_t> named = decide(data, spec, base, settings, out);
-  held_out_gaps(data, base, named ? refits[*named] : std::optional<Fit>(), settings, out);
+  std::optional<Fit> final_fit = named ? refits[*named] : std::nullopt;
+  std::optional<Fit> first = final_fit;
+  if (named) {
+    out.effects = {*out.effect};
+  } else if (out.decision == Decision::unexplained) {
+    // a passing candidate that fits plausibly and gains past the threshold but misses the data
+    // (its goodness of fit fails): a second effect may be what it misses
+    const CandidateScore* best = nullptr;
+    for (const CandidateScore& c : out.candidates) {
+      if (c.passes && c.refitted && c.plausible && c.identified && c.delta_chi2 > out.threshold &&
+          (!best || c.delta_chi2 > best->delta_chi2))
+        best = &c;
+    }
+    if (best) first = refits[static_cast<std::size_t>(best - out.candidates.data())];
+  }
+  if (first) {
+    if (std::optional<Fit> pair = look_for_second(data, base, *first, candidates, settings, out)) {
+      if (!named) {
+        out.decision = Decision::named;
+        out.effect = first->spec.effects.front()->id;
+        out.effects.insert(out.effects.begin(), *out.effect);
+        out.reasons.push_back(
+            fmt::format("named: {} with a second effect, which {} alone misses", pair->spec.name(), *out.effect));
+      }
+      try {
+        out.gap_after_first = cross_validate(data, *first, settings.noise, out.sigma).gap;
+      } catch (const NumericalError& e) {
+        out.notes.push_back("the held-out refits of " + first->spec.name() + " failed: " + e.what());
+      }
+      final_fit = pair;
+    }
+  }
+  held_out_gaps(data, base, final_fit, settings, out);
   return out;
 }
 

@@ -28,6 +28,11 @@
 ///     in chi^2 (= BIC: one parameter each); `ambiguous` when viable rivals are within the
 ///     margin (with the measurement that would separate them); `unexplained` when a discrepancy
 ///     exists but no candidate is viable or the data prefer a non-viable one; `none` otherwise;
+///  4b. once an effect is named, or fits plausibly but misses the data: its residuals screened
+///     again (step 2 with the named model as the baseline, over the other candidates, under a
+///     family-wise threshold of its own) and the passing candidates refitted as pairs; a viable
+///     pair with no viable rival within the margin is named with both strengths (the gap falls
+///     in two steps), else a screen that passes leaves a remaining discrepancy, said in notes;
 ///  5. gaps: leave-one-series-out refits of the baseline and of the named model (the gap G is
 ///     the held-out whitened chi^2 per point with its predictive covariance, 1 at the noise), and
 ///     the gap of the baseline with a smooth, effect-free Gaussian-process correction of its
@@ -119,7 +124,9 @@ struct ModelSummary {
 
 struct DiscrepancyResult {
   Decision decision = Decision::none;
-  std::optional<std::string> effect;       ///< when named
+  std::optional<std::string> effect;  ///< when named
+  /// when named: the effect, then a second one found in its residuals (step 4b), if any
+  std::vector<std::string> effects;
   std::vector<std::string> ambiguous_set;  ///< when ambiguous
   std::vector<std::string> reasons;        ///< why, one line each
   std::vector<std::string> notes;          ///< what the solver could not do (left out, failed)
@@ -142,6 +149,15 @@ struct DiscrepancyResult {
   bool remaining_discrepancy = false;
   /// the screen passed but no refit confirmed it, so no discrepancy (decide()'s rule)
   bool screen_unconfirmed = false;
+  /// Step 4b, once an effect is named (or plausibly fitted but missing the data): the named
+  /// model's residuals screened for a second candidate, with its own family-wise threshold.
+  struct SecondLook {
+    std::string after;  ///< the effect whose residuals were screened
+    double threshold = 0.0, max_statistic = 0.0;
+    std::vector<CandidateScore> candidates;  ///< the other candidates, scored and refitted as pairs
+  };
+  std::optional<SecondLook> second_look;
+  std::optional<double> gap_after_first;                    ///< with a pair named: the held-out gap of the first alone
   std::vector<double> gap_before_series, gap_after_series;  ///< per series
   std::vector<double> sigma;                                ///< per point
   std::vector<double> St;                                   ///< per point, nominal

@@ -107,14 +107,18 @@ SeriesSpan series_span(const DataSet& data, std::size_t series) {
   return span;
 }
 
-std::string ModelSpec::name() const { return to_string(baseline) + (effect ? " + " + effect->id : std::string()); }
+std::string ModelSpec::name() const {
+  std::string text = to_string(baseline);
+  for (const Candidate* c : effects) text += " + " + c->id;
+  return text;
+}
 
 std::string ModelSpec::parameter_name(std::size_t k, const DataSet& data) const {
   if (k < baseline_count()) {
     if (baseline == Baseline::glass_transition) return "ln P_gt";
     return fmt::format("ln h_min (Ra = {:g} m)", data.classes.at(k));
   }
-  if (effect && k == strength_index()) return "ln " + effect->strength;
+  if (k < global_count()) return "ln " + effects.at(k - baseline_count())->strength;
   const std::size_t s = (k - global_count()) / 2;
   return fmt::format("{} offset, {}", (k - global_count()) % 2 == 0 ? "ln mu" : "ln h0", data.series.at(s));
 }
@@ -128,7 +132,7 @@ ModelSpec baseline_spec(Baseline b, const DataSet& data) {
 }
 
 ModelSpec with_effect(ModelSpec spec, const Candidate& c) {
-  spec.effect = &c;
+  spec.effects.push_back(&c);
   return spec;
 }
 
@@ -166,17 +170,22 @@ Case point_case(const DataSet& data, std::size_t i, const ModelSpec& spec, const
     c.model.min_separation = MinSeparation::constant;
     c.model.roughness = std::min(std::exp(theta.at(data.class_of.at(i))), 0.95 * c.liquid.film_thickness);
   }
-  if (spec.effect) {
+  bool closed_form = true;
+  for (std::size_t j = 0; j < spec.effects.size(); ++j) {
+    const Candidate& effect = *spec.effects[j];
     // a fit may not wander past three times the scanned range (where the solver meets
     // pathological extremes, e.g. a film with no tension at all); there the strength is flat
-    const double x = std::min(std::exp(theta.at(spec.strength_index())), beyond_scan_factor * spec.effect->scan_hi);
-    apply_effect(c, *spec.effect, x, m);
-    if (spec.effect->spec->in_closed_form()) return c;  // exact, with no time to run out
+    const double x = std::min(std::exp(theta.at(spec.strength_index(j))), beyond_scan_factor * effect.scan_hi);
+    apply_effect(c, effect, x, m);
+    closed_form = closed_form && effect.spec->in_closed_form();
+  }
+  if (!closed_form) {
     // Near St_c a pair can creep through the last of the film (where the Davis factor
     // vanishes), or through a stretched bridge, for seconds of model time and millions of
     // steps. It is given the time to settle and to cross the film (or stretch the bridge to
     // rupture) at readable_restitution v0; one still inside then would leave with e < readable_restitution, which
-    // restitution() reads as 0 for every model alike.
+    // restitution() reads as 0 for every model alike. (The closed form needs no limit: it is
+    // exact, with no time to run out.)
     const Effects& fx = c.model.effects;
     const double reach = fx.bridge() ? kernels::rupture_distance(
                                            fx.contact_angle, kernels::bridge_volume(fx.bridge_volume, reduced_radius(c),

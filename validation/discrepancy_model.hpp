@@ -1,6 +1,6 @@
 #pragma once
 /// The models the discrepancy workflow fits: a baseline minimum-separation criterion
-/// with its free parameters, optionally one candidate effect of the catalogue with its strength,
+/// with its free parameters, optionally candidate effects of the catalogue with their strengths,
 /// and per-series nuisance offsets of viscosity and film thickness. Every parameter is a
 /// logarithm, so strengths stay positive and "off" is the model without the effect.
 #include <cstddef>
@@ -56,25 +56,30 @@ struct SeriesSpan {
 };
 SeriesSpan series_span(const DataSet& data, std::size_t series);
 
-/// The parameter layout of one model: [baseline | ln strength | (ln mu, ln h0) offset per series].
+/// The parameter layout of one model:
+/// [baseline | ln strength per effect, in the order added | (ln mu, ln h0) offset per series].
 struct ModelSpec {
   Baseline baseline = Baseline::glass_transition;
-  std::size_t class_count = 1;        ///< constant baseline: one ln h_min per roughness class
-  const Candidate* effect = nullptr;  ///< the candidate added, if any
+  std::size_t class_count = 1;            ///< constant baseline: one ln h_min per roughness class
+  std::vector<const Candidate*> effects;  ///< the candidates added (none, one, or a second after one)
   std::size_t series_count = 0;
   double rtol = 1e-9;  ///< of the reference solver (synthetic truth uses 1e-12)
 
   [[nodiscard]] std::size_t baseline_count() const { return baseline == Baseline::glass_transition ? 1 : class_count; }
-  [[nodiscard]] std::size_t strength_index() const { return baseline_count(); }
-  [[nodiscard]] std::size_t global_count() const { return baseline_count() + (effect ? 1 : 0); }
+  /// The strength of effect j (default: the one added last).
+  [[nodiscard]] std::size_t strength_index(std::size_t j) const { return baseline_count() + j; }
+  [[nodiscard]] std::size_t strength_index() const { return baseline_count() + effects.size() - 1; }
+  [[nodiscard]] std::size_t global_count() const { return baseline_count() + effects.size(); }
   [[nodiscard]] std::size_t viscosity_index(std::size_t s) const { return global_count() + 2 * s; }
   [[nodiscard]] std::size_t film_index(std::size_t s) const { return global_count() + 2 * s + 1; }
   [[nodiscard]] std::size_t size() const { return global_count() + 2 * series_count; }
-  [[nodiscard]] std::string name() const;  ///< "glass-transition" or "glass-transition + capillary"
+  /// "glass-transition", "glass-transition + capillary", "glass-transition + roughness + capillary"
+  [[nodiscard]] std::string name() const;
   [[nodiscard]] std::string parameter_name(std::size_t k, const DataSet& data) const;
 };
 
 ModelSpec baseline_spec(Baseline b, const DataSet& data);
+/// spec with candidate c added after its effects (its strength before the series offsets).
 ModelSpec with_effect(ModelSpec spec, const Candidate& c);
 
 /// The case of point i under the parameters theta (size spec.size()).

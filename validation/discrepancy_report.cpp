@@ -7,6 +7,7 @@
 #include <optional>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
@@ -56,7 +57,10 @@ std::string write_plot(const std::filesystem::path& dir, const DataSet& data, co
                        const DiscrepancySettings& s) {
   const ModelSpec base = baseline_spec(s.baseline, data);
   std::optional<ModelSpec> named;
-  if (r.effect) named = with_effect(base, find_candidate(*r.effect));
+  if (!r.effects.empty()) {
+    named = base;
+    for (const std::string& id : r.effects) named = with_effect(*named, find_candidate(id));
+  }
   std::string points = "# measured points: series index, St, e, sigma, e_baseline and e_final at the point (fitted)\n",
               curves = "# model curves: series index, St, e_baseline, e_final\n";
   for (std::size_t i = 0; i < data.points.size(); ++i) {
@@ -95,7 +99,7 @@ std::string write_plot(const std::filesystem::path& dir, const DataSet& data, co
   };
   auto named_layer = [&](std::size_t k, const std::string& file, const std::string& columns, const std::string& style) {
     return named ? fmt::format(", '{}' using ($1=={}?$2:1/0):{} {} lc rgb '#d62728' title '+ {}'", file, k, columns,
-                               style, *r.effect)
+                               style, fmt::join(r.effects, " + "))
                  : std::string();
   };
   std::string gp =
@@ -218,6 +222,28 @@ std::string refits_section(const DiscrepancyResult& r) {
 }
 
 /// Section 5. the gaps on held-out series and the final model.
+/// Section 4b. the named model's residuals screened for a second effect.
+std::string second_look_section(const DiscrepancyResult& r) {
+  if (!r.second_look) return {};
+  const DiscrepancyResult::SecondLook& s = *r.second_look;
+  std::string md = fmt::format(
+      "\n## 4b. A second effect? (the residuals of {} screened again; threshold {:.2f}, largest statistic "
+      "{:.2f})\n\n| candidate | screen statistic | passes | pair's chi2 gain over {} | strength | GOF p | viable |\n"
+      "|---|---|---|---|---|---|---|\n",
+      s.after, s.threshold, s.max_statistic, s.after);
+  for (const CandidateScore& c : s.candidates) {
+    md += fmt::format("| {} | {:.2f} | {} | {} | {} | {} | {} |\n", c.id, c.screen_statistic, c.passes ? "yes" : "no",
+                      c.refitted ? fmt::format("{:.2f}", c.delta_chi2) : "—",
+                      c.refitted ? fmt::format("{:.4g}", c.strength) : "—",
+                      c.refitted ? fmt::format("{:.3g}", c.gof_p) : "—", c.refitted && c.viable ? "yes" : "no");
+  }
+  if (r.gap_after_first) {
+    md += fmt::format("\nHeld-out gap in two steps: {:.3f} (baseline) -> {:.3f} (+ {}) -> {} (+ both).\n", r.gap_before,
+                      *r.gap_after_first, s.after, r.gap_after ? fmt::format("{:.3f}", *r.gap_after) : "—");
+  }
+  return md;
+}
+
 std::string gaps_section(const DataSet& data, const DiscrepancyResult& r, const nlohmann::json& j) {
   std::string md;
   md += fmt::format(
@@ -244,19 +270,21 @@ std::string gaps_section(const DataSet& data, const DiscrepancyResult& r, const 
 std::string markdown(const DataSet& data, const DiscrepancyResult& r, const nlohmann::json& j,
                      const std::string& plot) {
   std::string md = "# Discrepancy report (pendular discrepancy)\n\n";
-  md += fmt::format("**Decision: {}**{}\n\n", to_string(r.decision), r.effect ? fmt::format(" — `{}`", *r.effect) : "");
+  std::string named;
+  for (const std::string& id : r.effects) named += (named.empty() ? " — `" : " + `") + id + "`";
+  md += fmt::format("**Decision: {}**{}\n\n", to_string(r.decision), named);
   for (const auto& line : r.reasons) md += "- " + line + "\n";
   for (const auto& line : r.notes) md += "- note: " + line + "\n";
   md += data_section(data, j) + baseline_section(r, j) + detection_section(r) + refits_section(r) +
-        gaps_section(data, r, j);
+        second_look_section(r) + gaps_section(data, r, j);
   md += "\n" + plot + "\n\n## 6. How it was made\n\n```json\n" + j["provenance"].dump(2) + "\n```\n";
   return md;
 }
 
 /// The candidates' scores, catalogue entries and refits.
-nlohmann::json candidates_json(const DiscrepancyResult& r) {
+nlohmann::json candidates_json(const std::vector<CandidateScore>& scores) {
   nlohmann::json candidates = nlohmann::json::array();
-  for (const auto& c : r.candidates) {
+  for (const auto& c : scores) {
     const Candidate& cat = find_candidate(c.id);
     nlohmann::json j = {{"id", c.id},
                         {"strength_symbol", cat.strength},
@@ -286,6 +314,16 @@ nlohmann::json candidates_json(const DiscrepancyResult& r) {
     candidates.push_back(j);
   }
   return candidates;
+}
+
+/// Step 4b (null when no effect was named or fitted): the screen of its residuals and the pairs.
+nlohmann::json second_look_json(const DiscrepancyResult& r) {
+  if (!r.second_look) return nullptr;
+  const DiscrepancyResult::SecondLook& s = *r.second_look;
+  return {{"after", s.after},
+          {"threshold", s.threshold},
+          {"max_statistic", s.max_statistic},
+          {"candidates", candidates_json(s.candidates)}};
 }
 
 /// The measurement that would separate two ambiguous candidates (null when there is none).
@@ -371,7 +409,7 @@ nlohmann::json discrepancy_json(const DataSet& data, const DiscrepancyResult& r,
   for (const auto& c : r.candidates) ids.push_back(c.id);
   return {{"decision", to_string(r.decision)},
           {"effect", r.effect ? nlohmann::json(*r.effect) : nlohmann::json()},
-          {"effects", r.effect ? nlohmann::json::array({*r.effect}) : nlohmann::json::array()},
+          {"effects", r.effects},
           {"remaining_discrepancy", r.discrepancy && (!r.effect || r.remaining_discrepancy)},
           {"screen_unconfirmed", r.screen_unconfirmed},
           {"ambiguous", r.ambiguous_set},
@@ -385,11 +423,13 @@ nlohmann::json discrepancy_json(const DataSet& data, const DiscrepancyResult& r,
           {"alpha_gof", r.alpha_gof},
           {"baseline", model_json(r.baseline)},
           {"fitted", model_json(r.final_model ? *r.final_model : r.baseline)},
-          {"candidates", candidates_json(r)},
+          {"candidates", candidates_json(r.candidates)},
+          {"second_look", second_look_json(r)},
           {"confusion", {{"ids", ids}, {"matrix", r.confusion}}},
           {"separating_measurement", separating_json(r)},
           {"gap_before", r.gap_before},
           {"gap_after", optional_number(r.gap_after)},
+          {"gap_after_first", optional_number(r.gap_after_first)},
           {"gap_gp", optional_number(r.gap_gp)},
           {"gap_in_sample", r.gap_in_sample},
           {"gap_before_linearised", r.gap_before_linear},

@@ -13,6 +13,10 @@ do not use.
 Each design's rate (the hidden effect named; for clean data and effects outside the catalogue,
 any name at all) comes with its exact (Clopper-Pearson) 95 % interval.
 
+Each run's row records its point count and the analysis' own wall time (wall_s; one core per
+job, so --jobs up to the core count leaves it a one-core time); each design reports the median and
+the largest.
+
 Seeds start at 101 so the study does not reuse the tests' (11-13, 1-20 for clean).
 """
 import argparse
@@ -25,6 +29,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DESIGNS = os.path.join(HERE, '..', 'designs')
@@ -42,6 +47,8 @@ CASES = {
     'cavitation': ('cavitation', 'glass-transition', []),
     'liquid-inertia': ('liquid-inertia', 'glass-transition', []),
     'bridge-stretch': ('bridge-stretch', 'glass-transition', []),
+    # two effects at once: asperity contact on two rough series and a capillary bridge everywhere
+    'roughness-and-capillary': ('roughness+capillary', 'glass-transition', []),
     # a shear-thinning film: an effect outside the catalogue
     'shear-thinning': ('(outside)', 'glass-transition', []),
     # the edry-velocity data with a library that lacks it: an effect outside the library
@@ -108,19 +115,23 @@ def one_run(pendular, work, name, seed, scale):
     csv = os.path.join(work, f'{name}_{seed}.csv')
     subprocess.run([pendular, 'synthesize', '--design', design, '--seed', str(seed), '--out', csv],
                    check=True, capture_output=True)
+    started = time.monotonic()
     r = subprocess.run([pendular, 'discrepancy', '--data', csv, '--baseline', baseline, '--json', '--quiet',
                         '--no-gp'] + extra, capture_output=True, text=True)
+    wall_s = time.monotonic() - started
     if r.returncode != 0:
         row = {'seed': seed, 'error': r.stderr.strip()[-300:]}
     else:
         j = json.loads(r.stdout)
         row = {'seed': seed, 'decision': j['decision'], 'effect': j['effect'], 'ambiguous': j['ambiguous'],
-               'gap_before': j['gap_before'], 'gap_after': j['gap_after'], 'notes': j['notes']}
+               'gap_before': j['gap_before'], 'gap_after': j['gap_after'], 'notes': j['notes'],
+               'points': len(j['points']), 'wall_s': round(wall_s, 2), 'effects': j['effects'],
+               'remaining_discrepancy': j['remaining_discrepancy']}
         ids = j['confusion']['ids']
         if j['effect'] and hidden in ids and j['effect'] != hidden:
             # a wrong name: how confusable the workflow itself reported the two on this data
             row['confusion_with_hidden'] = j['confusion']['matrix'][ids.index(hidden)][ids.index(j['effect'])]
-    print(name, seed, row.get('decision', 'error'), row.get('effect') or row.get('ambiguous') or '',
+    print(name, seed, row.get('decision', 'error'), '+'.join(row.get('effects') or []) or row.get('ambiguous') or '',
           f"(|C| = {abs(row['confusion_with_hidden']):.2f})" if 'confusion_with_hidden' in row else '',
           file=sys.stderr, flush=True)
     return row
@@ -130,14 +141,21 @@ def summarise(name, rows):
     hidden = CASES[name][0]
     decisions = collections.Counter(r.get('decision', 'error') for r in rows)
     names = collections.Counter(r['effect'] for r in rows if r.get('effect'))
-    if hidden and hidden != '(outside)':
+    if hidden and '+' in hidden:
+        # two effects: named as the pair, or one named with the remaining discrepancy said
+        rate_of, k = 'pair named', sum(1 for r in rows if '+'.join(r.get('effects') or []) == hidden)
+    elif hidden and hidden != '(outside)':
         rate_of, k = 'named right', sum(1 for r in rows if r.get('effect') == hidden)
     else:
         rate_of, k = 'named (any)', sum(names.values())
     after = sorted(r['gap_after'] for r in rows if r.get('gap_after') is not None)
     before = sorted(r['gap_before'] for r in rows if 'gap_before' in r)
     lo, hi = clopper_pearson(k, len(rows))
-    return {'hidden': hidden, 'runs': len(rows), 'decisions': dict(decisions), 'named': dict(names),
+    walls = sorted(r['wall_s'] for r in rows if 'wall_s' in r)
+    return {'wall_s_median': walls[len(walls) // 2] if walls else None, 'wall_s_max': walls[-1] if walls else None,
+            'pairs_named': sum(1 for r in rows if len(r.get('effects') or []) == 2),
+            'remaining_said': sum(1 for r in rows if r.get('remaining_discrepancy')),
+            'hidden': hidden, 'runs': len(rows), 'decisions': dict(decisions), 'named': dict(names),
             'rate_of': rate_of, 'count': k, 'rate_95': [lo, hi],
             'gap_before_median': before[len(before) // 2] if before else None,
             'gap_after_median': after[len(after) // 2] if after else None, 'rows': rows}
@@ -164,13 +182,15 @@ def main():
     with open(a.out, 'w') as f:
         json.dump(results, f, indent=1)
     print(f"{'design':16} {'hidden':15} runs  rate (95 % CI)                 decisions  (names)  "
-          f"gap before -> after (medians)")
+          f"gap before -> after (medians)  pairs named, remaining said  wall s (median, max)")
     for name, r in results.items():
         lo, hi = r['rate_95']
         fmt_gap = lambda g: 'n/a' if g is None else f'{g:.2f}'
         print(f"{name:16} {str(r['hidden']):15} {r['runs']:4}  {r['rate_of']} {r['count']}/{r['runs']} "
               f"[{lo:.2f}, {hi:.2f}]  {r['decisions']}  {r['named']}  "
-              f"{fmt_gap(r['gap_before_median'])} -> {fmt_gap(r['gap_after_median'])}")
+              f"{fmt_gap(r['gap_before_median'])} -> {fmt_gap(r['gap_after_median'])}  "
+              f"{r['pairs_named']}, {r['remaining_said']}  "
+              f"{r['wall_s_median']}, {r['wall_s_max']}")
 
 
 if __name__ == '__main__':
