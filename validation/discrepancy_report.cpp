@@ -27,11 +27,15 @@ nlohmann::json parameters_json(const ModelSummary& m) {
     std::string name = m.parameter_names[k];
     const bool offset = name.find("offset") != std::string::npos;
     if (!offset && name.rfind("ln ", 0) == 0) name = name.substr(3);
+    // stderr null where the data do not see the parameter (not identified)
+    const bool seen = std::isfinite(m.theta_se[k]);
     if (offset) {
-      p[name] = {{"value", m.theta[k]}, {"stderr", m.theta_se[k]}, {"unit", "ln ratio to nominal"}};
+      p[name] = {{"value", m.theta[k]},
+                 {"stderr", seen ? nlohmann::json(m.theta_se[k]) : nlohmann::json()},
+                 {"unit", "ln ratio to nominal"}};
     } else {
       const double v = std::exp(m.theta[k]);
-      p[name] = {{"value", v}, {"stderr", v * m.theta_se[k]}};
+      p[name] = {{"value", v}, {"stderr", seen ? nlohmann::json(v * m.theta_se[k]) : nlohmann::json()}};
     }
   }
   return p;
@@ -151,7 +155,9 @@ std::string baseline_section(const DiscrepancyResult& r, const nlohmann::json& j
       "|\n|---|---|---|\n",
       r.baseline.name, r.baseline.chi2, r.baseline.dof, r.baseline.gof_p);
   for (const auto& [name, v] : j["baseline"]["parameters"].items()) {
-    md += fmt::format("| {} | {:.5g} | {:.2g} |\n", name, v["value"].get<double>(), v["stderr"].get<double>());
+    md += fmt::format(
+        "| {} | {:.5g} | {} |\n", name, v["value"].get<double>(),
+        v["stderr"].is_null() ? std::string("not identified") : fmt::format("{:.2g}", v["stderr"].get<double>()));
   }
   return md;
 }

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <exception>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_multifit_nlinear.h>
@@ -308,9 +310,26 @@ Fit fit_model(const DataSet& data, const ModelSpec& spec, const NoiseModel& nois
   fit.chi2 = fit.residual.squaredNorm();
   fit.dof = fit.points - fit.agreeing_sticks - static_cast<int>(spec.global_count());
   fit.jacobian = whitened_jacobian(data, spec, noise, sigma, fit.theta, fit.e_model, used);
-  const Eigen::MatrixXd info_matrix = fit.jacobian.transpose() * fit.jacobian;
-  const Eigen::MatrixXd cov = info_matrix.completeOrthogonalDecomposition().pseudoInverse();
-  for (std::size_t k = 0; k < p; ++k) fit.theta_se.push_back(std::sqrt(std::max(0.0, cov(k, k))));
+  // Standard errors from (J^T J)^-1 by its eigen-decomposition: a direction whose information
+  // is below 1e-12 of the largest is one the data do not see, and a parameter with a share of
+  // it (P_gt where every h_min is set by an effect's gap, say) is not identified: +inf, where a
+  // pseudo-inverse would report ~0
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(fit.jacobian.transpose() * fit.jacobian);
+  const Eigen::VectorXd& information = eig.eigenvalues();
+  const Eigen::MatrixXd& directions = eig.eigenvectors();
+  const double seen = 1e-12 * information.maxCoeff();
+  for (std::size_t k = 0; k < p; ++k) {
+    double variance = 0.0, unseen_share = 0.0;
+    for (Eigen::Index i = 0; i < information.size(); ++i) {
+      const double share = directions(static_cast<Eigen::Index>(k), i) * directions(static_cast<Eigen::Index>(k), i);
+      if (information(i) > seen) {
+        variance += share / information(i);
+      } else {
+        unseen_share += share;
+      }
+    }
+    fit.theta_se.push_back(unseen_share > 1e-6 ? std::numeric_limits<double>::infinity() : std::sqrt(variance));
+  }
   return fit;
 }
 

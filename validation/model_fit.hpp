@@ -38,7 +38,7 @@ std::string to_string(FitStop s);
 struct Fit {
   ModelSpec spec;
   std::vector<double> theta;     ///< ln parameters (layout of ModelSpec)
-  std::vector<double> theta_se;  ///< standard errors from (J^T J)^-1
+  std::vector<double> theta_se;  ///< standard errors from (J^T J)^-1; +inf where the data do not see it
   std::vector<double> e_model;   ///< per point, at theta
   /// Whitened residuals obs - model: the n point rows (0 for points left out), then the 2S prior
   /// rows (-offset / prior sigma).
