@@ -123,12 +123,14 @@ TEST(Discrepancy, NamesRoughnessOnRoughSeries) { expect_named("roughness", "roug
 TEST(Discrepancy, TwoEffectsAreNotLeftAtOne) {
   // asperity contact on two rough series and a capillary bridge on every series: neither alone
   // fits, so after the first is named (or fitted) its residuals must be screened again, the
-  // second must pass that screen, and the result must either name the pair with the gap falling
-  // in two steps or say that a significant discrepancy remains and which candidate passes (one
-  // seed here, ~20 s; the study in validation/studies runs the design over many)
+  // second must pass that screen, and the pair must be named with the gap falling in two steps
+  // (one seed here; the study in validation/studies names the pair in 15 of 15 seeds)
+  // The library without barus and cavitation keeps the test to ~15 s (their refits need the
+  // reference solver); the study runs the full library.
+  DiscrepancySettings s = fast_settings(Baseline::glass_transition);
+  s.candidates = parse_candidates("roughness,capillary,ehd,edry-velocity,bridge-stretch,liquid-inertia");
   for (std::uint64_t seed : {11u}) {
-    const DiscrepancyResult r =
-        analyse_design("roughness-and-capillary", seed, fast_settings(Baseline::glass_transition));
+    const DiscrepancyResult r = analyse_design("roughness-and-capillary", seed, s);
     SCOPED_TRACE("seed " + std::to_string(seed) + ": " + r.decision);
     EXPECT_TRUE(r.discrepancy);
     ASSERT_TRUE(r.second_look.has_value());
@@ -138,18 +140,17 @@ TEST(Discrepancy, TwoEffectsAreNotLeftAtOne) {
     ASSERT_NE(capillary, r.second_look->candidates.end());
     EXPECT_TRUE(capillary->passes) << "statistic " << capillary->screen_statistic << ", threshold "
                                    << r.second_look->threshold;
-    if (r.decision == "named") {
-      EXPECT_EQ(r.effects, (std::vector<std::string>{"roughness", "capillary"}));
-      ASSERT_TRUE(r.gap_after_first && r.gap_after);
-      EXPECT_LT(*r.gap_after_first, r.gap_before);
-      EXPECT_LT(*r.gap_after, *r.gap_after_first);
-    } else {
-      EXPECT_EQ(r.decision, "unexplained");
-      EXPECT_TRUE(r.remaining_discrepancy);
-      EXPECT_TRUE(std::any_of(r.notes.begin(), r.notes.end(), [](const std::string& n) {
-        return n.find("remains after roughness") != std::string::npos && n.find("capillary") != std::string::npos;
-      }));
-    }
+    // the truth is one the pair can represent (every series' Ra, c_R = 1): named, in two steps
+    ASSERT_EQ(r.decision, "named");
+    EXPECT_EQ(r.effects, (std::vector<std::string>{"roughness", "capillary"}));
+    ASSERT_TRUE(r.gap_after_first && r.gap_after && r.final_model);
+    EXPECT_LT(*r.gap_after_first, r.gap_before);
+    EXPECT_LT(*r.gap_after, *r.gap_after_first);
+    EXPECT_LT(*r.gap_after, 1.6);  // held-out chi2 per point of 50 points: 1 at the noise
+    const std::size_t c_R = r.final_model->parameter_names.size() > 1 ? 1 : 0;
+    EXPECT_EQ(r.final_model->parameter_names[c_R], "ln c_R");
+    EXPECT_NEAR(std::exp(r.final_model->theta[c_R]), 1.0,
+                3.0 * std::exp(r.final_model->theta[c_R]) * r.final_model->theta_se[c_R]);  // 3 standard errors
   }
 }
 
