@@ -189,14 +189,6 @@ Outcome solve_closed_form(const Case& c, double v0) {
     }
   }
   const double readout_gap = bridge ? bridge->u_rupture * h0 : h0;  // the signed outcome's measure
-  // the dry restitution at the speed of solid contact (edry-velocity: e_dry(v), Kuwabara-Kono:
-  // its own), as the reference's contact realises it
-  auto restitution = [&](double speed) {
-    if (fx.edry_velocity > 0.0) {
-      return kernels::restitution_at_speed(c.restitution_dry, fx.edry_velocity, fx.edry_reference_speed, speed);
-    }
-    return contact_restitution(c, speed);
-  };
   Outcome out;
   out.v0 = v0;
   out.St = d.St;
@@ -233,7 +225,8 @@ Outcome solve_closed_form(const Case& c, double v0) {
     const double v_in = d.approach_speed(*u_in);
     event(EventKind::switch_off, *u_in, v_in);
     event(EventKind::solid_contact, 0.0, v_in);
-    const double w_out = restitution(v_in * v0) * v_in;  // receding speed after contact
+    // the dry restitution the contact realises at the speed of solid contact
+    const double w_out = contact_restitution(c, v_in * v0) * v_in;  // receding speed after contact
     event(EventKind::contact_end, 0.0, -w_out);
     out.closest_gap = *u_in * h0;
     out.energy.contact_work = 0.5 * reduced * v0 * v0 * (v_in * v_in - w_out * w_out);

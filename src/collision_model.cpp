@@ -349,11 +349,7 @@ Phase CollisionModel::next_phase(Phase p, EventKind k, std::span<double> y) cons
   return Phase::finished;
 }
 
-double CollisionModel::restitution_at(double speed) const noexcept {
-  const Effects& e = case_.model.effects;
-  if (e.edry_velocity <= 0.0) return case_.restitution_dry;
-  return kernels::restitution_at_speed(case_.restitution_dry, e.edry_velocity, e.edry_reference_speed, speed);
-}
+double CollisionModel::restitution_at(double speed) const noexcept { return contact_restitution(case_, speed); }
 
 ContactFrame CollisionModel::contact_frame(double t, std::span<const double> y) const {
   const double v = std::abs(approach_speed(y));

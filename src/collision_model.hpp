@@ -220,7 +220,7 @@ class CollisionModel {
   /// Its work from contact to `separation` (Willett in closed form, Rabinovich tabulated) [J].
   [[nodiscard]] double capillary_work(double separation) const noexcept;
 
-  /// The dry restitution at impact speed v: e_dry(v) with edry-velocity, else the case's.
+  /// The dry restitution at impact speed v the contact realises (contact_restitution: e_dry(v) with edry-velocity).
   [[nodiscard]] double restitution_at(double speed) const noexcept;
 };
 

@@ -12,6 +12,7 @@
 #include "pendular/errors.hpp"
 #include "src/gsl_raii.hpp"
 #include "src/kernels/contact.hpp"
+#include "src/kernels/effects.hpp"
 
 namespace pendular {
 namespace {
@@ -125,6 +126,10 @@ double kuwabara_kono_dissipation(double e_dry, bool limited, double hertz_time) 
 }
 
 double contact_restitution(const Case& c, double speed) {
+  const Effects& e = c.model.effects;
+  if (e.edry_velocity > 0.0) {  // validate() keeps it off the Kuwabara-Kono law
+    return kernels::restitution_at_speed(c.restitution_dry, e.edry_velocity, e.edry_reference_speed, speed);
+  }
   if (c.model.contact != ContactLaw::kuwabara_kono) return c.restitution_dry;
   const double K = 4.0 / 3.0 * effective_modulus(c) * std::sqrt(reduced_radius(c));
   auto hertz_time = [&](double v) { return std::pow(reduced_mass(c) / (K * std::sqrt(v)), 0.4); };

@@ -29,7 +29,8 @@ double kuwabara_kono_restitution(double b, bool limited);
 double kuwabara_kono_dissipation(double e_dry, bool limited, double hertz_time);
 
 /// The dry restitution of the case's contact law at impact speed `speed` [m/s]: e_dry for Hertz
-/// (LIGGGHTS' damping realises it at every speed) and the instantaneous rebound; the realised
+/// (LIGGGHTS' damping realises it at every speed) and the instantaneous rebound, e_dry(v) with the
+/// edry-velocity effect (which the Hertz damping is calibrated to realise); the realised
 /// restitution of the calibrated Kuwabara-Kono contact, which is e_dry at model.kuwabara_kono_speed.
 double contact_restitution(const Case& c, double speed);
 
