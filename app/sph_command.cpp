@@ -158,7 +158,8 @@ void register_sph_study_command(CLI::App& app) {
          "--density-scales", o->density_scales,
          "fluid density multipliers k, comma separated, in sph.density_scale's range (default: sph.density_scale)")
       ->delimiter(',');
-  cmd->add_option("--geometry", o->geometry, "sphere-sphere or sphere-plane (default: sph.geometry)");
+  cmd->add_option("--geometry", o->geometry,
+                  "sphere-sphere, sphere-plane, rough-plane-3d or rough-spheres-3d (default: sph.geometry)");
   cmd->add_option("--set", o->sets,
                   "override a key, table.key=value (sph.* too; repeatable; ranges in docs/case-file.md)");
   cmd->add_option("--out", o->out, "output folder (default sph-study)");

@@ -38,6 +38,12 @@ FilmStart parse_start(const std::string& text) {
   throw InputError("sph.start = \"" + text + "\" is not allowed; allowed: lubrication, rest");
 }
 
+Alignment parse_alignment(const std::string& text) {
+  if (text == "central") return Alignment::central;
+  if (text == "interlocking") return Alignment::interlocking;
+  throw InputError("sph.alignment = \"" + text + "\" is not allowed; allowed: central, interlocking");
+}
+
 ThinFilm parse_thin_film(const std::string& text) {
   if (text == "keep") return ThinFilm::keep;
   if (text == "remove") return ThinFilm::remove;
@@ -59,8 +65,9 @@ FilmGeometry parse_geometry(const std::string& text) {
   if (text == "sphere-sphere") return FilmGeometry::sphere_sphere;
   if (text == "sphere-plane") return FilmGeometry::sphere_plane;
   if (text == "rough-plane-3d") return FilmGeometry::rough_plane_3d;
+  if (text == "rough-spheres-3d") return FilmGeometry::rough_spheres_3d;
   throw InputError("sph.geometry = \"" + text +
-                   "\" is not allowed; allowed: sphere-sphere, sphere-plane, rough-plane-3d");
+                   "\" is not allowed; allowed: sphere-sphere, sphere-plane, rough-plane-3d, rough-spheres-3d");
 }
 
 std::string_view to_string(FilmGeometry g) {
@@ -68,6 +75,7 @@ std::string_view to_string(FilmGeometry g) {
     case FilmGeometry::sphere_sphere: return "sphere-sphere";
     case FilmGeometry::sphere_plane: return "sphere-plane";
     case FilmGeometry::rough_plane_3d: return "rough-plane-3d";
+    case FilmGeometry::rough_spheres_3d: return "rough-spheres-3d";
   }
   return "unknown";
 }
@@ -76,6 +84,7 @@ std::string_view to_string(SphereMotion m) { return m == SphereMotion::free ? "f
 std::string_view to_string(SphStage s) { return s == SphStage::collision ? "collision" : "approach"; }
 std::string_view to_string(FilmStart s) { return s == FilmStart::lubrication ? "lubrication" : "rest"; }
 std::string_view to_string(ThinFilm t) { return t == ThinFilm::keep ? "keep" : "remove"; }
+std::string_view to_string(Alignment a) { return a == Alignment::central ? "central" : "interlocking"; }
 
 void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& node) {
   const std::string field = "sph." + key;
@@ -88,6 +97,8 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     s.stage = parse_stage(text("collision, approach"));
   else if (key == "start")
     s.start = parse_start(text("lubrication, rest"));
+  else if (key == "alignment")
+    s.alignment = parse_alignment(text("central, interlocking"));
   else if (key == "thin_film")
     s.thin_film = parse_thin_film(text("keep, remove"));
   else if (key == "thin_film_gap")
@@ -101,7 +112,7 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
   } else if (key == "max_particles")
     s.max_particles = number("1e3 <= max_particles <= 1e9");
   else if (key == "geometry")
-    s.geometry = parse_geometry(text("sphere-sphere, sphere-plane, rough-plane-3d"));
+    s.geometry = parse_geometry(text("sphere-sphere, sphere-plane, rough-plane-3d, rough-spheres-3d"));
   else if (key == "motion")
     s.motion = parse_motion(text("free, prescribed"));
   else if (key == "spacing")
@@ -134,7 +145,8 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     throw InputError(
         fmt::format("{} is not a known key; allowed: stage, geometry, motion, spacing, c0_factor, h_ratio, "
                     "delta, density_scale, domain_radius, end_time, stop_gap, output_interval, "
-                    "asperity_radius, asperity_pitch, ring_radius, ring_pitch, start, thin_film, thin_film_gap, "
+                    "asperity_radius, asperity_pitch, alignment, ring_radius, ring_pitch, start, thin_film, "
+                    "thin_film_gap, "
                     "cavitation_pressure, threads, max_particles",
                     field));
   }
@@ -158,14 +170,43 @@ SphSettings read_sph_settings(const std::string& case_file, const std::vector<st
   return settings;
 }
 
+namespace {
+
+/// The rough pair's own checks and its spec (run.spec holds the shared sizes already).
+void plan_rough_pair(SphRun& run, const SphSettings& s) {
+  const double dx = run.spec.numerics.spacing, gap = run.spec.gap, Rd = run.spec.domain_radius;
+  const Alignment alignment = s.alignment.value_or(Alignment::central);
+  // three quarters of a spacing at least, or the lattice holds hardly a point of an asperity; the
+  // tips apart at the start
+  require(std::isfinite(s.asperity_radius) && s.asperity_radius >= 0.75 * dx && s.asperity_radius < gap,
+          "sph.asperity_radius", s.asperity_radius,
+          fmt::format("{} <= asperity_radius < {} m (0.75 spacings to half the surface gap)", 0.75 * dx, gap));
+  // interlocking: the grids' asperities are p / sqrt 2 apart across the axis; closer than 2 r_m
+  // they would touch flank on flank, which the head-on contact of the pair cannot represent
+  const double min_pitch = (alignment == Alignment::interlocking ? 2.0 * std::numbers::sqrt2 : 2.0) * s.asperity_radius;
+  require(std::isfinite(s.asperity_pitch) && s.asperity_pitch >= min_pitch && s.asperity_pitch < Rd,
+          "sph.asperity_pitch", s.asperity_pitch,
+          fmt::format("{} <= asperity_pitch < domain_radius ({} m){}", min_pitch, Rd,
+                      alignment == Alignment::interlocking ? " (interlocking: 2 sqrt 2 asperity_radius, or the "
+                                                             "grids' asperities touch flank on flank)"
+                                                           : ""));
+  run.settings.alignment = alignment;
+  run.pair3 = RoughPairSpec{
+      run.spec.fluid, run.spec.numerics, run.spec.radius,  gap,       Rd,
+      run.v0,         s.asperity_radius, s.asperity_pitch, alignment, run.spec.mass > 0.0 ? 0.25 * run.spec.mass : 0.0};
+}
+
+}  // namespace
+
 SphRun plan(const Case& c, double v0, const SphSettings& s) {
   SphRun run{c,
              v0,
              s,
              {},
              {},
-             s.geometry == FilmGeometry::rough_plane_3d,
-             s.geometry == FilmGeometry::sphere_sphere,
+             {},
+             s.geometry == FilmGeometry::rough_plane_3d || s.geometry == FilmGeometry::rough_spheres_3d,
+             s.geometry == FilmGeometry::sphere_sphere || s.geometry == FilmGeometry::rough_spheres_3d,
              0.0,
              0.0,
              0.0,
@@ -194,6 +235,11 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   require(s.delta >= 0.0 && s.delta <= 1.0, "sph.delta", s.delta, "0 <= delta <= 1");
   require(std::isfinite(s.density_scale) && s.density_scale > 0.0, "sph.density_scale", s.density_scale, "> 0");
   const bool collision = s.stage == SphStage::collision;
+  if (!collision && run.rough_pair()) {
+    throw InputError(
+        "sph.stage = \"approach\" is not offered for geometry = \"rough-spheres-3d\" (a whole collision of the "
+        "pair); allowed: collision, or geometry = \"rough-plane-3d\" for the approach over a rough plane");
+  }
   require(collision || (std::isfinite(s.stop_gap) && s.stop_gap >= 1.0 && s.stop_gap * dx < gap), "sph.stop_gap",
           s.stop_gap, fmt::format("1 <= stop_gap < {} (the starting gap in spacings)", gap / dx));
   require(std::isfinite(s.thin_film_gap) && s.thin_film_gap > 0.0 && s.thin_film_gap <= 2.0, "sph.thin_film_gap",
@@ -208,11 +254,15 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
         "sph.motion = \"prescribed\" needs sph.stage = \"approach\": a sphere at a prescribed speed cannot "
         "collide and rebound (allowed with stage = \"collision\": free)");
   }
-  if (collision && s.geometry != FilmGeometry::sphere_sphere) {
+  if (collision && !run.sphere_sphere) {
     throw InputError(fmt::format(
         "sph.geometry = \"{}\" runs the approach stage only (the collision is the case's pair: its contact law, "
-        "reduced mass and read-out); allowed with stage = \"collision\": sphere-sphere",
+        "reduced mass and read-out); allowed with stage = \"collision\": sphere-sphere, rough-spheres-3d",
         to_string(s.geometry)));
+  }
+  if (s.alignment && !run.rough_pair()) {
+    throw InputError(
+        fmt::format("sph.alignment = \"{}\" needs geometry = \"rough-spheres-3d\"", to_string(*s.alignment)));
   }
 
   if (collision && c.model.effects.any()) {
@@ -225,7 +275,8 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
           fmt::format("{} < domain_radius < {} m (four spacings to half the sphere radius)", 4.0 * dx, 0.5 * R));
   const bool rings = s.ring_radius != 0.0 || s.ring_pitch != 0.0;
   if (rings) {
-    require(run.sphere_sphere, "sph.ring_radius", s.ring_radius, "0 unless geometry = \"sphere-sphere\"");
+    require(s.geometry == FilmGeometry::sphere_sphere, "sph.ring_radius", s.ring_radius,
+            "0 unless geometry = \"sphere-sphere\"");
     require(std::isfinite(s.ring_radius) && s.ring_radius >= 2.0 * dx && s.ring_radius < 0.5 * gap, "sph.ring_radius",
             s.ring_radius, fmt::format("{} <= ring_radius < {} m (two spacings to half the gap)", 2.0 * dx, 0.5 * gap));
     require(std::isfinite(s.ring_pitch) && s.ring_pitch >= 2.0 * s.ring_radius && s.ring_pitch < 0.5 * Rd,
@@ -233,7 +284,7 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
             fmt::format("{} <= ring_pitch < {} m (2 ring_radius to half the domain radius)", 2.0 * s.ring_radius,
                         0.5 * Rd));
   }
-  const bool rough = s.geometry == FilmGeometry::rough_plane_3d || rings;
+  const bool rough = run.spatial || rings;
   const FilmStart start = s.start.value_or(rough ? FilmStart::rest : FilmStart::lubrication);
   if (start == FilmStart::lubrication && rough) {
     throw InputError(
@@ -265,10 +316,11 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   if (!run.spatial && (s.asperity_radius != 0.0 || s.asperity_pitch != 0.0)) {
     throw InputError(
         fmt::format("sph.asperity_radius = {}, sph.asperity_pitch = {}: asperities need "
-                    "geometry = \"rough-plane-3d\" (r-z cannot hold them)",
+                    "geometry = \"rough-plane-3d\" or \"rough-spheres-3d\" (r-z cannot hold them)",
                     s.asperity_radius, s.asperity_pitch));
   }
-  if (run.spatial) {
+  if (run.rough_pair()) plan_rough_pair(run, s);
+  if (s.geometry == FilmGeometry::rough_plane_3d) {
     require(std::isfinite(s.asperity_radius) && s.asperity_radius >= 0.0 && s.asperity_radius < gap,
             "sph.asperity_radius", s.asperity_radius, fmt::format("0 <= asperity_radius < the gap ({} m)", gap));
     if (s.asperity_radius > 0.0) {
@@ -318,6 +370,12 @@ ResourceEstimate estimate_resources(const SphRun& run) {
     area += local_gap(r) * Rd / n;
     volume += local_gap(r) * 0.5 * std::numbers::pi * r * Rd / n;  // a quarter of the ring
   }
+  if (run.rough_pair()) {  // the half gap's volume per side, the walls of one or both spheres
+    const double quarter_disk = 0.25 * std::numbers::pi * Rd * Rd;
+    const double sides = run.pair3.alignment == Alignment::central ? 1.0 : 2.0;
+    const double particles = sides * (volume / (dx * dx * dx) + layers * quarter_disk / (dx * dx));
+    return {particles, particles * 6000.0};
+  }
   if (run.spatial) {
     const double quarter_disk = 0.25 * std::numbers::pi * Rd * Rd;
     const double particles = volume / (dx * dx * dx) + 2.0 * layers * quarter_disk / (dx * dx);
@@ -354,6 +412,7 @@ nlohmann::json settings_json(const SphRun& r) {
           {"output_interval", r.output_interval},
           {"asperity_radius", r.settings.asperity_radius},
           {"asperity_pitch", r.settings.asperity_pitch},
+          {"alignment", r.rough_pair() ? nlohmann::json(std::string(to_string(r.pair3.alignment))) : nlohmann::json()},
           {"ring_radius", r.settings.ring_radius},
           {"ring_pitch", r.settings.ring_pitch},
           {"stage", std::string(to_string(r.settings.stage))},

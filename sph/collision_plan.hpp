@@ -11,14 +11,16 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "sph/rough_pair.hpp"
 #include "sph/setups.hpp"
 #include "src/case.hpp"
 
 namespace pendular::sph {
 
 /// What faces the sphere: its mirror image (two equal spheres, the mid-plane a mirror), a
-/// plane, or a plane with asperities in the 3D quarter domain.
-enum class FilmGeometry { sphere_sphere, sphere_plane, rough_plane_3d };
+/// plane, a plane with asperities in the 3D quarter domain, or (3D, the whole collision) its
+/// equal partner with both carrying hemispherical asperities (sph/rough_pair.hpp).
+enum class FilmGeometry { sphere_sphere, sphere_plane, rough_plane_3d, rough_spheres_3d };
 /// The sphere starts at v0 and the film slows it (free) or it keeps v0 (prescribed).
 enum class SphereMotion { free, prescribed };
 /// What a run follows: the whole collision, from film contact through solid contact and rebound
@@ -37,6 +39,7 @@ std::string_view to_string(SphereMotion m);
 std::string_view to_string(SphStage s);
 std::string_view to_string(FilmStart s);
 std::string_view to_string(ThinFilm t);
+std::string_view to_string(Alignment a);
 
 struct SphSettings {
   SphStage stage = SphStage::collision;
@@ -51,8 +54,9 @@ struct SphSettings {
   std::optional<double> end_time;         ///< [s]; default: until the gap is stop_gap spacings
   double stop_gap = 5.0;                  ///< [spacings] stop below this gap (SPH does not resolve less)
   std::optional<double> output_interval;  ///< [s] between particle snapshots; default 1/40 of h0 / v0
-  double asperity_radius = 0.0;           ///< rough-plane-3d: hemispherical asperities [m] (0: smooth)
-  double asperity_pitch = 0.0;            ///< rough-plane-3d: their square grid's pitch [m]
+  double asperity_radius = 0.0;           ///< 3D: hemispherical asperities [m] (0: smooth)
+  double asperity_pitch = 0.0;            ///< 3D: their square grid's pitch [m]
+  std::optional<Alignment> alignment;     ///< rough-spheres-3d: tip on tip (default central), or tip into a trough
   double ring_radius = 0.0;               ///< sphere-sphere (r-z): ring roughness, semicircular ridges [m] (0: smooth)
   double ring_pitch = 0.0;                ///< their spacing along the sphere's surface [m]
   std::optional<FilmStart> start;  ///< default: lubrication in r-z, rest in 3D (no film solution over asperities)
@@ -63,7 +67,8 @@ struct SphSettings {
   double max_particles = 3e6;              ///< refuse a run of more particles (override: raise it)
 };
 
-/// "sphere-sphere", "sphere-plane" or "rough-plane-3d"; InputError naming sph.geometry otherwise.
+/// "sphere-sphere", "sphere-plane", "rough-plane-3d" or "rough-spheres-3d"; InputError naming
+/// sph.geometry otherwise.
 FilmGeometry parse_geometry(const std::string& text);
 
 /// Sets `key` of the [sph] table (geometry and motion parsed to their enums here, once).
@@ -79,10 +84,12 @@ struct SphRun {
   Case c;
   double v0;
   SphSettings settings;
-  SphereGapSpec spec;  ///< r-z; for rough-plane-3d the shared sizes (spec3 the rest)
-  RoughSphereSpec spec3;
-  bool spatial;  ///< rough-plane-3d
-  bool sphere_sphere;
+  SphereGapSpec spec;     ///< r-z; in 3D the shared sizes (spec3 or pair3 the rest)
+  RoughSphereSpec spec3;  ///< rough-plane-3d
+  RoughPairSpec pair3;    ///< rough-spheres-3d
+  bool spatial;           ///< rough-plane-3d or rough-spheres-3d
+  bool sphere_sphere;     ///< two equal spheres (r-z sphere-sphere or rough-spheres-3d): spec.gap is half theirs
+  [[nodiscard]] bool rough_pair() const { return settings.geometry == FilmGeometry::rough_spheres_3d; }
   double stop_gap;         ///< [m], sphere to plane / mid-plane (approach stage)
   double end_time;         ///< [s]
   double output_interval;  ///< [s]

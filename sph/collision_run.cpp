@@ -16,7 +16,9 @@
 #include <omp.h>
 
 #include "reference/reference_solver.hpp"
+#include "sph/collision_walls.hpp"
 #include "sph/crosscheck.hpp"
+#include "sph/flow_sections.hpp"
 #include "src/collision_model.hpp"
 #include "src/outcome.hpp"
 #include "sph/vtk_output.hpp"
@@ -56,57 +58,16 @@ CrossCheck cross_check(const SphRun& run) {
 
 bool collision_stage(const SphRun& run) { return run.settings.stage == SphStage::collision; }
 
-/// Surface gap per sphere-to-plane gap: 2 between two spheres (the mid-plane halves it), else 1.
-double gap_factor(const SphRun& run) { return run.sphere_sphere ? 2.0 : 1.0; }
-
-/// The gap at which the solid surfaces touch: the surface gap less the rings' height on both
-/// spheres (tip on tip), for the sphere's displacement dz along the axis.
-double contact_gap(const SphRun& run, double dz) {
-  return gap_factor(run) * (run.spec.gap + dz - run.spec.ring_radius);
-}
-
-/// The collision stage's additions to the set-up: the case's solid contact on the sphere (Hertz or
-/// Kuwabara-Kono through the reference's kernels, for the overlap of the two surfaces, or of the
-/// ring tips, and its rate; the instantaneous rebound is applied in the run's loop) and, with
-/// thin_film = "remove", the fluid in a local gap below thin_film_gap spacings taken out.
-void add_collision_physics(const SphRun& run, System<2>& system, const std::shared_ptr<long>& thin_removed) {
-  if (!collision_stage(run)) return;
-  const double factor = gap_factor(run);
-  if (traits(run.c.model.contact).has_contact_phase) {
-    auto model = std::make_shared<const CollisionModel>(run.c, run.v0);
-    system.bodies[0].contact = [model, factor, run](const Vec<2>& displacement, const Vec<2>& velocity) {
-      Vec<2> f = Vec<2>::Zero();
-      const double overlap = -contact_gap(run, displacement[1]);
-      if (overlap > 0.0) f[1] = model->contact_force(overlap, -factor * velocity[1]);
-      return f;
-    };
-  }
-  if (run.settings.thin_film == ThinFilm::remove) {
-    const double thin = run.settings.thin_film_gap * run.spec.numerics.spacing;
-    auto body = std::make_shared<const RingedSphere>(run.spec);
-    // the local gap: the vertical one under the smooth sphere; with rings the distances to the body
-    // and to the mid-plane added (under a ring's flank the vertical gap overstates the gap)
-    const bool rings = run.spec.ring_radius > 0.0;
-    system.keep_fluid = [outer = system.keep_fluid, body, thin, thin_removed, rings](
-                            const Vec<2>& x, const std::vector<RigidBody<2>>& bodies) {
-      if (!outer(x, bodies)) return false;
-      const double dz = bodies[0].displacement[1];
-      const double gap = rings ? std::min(body->surface_height(x[0], dz), body->signed_distance(x, dz) + x[1])
-                               : body->surface_height(x[0], dz);
-      if (gap > thin) return true;
-      ++*thin_removed;
-      return false;
-    };
-  }
-}
-
 /// The solver of the plan; the set-up's own exceptions become InputError (it refuses the plan)
 /// and NumericalError (the initial state is not finite).
 template <int D>
 Solver<D> build_solver(const SphRun& run, const std::shared_ptr<long>& thin_removed) {
   try {
     if constexpr (D == 3) {
-      return Solver<D>(sphere_gap_3d(run.spec3));
+      if (!run.rough_pair()) return Solver<D>(sphere_gap_3d(run.spec3));
+      System<3> system = rough_sphere_pair_3d(run.pair3);
+      add_collision_physics(run, system, thin_removed);
+      return Solver<D>(std::move(system));
     } else {
       System<2> system = sphere_gap(run.spec);
       add_collision_physics(run, system, thin_removed);
@@ -127,11 +88,12 @@ double max_fluid_pressure(const Solver<D>& s) {
 }
 
 /// The mean pressure of the fluid within `radius` of the axis (0 when none is there).
-double centre_pressure(const Solver<2>& s, double radius) {
+template <int D>
+double centre_pressure(const Solver<D>& s, double radius) {
   double sum = 0.0;
   int n = 0;
   for (std::size_t i = 0; i < s.fluid_count(); ++i) {
-    if (s.position(i)[0] < radius) {
+    if (s.position(i).template head<D - 1>().norm() < radius) {
       sum += s.pressure(i);
       ++n;
     }
@@ -144,13 +106,13 @@ template <int D>
 BodyRow body_row(const SphRun& run, const Solver<D>& s) {
   constexpr int axis = D - 1;
   constexpr double quarters = D == 3 ? 4.0 : 1.0;
-  const double H_factor = run.sphere_sphere ? 2.0 : 1.0;
   const double r_star = run.sphere_sphere ? 0.5 * run.spec.radius : run.spec.radius;
   const RigidBody<D>& sphere = s.body(0);
+  const PairMotion motion = pair_motion(run, s.system().bodies);
   BodyRow row;
   row.t = s.time();
-  row.gap = H_factor * (run.spec.gap + sphere.displacement[axis]);
-  row.approach_speed = -H_factor * sphere.velocity[axis];
+  row.gap = motion.gap;
+  row.approach_speed = -motion.rate;
   const double h_c = row.gap + run.spec.domain_radius * run.spec.domain_radius / (2.0 * r_star);
   const double cut = row.gap < h_c ? 1.0 - row.gap / h_c : 0.0;
   row.force_sph = quarters * sphere.fluid_force[axis];
@@ -192,7 +154,7 @@ template <int D>
 void write_due_frames(const SphRun& run, const std::filesystem::path& folder, const Solver<D>& s, std::size_t& next,
                       bool all_left = false) {
   static const io::RowSchema<FrameRow> schema = {
-      {"r", "m", "radial position (3D: x)", &FrameRow::r},
+      {"r", "m", "radial position (3D: s = (x + y) / sqrt 2 in the section x = y)", &FrameRow::r},
       {"z", "m", "axial position above the mid-plane or plane", &FrameRow::z},
       {"pressure", "Pa", "gauge pressure (boundary particles: the wall's extrapolated pressure)", &FrameRow::pressure},
       {"owner", "-", "-1 fluid, else the body (0 the sphere, 1 the plane)", &FrameRow::owner}};
@@ -200,9 +162,15 @@ void write_due_frames(const SphRun& run, const std::filesystem::path& folder, co
     std::vector<FrameRow> rows;
     rows.reserve(s.particle_count());
     for (std::size_t i = 0; i < s.particle_count(); ++i) {
-      rows.push_back({s.position(i)[0], s.position(i)[D - 1], s.pressure(i), static_cast<double>(s.owner(i))});
+      const Vec<D>& x = s.position(i);
+      double r = x[0];
+      if constexpr (D == 3) {  // the diagonal section x = y, which holds asperities of both grids
+        if (std::abs(x[0] - x[1]) / std::numbers::sqrt2 >= 0.75 * run.spec.numerics.spacing) continue;
+        r = (x[0] + x[1]) / std::numbers::sqrt2;
+      }
+      rows.push_back({r, x[D - 1], s.pressure(i), static_cast<double>(s.owner(i))});
     }
-    const double gap = gap_factor(run) * (run.spec.gap + s.body(0).displacement[D - 1]);
+    const double gap = pair_motion(run, s.system().bodies).gap;
     const nlohmann::json meta = {
         {"t", s.time()}, {"gap", gap}, {"frame", next}, {"spacing", run.spec.numerics.spacing}};
     io::write_table((folder / fmt::format("frame_{}.csv", next)).string(), io::row_table(rows, schema, meta));
@@ -219,29 +187,6 @@ void snapshot(const std::filesystem::path& folder, const Solver<D>& s,
   snapshots.emplace_back(s.time(), name);
 }
 
-/// Fails the run if a fluid particle within the domain radius (where the walls are) is inside a
-/// wall deeper than half a spacing: in the sphere and its rings (r-z), or below the plane of a
-/// sphere-plane run (the mid-plane is a mirror: nothing crosses it).
-void check_penetration(const SphRun& run, const RingedSphere& body, const Solver<2>& s) {
-  const double dx = run.spec.numerics.spacing, dz = s.body(0).displacement[1];
-  for (std::size_t i = 0; i < s.fluid_count(); ++i) {
-    const Vec<2>& x = s.position(i);
-    if (x[0] > run.spec.domain_radius) continue;  // the outflow past the walls' edge, removed at R_d + 3h
-    const double into_sphere = -body.signed_distance(x, dz), into_plane = run.sphere_sphere ? 0.0 : -x[1];
-    const double depth = std::max(into_sphere, into_plane);
-    if (depth > 0.5 * dx) {
-      throw NumericalError(fmt::format(
-          "SPH: fluid particle {} at (r, z) = ({:.4g}, {:.4g}) um is {:.3g} um inside the {} at t = {:.6g} s (gap "
-          "{:.4g} um, step {}): the fluid's pressure did not keep it out of the wall, so the run has no e; raise "
-          "sph.c0_factor (now {}) or use a finer sph.spacing",
-          i, 1e6 * x[0], 1e6 * x[1], 1e6 * depth, into_sphere >= into_plane ? "sphere" : "plane", s.time(),
-          1e6 * gap_factor(run) * (run.spec.gap + s.body(0).displacement[1]), s.statistics().steps,
-          run.settings.c0_factor));
-    }
-  }
-}
-void check_penetration(const SphRun&, const RingedSphere&, const Solver<3>&) {}  // 3D: approach, far from contact
-
 /// Steps to the end time, recording every tenth of an output interval and snapshotting every
 /// interval, until the gap reaches the stop gap or a free sphere stops. Returns what stopped it.
 template <int D>
@@ -250,7 +195,7 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
                     std::size_t& next_frame, const RunProgress& progress) {
   constexpr int axis = D - 1;
   const double start_gap = run.spec.gap;
-  const RingedSphere body(run.spec);
+  const WallCheck<D> check_walls(run);
   double next_row = run.output_interval / 10.0, next_snapshot = run.output_interval;
   while (solver.time() < run.end_time) {
     try {
@@ -258,7 +203,7 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
     } catch (const std::runtime_error& e) {
       throw NumericalError(fmt::format("SPH after {} steps: {}", solver.statistics().steps, e.what()));
     }
-    check_penetration(run, body, solver);
+    check_walls(solver);
     const double g = run.spec.gap + solver.body(0).displacement[axis];
     if (solver.time() >= next_row) {
       rows.push_back(body_row(run, solver));
@@ -280,34 +225,34 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
 /// The collision stage: steps from film contact through solid contact and rebound until the gap
 /// is back at h0 (rebound: e from the separation speed there, interpolated between the steps
 /// around it), the separation arrests (the relative speed below 1e-3 v0 after it exceeded it:
-/// agglomerated) or end_time (agglomerated). Records rows and snapshots as advance() does.
-std::string advance_collision(const SphRun& run, const std::filesystem::path& folder, Solver<2>& solver,
+/// agglomerated) or end_time (agglomerated). Records rows and snapshots as advance() does, and
+/// for the 3D rough pair its flow sections.
+template <int D>
+std::string advance_collision(const SphRun& run, const std::filesystem::path& folder, Solver<D>& solver,
                               std::vector<BodyRow>& rows, std::vector<std::pair<double, std::string>>& snapshots,
                               std::size_t& next_frame, const RunProgress& progress, CollisionReadout& out) {
-  const double factor = gap_factor(run), h0 = run.c.liquid.film_thickness, v0 = run.v0;
+  const double h0 = run.c.liquid.film_thickness, v0 = run.v0, reach = tip_reach(run);
   const double arrest = 1e-3 * v0;
   const bool instantaneous = run.c.model.contact == ContactLaw::instantaneous;
-  const RingedSphere body(run.spec);
-  auto gap_now = [&] { return factor * (run.spec.gap + solver.body(0).displacement[1]); };
-  auto separation_speed = [&] { return factor * solver.body(0).velocity[1]; };
+  const WallCheck<D> check_walls(run);
+  FlowSections flow(run, folder);
+  auto motion = [&] { return pair_motion(run, solver.system().bodies); };
   double next_row = run.output_interval / 10.0, next_snapshot = run.output_interval, shown = 0.0;
   bool separating = false;
-  out.closest_gap = gap_now();
+  out.closest_gap = motion().gap;
   out.peak_pressure = -std::numeric_limits<double>::infinity();
   while (solver.time() < run.end_time) {
-    const double t_before = solver.time(), h_before = gap_now(), v_before = separation_speed();
+    const double t_before = solver.time();
+    const PairMotion before = motion();
     try {
       solver.step(run.end_time);
     } catch (const std::runtime_error& e) {
       throw NumericalError(fmt::format("SPH after {} steps: {}", solver.statistics().steps, e.what()));
     }
-    check_penetration(run, body, solver);
-    const double h = gap_now();
-    if (instantaneous && contact_gap(run, solver.body(0).displacement[1]) <= 0.0 && separation_speed() < 0.0) {
-      const Vec<2> v = solver.body(0).velocity;
-      solver.set_body_velocity(0, Vec<2>(0.0, -run.c.restitution_dry * v[1]));
-    }
-    const double v_sep = separation_speed(), p_max = max_fluid_pressure(solver);
+    check_walls(solver);
+    if (instantaneous && motion().gap <= reach && motion().rate < 0.0) instantaneous_rebound(run, solver);
+    const PairMotion now = motion();
+    const double h = now.gap, v_sep = now.rate, p_max = max_fluid_pressure(solver);
     out.peak_centre_pressure =
         std::max(out.peak_centre_pressure, centre_pressure(solver, 2.0 * run.spec.numerics.spacing));
     if (p_max > out.peak_pressure) {
@@ -315,10 +260,13 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       out.peak_pressure_gap = h;
       out.peak_pressure_time = solver.time();
     }
-    const double contact = contact_gap(run, solver.body(0).displacement[1]);
+    const double contact = h - reach;
     out.closest_gap = std::min(out.closest_gap, h);
     out.max_overlap = std::max(out.max_overlap, -contact);
     if (contact < 0.0) out.contact_duration += solver.time() - t_before;
+    if constexpr (D == 3) {
+      if (!separating) flow.observe(solver, h);
+    }
     if (solver.time() >= next_row) {
       rows.push_back(body_row(run, solver));
       next_row += run.output_interval / 10.0;
@@ -335,13 +283,18 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
     shown = std::max(shown, std::min(done, 1.0));
     if (progress) progress(static_cast<std::size_t>(1000.0 * shown), 1000);
     if (separating && h >= h0) {
-      const double w = (h0 - h_before) / (h - h_before);
-      out.e = (v_before + w * (v_sep - v_before)) / v0;
+      const double w = (h0 - before.gap) / (h - before.gap);
+      out.e = (before.rate + w * (v_sep - before.rate)) / v0;
       out.rebound = true;
+      flow.plot();
       return "film exit";
     }
-    if (separating && v_sep <= arrest) return "arrest";
+    if (separating && v_sep <= arrest) {
+      flow.plot();
+      return "arrest";
+    }
   }
+  flow.plot();
   return "end_time";
 }
 
@@ -477,6 +430,13 @@ nlohmann::json matched_references(const SphRun& run, const CollisionReadout& o) 
             "constant h_min = the SPH's thin-film gap, and the cavitation effect at the SPH's floor", thin);
     }
   }
+  if (tip_reach(run) > 0.0) {
+    Case tips = base;
+    tips.model.min_separation = MinSeparation::constant;
+    tips.model.roughness = tip_reach(run);
+    solve("constant_at_tip_contact", "constant h_min = the surface gap at which the rings' or asperities' tips touch",
+          tips);
+  }
   Case none = base;
   none.model.min_separation = MinSeparation::constant;
   none.model.roughness = 1e-9;
@@ -521,13 +481,11 @@ CollisionRunResult run_in(const SphRun& run, const std::filesystem::path& folder
   std::size_t next_frame = 0;
   r.rows.push_back(body_row(run, solver));
   snapshot(folder, solver, snapshots);
-  if constexpr (D == 2) {
-    if (collision_stage(run)) {
-      CollisionReadout o;
-      r.stopped_by = advance_collision(run, folder, solver, r.rows, snapshots, next_frame, progress, o);
-      o.removed_thin_film = static_cast<double>(*thin_removed);
-      r.collision = o;
-    }
+  if (collision_stage(run)) {
+    CollisionReadout o;
+    r.stopped_by = advance_collision(run, folder, solver, r.rows, snapshots, next_frame, progress, o);
+    o.removed_thin_film = static_cast<double>(*thin_removed);
+    r.collision = o;
   }
   if (!r.collision) r.stopped_by = advance(run, folder, solver, r.rows, snapshots, next_frame, progress);
   r.rows.push_back(body_row(run, solver));

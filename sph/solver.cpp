@@ -14,6 +14,21 @@ namespace pendular::sph {
 
 namespace {
 
+/// The adjugate adj(M) = det(M) M^-1, finite for a singular M.
+template <int D>
+Eigen::Matrix<double, D, D> adjugate(const Eigen::Matrix<double, D, D>& M) {
+  Eigen::Matrix<double, D, D> adj;
+  if constexpr (D == 2) {
+    adj << M(1, 1), -M(0, 1), -M(1, 0), M(0, 0);
+  } else {
+    const Eigen::Vector3d r0 = M.row(0).transpose(), r1 = M.row(1).transpose(), r2 = M.row(2).transpose();
+    adj.col(0) = r1.cross(r2);
+    adj.col(1) = r2.cross(r0);
+    adj.col(2) = r0.cross(r1);
+  }
+  return adj;
+}
+
 /// Bonet-Lok inverse of the moment matrix, blended towards the identity where the matrix is
 /// nearly singular (a particle with few neighbours): L = adj(M) / (det + max(a - det, 0)) +
 /// (1 - w) I, w = det / (det + max(a - det, 0)), a = 0.1 (the regularisation of SPHinXsys's
@@ -25,7 +40,10 @@ Eigen::Matrix<double, D, D> regularised_inverse(const Eigen::Matrix<double, D, D
   const double denominator = det + std::max(a - det, 0.0);
   if (!(denominator > 0.0)) return Eigen::Matrix<double, D, D>::Identity();
   const double w = det / denominator;
-  return w * M.inverse() + (1.0 - w) * Eigen::Matrix<double, D, D>::Identity();
+  if (det > 1e-6 * a) return w * M.inverse() + (1.0 - w) * Eigen::Matrix<double, D, D>::Identity();
+  // nearly singular (a particle whose neighbours lie on a line or a plane): w M^-1 = adj(M) / denominator,
+  // the same value without the overflow of M^-1 (0 x inf) as det -> 0
+  return adjugate<D>(M) / denominator + (1.0 - w) * Eigen::Matrix<double, D, D>::Identity();
 }
 
 std::string fmt_time(const std::string& what, double t, long steps) {
@@ -210,8 +228,7 @@ void Solver<D>::remove_and_reflect() {
 
 template <int D>
 void Solver<D>::build_neighbours() {
-  remove_and_reflect();
-  if (nf_ == 0) throw std::runtime_error("every fluid particle has left the domain");
+  remove_and_reflect();  // all the fluid may have left (a film squeezed out): the bodies then move on their own
   const double h = s_.smoothing_length();
   const double radius = 2.0 * h * (1.0 + s_.numerics.skin);
   // ghosts: every point within `radius` of a mirror, mirrored (also ghosts of ghosts: corners)
@@ -331,6 +348,7 @@ void Solver<D>::evaluate(double t) {
   for (RigidBody<D>& b : s_.bodies) {
     if (b.contact && b.is_free()) b.contact_force = b.contact(b.displacement, b.velocity);
   }
+  if (s_.pair_contact) s_.pair_contact(s_.bodies);
   for (std::size_t i = 0; i < n_real_; ++i) {
     const double ring = rz ? 2.0 * std::numbers::pi * x_[i][0] : 1.0;
     w_[i] = rz ? x_[i][0] : 1.0;
@@ -428,7 +446,8 @@ void Solver<D>::first_pass() {
     grad_rho_[a] = L * g_rho;
     div_[a] = (L * G).trace() + (rz ? u_[a][0] / x_[a][0] : 0.0);
     correction_[a] = L;
-    laplacian_scale_[a] = normalise ? D / second_moment : 1.0;
+    // a particle with no neighbour in its support (one left alone in an opening void) has no Laplacian to scale
+    laplacian_scale_[a] = normalise && second_moment > 0.0 ? D / second_moment : 1.0;
   }
 }
 

@@ -196,7 +196,11 @@ struct StudyContext {
 };
 
 void write_plots(const std::filesystem::path& folder, const StudyResult& r, const StudyContext& ctx) {
-  const std::vector<std::string>& frame_folders = ctx.frame_folders;
+  // the runs that wrote all five frames (a failed run wrote fewer)
+  std::vector<std::string> frame_folders;
+  for (const std::string& f : ctx.frame_folders) {
+    if (std::filesystem::exists(folder / f / "frame_4.csv")) frame_folders.push_back(f);
+  }
   // e against the spacing per series, with each series' first-order extrapolation (none without a finite e)
   const bool any_e =
       std::any_of(r.rows.begin(), r.rows.end(), [](const StudyRow& row) { return std::isfinite(row.e); });
@@ -255,6 +259,8 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
   // pressure fields at five moments for two resolutions (rows), particles coloured by pressure
   if (frame_folders.empty()) return;
   const double zoom = ctx.zoom, film = ctx.film_thickness;
+  // the lower half is the mirror image of the upper, except in the 3D interlocking pair (both computed)
+  const bool mirrored = ctx.sph_json.value("alignment", nlohmann::json()) != "interlocking";
   std::ofstream gp(folder / "sph_fields.gp");
   gp << "# pressure fields at five moments of the collision, coarse (top) and fine (bottom); the mirror image\n"
         "# below z = 0 is the other sphere's half. Written by pendular sph-study\n"
@@ -263,8 +269,10 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
      << 260 * frame_folders.size() + 60 << "\nset encoding utf8\nset output 'sph_fields.png'\n"
      << fmt::format("set multiplot layout {},5\nset palette rgbformulae 33,13,10\nset cblabel 'p [MPa]'\n",
                     frame_folders.size())
-     << fmt::format("set xrange [0:{}]\nset yrange [{}:{}]\nset xlabel 'r [µm]'\nset ylabel 'z [µm]'\nunset key\n",
-                    1e6 * zoom, -0.6e6 * film, 0.6e6 * film)
+     << fmt::format(
+            "set xrange [0:{}]\nset yrange [{}:{}]\nset xlabel 'r (3D: s along x = y) [µm]'\nset ylabel 'z "
+            "[µm]'\nunset key\n",
+            1e6 * zoom, -0.6e6 * film, 0.6e6 * film)
      << fmt::format("set cbrange [0:{}]\n", 1e-6 * frames_peak_pressure(folder, frame_folders));
   for (const std::string& f : frame_folders) {
     for (int k = 0; k < 5; ++k) {
@@ -275,13 +283,16 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
         title = fmt::format("dx = {:.3g} um, t = {:.3f} ms, gap = {:.3g} um", 1e6 * t.metadata.value("spacing", 0.0),
                             1e3 * t.metadata.value("t", 0.0), 1e6 * t.metadata.value("gap", 0.0));
       }
-      gp << fmt::format(
-          "set title '{}'\n"
-          "plot '{}' using ($4 < 0 ? $1*1e6 : 1/0):($2*1e6):($3*1e-6) with points pt 7 ps 0.4 palette, "
-          "'' using ($4 < 0 ? $1*1e6 : 1/0):(-$2*1e6):($3*1e-6) with points pt 7 ps 0.4 palette, "
-          "'' using ($4 >= 0 ? $1*1e6 : 1/0):($2*1e6) with points pt 7 ps 0.3 lc rgb 'gray', "
-          "'' using ($4 >= 0 ? $1*1e6 : 1/0):(-$2*1e6) with points pt 7 ps 0.3 lc rgb 'gray'\n",
-          title, file);
+      gp << fmt::format("set title '{}'\n", title)
+         << fmt::format(
+                "plot '{}' using ($4 < 0 ? $1*1e6 : 1/0):($2*1e6):($3*1e-6) with points pt 7 ps 0.4 palette, "
+                "'' using ($4 >= 0 ? $1*1e6 : 1/0):($2*1e6) with points pt 7 ps 0.3 lc rgb 'gray'",
+                file);
+      if (mirrored) {
+        gp << ", '' using ($4 < 0 ? $1*1e6 : 1/0):(-$2*1e6):($3*1e-6) with points pt 7 ps 0.4 palette, "
+              "'' using ($4 >= 0 ? $1*1e6 : 1/0):(-$2*1e6) with points pt 7 ps 0.3 lc rgb 'gray'";
+      }
+      gp << "\n";
     }
   }
   gp << "unset multiplot\n";

@@ -98,6 +98,9 @@ struct System {
   /// Open boundary: fluid particles where this is true are held at p = 0 (rho = rho0), so the
   /// pressure vanishes at the edge of a truncated domain as the lubrication law assumes.
   std::function<bool(const Vec<D>&)> pressure_outlet;
+  /// Solid contact between free bodies (two free spheres): sets their contact_force from all the
+  /// bodies' states, after each body's own `contact`. Empty: none.
+  std::function<void(std::vector<RigidBody<D>>&)> pair_contact;
 
   // Particles, in any order (the solver puts the fluid first).
   std::vector<Vec<D>> x, v;

@@ -35,8 +35,9 @@ target_link_libraries(discrepancy_tests PRIVATE pendular_validation GTest::gtest
 target_compile_definitions(discrepancy_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(discrepancy_tests PROPERTIES LABELS discrepancy DISCOVERY_TIMEOUT 60)
 
-add_executable(sph_tests test_sph_operators.cpp test_sph_flows.cpp test_sph_collision.cpp)
+add_executable(sph_tests test_sph_operators.cpp test_sph_flows.cpp test_sph_collision.cpp test_sph_rough_pair.cpp)
 target_link_libraries(sph_tests PRIVATE pendular_sph_crosscheck GTest::gtest_main pendular_warnings)
+target_compile_definitions(sph_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # one OpenMP thread each: ctest -j2 already fills both cores, and spinning threads oversubscribed
 # made the SPH tests 5-10x slower
 gtest_discover_tests(sph_tests PROPERTIES LABELS sph ENVIRONMENT OMP_NUM_THREADS=1)

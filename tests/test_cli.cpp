@@ -449,6 +449,54 @@ TEST(Cli, SphCollisionGivesE) {
   EXPECT_NE(keep.out.find("inside the sphere"), std::string::npos) << keep.out;
 }
 
+// The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse
+// spacing with asperities it resolves (r_m = 60 um = 1.7 spacings; at r_m ~ dx the fluid passes
+// through them and the wall check fails the run): the spheres touch on the tips (the surface gap
+// reaches 2 r_m central, r_m interlocking) and rebound with e below e_dry; the flow sections are
+// drawn; the reference reports h_min at the tips' contact. Figures (36 um, C0 300 v0, k 10): e 0.658
+// central, 0.652 interlocking (a small domain holds little film).
+TEST(Cli, SphRoughPairCollision) {
+  for (const std::string alignment : {"central", "interlocking"}) {
+    const std::string folder =
+        (std::filesystem::temp_directory_path() / ("pendular_cli_sph_rough_" + alignment)).string();
+    std::filesystem::remove_all(folder);
+    const Result r = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
+                             "/cases/sph-rough-3d.toml --v0 0.288 --quiet --json --set sph.spacing=36e-6 "
+                             "--set sph.domain_radius=0.45e-3 --set sph.c0_factor=300 --set sph.density_scale=10 "
+                             "--set sph.asperity_radius=60e-6 --set sph.asperity_pitch=180e-6 --set sph.alignment=\"" +
+                             alignment + "\" --out " + folder,
+                         false);
+    ASSERT_EQ(r.status, 0) << alignment << "\n" << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["outcome"], "rebound") << alignment;
+    EXPECT_EQ(j["stopped_by"], "film exit") << alignment;
+    EXPECT_LT(j["e"].get<double>(), 0.66) << alignment;  // the film took energy: below e_dry ...
+    EXPECT_GT(j["e"].get<double>(), 0.3) << alignment;   // ... on this small domain not much
+    const double tips = (alignment == "central" ? 2.0 : 1.0) * 60e-6;
+    EXPECT_LT(j["closest_gap"].get<double>(), tips) << alignment;  // the tips touched
+    EXPECT_GT(j["max_overlap"].get<double>(), 0.0) << alignment;
+    EXPECT_EQ(j["sph"]["alignment"], alignment);
+    EXPECT_DOUBLE_EQ(j["reference"]["constant_at_tip_contact"]["roughness"].get<double>(), tips);
+    for (const char* f : {"sph_flow.png", "flow_0_plan.csv", "flow_2_section.csv", "body.csv", "particles.pvd"}) {
+      EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(folder) / f)) << alignment << " " << f;
+    }
+  }
+  const std::string base = std::string("sph ") + PENDULAR_SOURCE_DIR + "/cases/sph-rough-3d.toml --v0 0.288 --quiet";
+  const std::string bad_folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_rough_bad").string();
+  std::filesystem::remove_all(bad_folder);
+  for (const auto& [set, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"sph.alignment=sideways", "sph.alignment"},
+           {"sph.geometry=sphere-sphere", "sph.alignment = \"central\" needs geometry"},
+           {"sph.spacing=30e-6 --set sph.asperity_radius=2e-5", "sph.asperity_radius = 2e-05"},  // below 0.75 spacings
+           {"sph.alignment=interlocking --set sph.asperity_pitch=8e-5", "sph.asperity_pitch = 8e-05"},
+           {"sph.stage=approach", "rough-plane-3d"}}) {
+    const Result bad = run(base + " --set " + set + " --out " + bad_folder);
+    EXPECT_EQ(bad.status, 2) << set << "\n" << bad.out;
+    EXPECT_NE(bad.out.find(needle), std::string::npos) << set << "\n" << bad.out;
+    EXPECT_FALSE(std::filesystem::exists(bad_folder)) << set;
+  }
+}
+
 // `pendular sph-study`: two spacings, the table, the extrapolation and the plots.
 TEST(Cli, SphStudy) {
   const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_study").string();
