@@ -41,6 +41,7 @@ template PairMotion pair_motion<2>(const SphRun&, const std::vector<RigidBody<2>
 template PairMotion pair_motion<3>(const SphRun&, const std::vector<RigidBody<3>>&);
 
 void add_collision_physics(const SphRun& run, System<2>& system, const std::shared_ptr<long>& thin_removed) {
+  if (run.settings.stage != SphStage::collision) return;
   if (traits(run.c.model.contact).has_contact_phase) {
     auto model = std::make_shared<const CollisionModel>(run.c, run.v0);
     const double reach = tip_reach(run), gap = run.spec.gap;
@@ -71,6 +72,7 @@ void add_collision_physics(const SphRun& run, System<2>& system, const std::shar
 }
 
 void add_collision_physics(const SphRun& run, System<3>& system, const std::shared_ptr<long>& thin_removed) {
+  if (run.settings.stage != SphStage::collision) return;
   if (traits(run.c.model.contact).has_contact_phase) {
     auto model = std::make_shared<const CollisionModel>(run.c, run.v0);
     const double reach = tip_reach(run);

@@ -32,7 +32,7 @@ double tip_reach(const SphRun& run);
 template <int D>
 PairMotion pair_motion(const SphRun& run, const std::vector<RigidBody<D>>& bodies);
 
-/// The collision stage's additions to the set-up: the case's solid contact (Hertz or
+/// The collision stage's additions to the set-up (none for an approach run): the case's solid contact (Hertz or
 /// Kuwabara-Kono through the reference's kernels, for the overlap of the tips and its rate; the
 /// instantaneous rebound is applied by instantaneous_rebound) and, with thin_film = "remove",
 /// the fluid in a local half gap below thin_film_gap spacings taken out (counted in
@@ -46,7 +46,8 @@ template <int D>
 void instantaneous_rebound(const SphRun& run, Solver<D>& solver);
 
 /// Fails the run (NumericalError, saying where and what to change) if a fluid particle within the
-/// domain radius (where the walls are) is deeper than half a spacing inside a wall: the sphere
+/// domain radius (where the walls are; the 3D pair's inside R_d - 2h, clear of the rim where the
+/// open boundary holds p = 0) is deeper than half a spacing inside a wall: the sphere
 /// and its rings or asperities, the plane of a sphere-plane run, the other sphere of the
 /// interlocking pair (a mirror lets nothing through). The 3D rough-plane approach is not checked
 /// (it stops far from contact).

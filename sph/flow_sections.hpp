@@ -6,8 +6,8 @@
 /// coloured by pressure in MPa, velocity arrows, walls grey):
 ///  - the plan: within 0.6 dx of the horizontal plane through the middle of the asperity layer
 ///    (central: half an asperity radius below the upper sphere's surface; interlocking: midway
-///    between the two surfaces, where both grids' asperities are cut), the channels between the
-///    asperities seen from above;
+///    between the two surfaces, which cuts both grids' asperities once the surface gap is below
+///    2 r_m), the channels between the asperities seen from above;
 ///  - the section: within 0.75 dx of the diagonal plane x = y (which holds asperities of both
 ///    grids in either alignment), the film seen from the side, s = (x + y) / sqrt 2.
 #include <filesystem>

@@ -53,7 +53,10 @@ Vec<3> AsperitySphere::normal(const Vec<3>& x, double dz) const {
   const Vec<3> from_centre = x - centre(dz);
   if (asperity_ > 0.0) {
     const Vec<3> from_asperity = x - nearest_asperity(x, dz);
-    if (from_asperity.norm() - asperity_ < from_centre.norm() - radius_) return from_asperity.normalized();
+    const bool at_centre = from_asperity.norm() < 1e-9 * asperity_;
+    if (!at_centre && from_asperity.norm() - asperity_ < from_centre.norm() - radius_) {
+      return from_asperity.normalized();
+    }
   }
   return from_centre.normalized();
 }

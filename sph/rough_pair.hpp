@@ -30,9 +30,11 @@ class AsperitySphere {
  public:
   AsperitySphere(double radius, double gap, int side, double asperity, double pitch, double offset);
   /// Signed distance of x from the surface of the sphere and its asperities (their union):
-  /// > 0 in the liquid, < 0 inside (there: the depth behind the nearer surface).
+  /// > 0 in the liquid, < 0 inside (there: minus the deeper of the two depths, a lower bound of
+  /// the union's).
   [[nodiscard]] double signed_distance(const Vec<3>& x, double dz) const;
-  /// The unit normal into the liquid of the surface nearer to x.
+  /// The unit normal into the liquid of the surface nearer to x (at an asperity's centre, where
+  /// every direction is as near, the sphere's).
   [[nodiscard]] Vec<3> normal(const Vec<3>& x, double dz) const;
   [[nodiscard]] double asperity_radius() const noexcept { return asperity_; }
   [[nodiscard]] double radius() const noexcept { return radius_; }
