@@ -151,3 +151,31 @@ TEST(SphRoughPair, ContactOnTheTips) {
 }
 
 }  // namespace
+
+namespace {
+
+// An approach-stage run gets none of the collision stage's physics: no solid contact and no
+// thin-film removal (the film is followed as it is until stop_gap).
+TEST(SphCollisionPhysics, NoneForTheApproachStage) {
+  const std::string file = std::string(PENDULAR_SOURCE_DIR) + "/cases/sph-seed.toml";
+  for (const char* stage : {"approach", "collision"}) {
+    std::vector<std::string> case_sets;
+    const SphSettings settings = read_sph_settings(
+        file, {"sph.spacing=21e-6", "sph.stop_gap=3", std::string("sph.stage=\"") + stage + "\""}, case_sets);
+    const Case c = load_case(CaseSource{file, std::nullopt, case_sets});
+    const SphRun run = plan(c, 0.205, settings);
+    System<2> system = sphere_gap(run.spec);
+    const bool had_keep = static_cast<bool>(system.keep_fluid);
+    const Vec<2> inside_thin_film(1e-6, 1e-6);  // on the axis, a micrometre above the mid-plane
+    add_collision_physics(run, system, std::make_shared<long>(0));
+    const bool collision = std::string(stage) == "collision";
+    EXPECT_EQ(static_cast<bool>(system.bodies[0].contact), collision) << stage;
+    ASSERT_EQ(static_cast<bool>(system.keep_fluid), had_keep) << stage;
+    // the thin film (the sphere moved to 5 um from the mid-plane, half a spacing is 10.5 um): removed
+    // in the collision stage, kept on the approach
+    system.bodies[0].displacement[1] = 5e-6 - run.spec.gap;
+    EXPECT_EQ(system.keep_fluid(inside_thin_film, system.bodies), !collision) << stage;
+  }
+}
+
+}  // namespace
