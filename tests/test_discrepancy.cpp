@@ -341,6 +341,72 @@ TEST(Discrepancy, EffectiveSigmaCoversTheBendOfEAtStc) {
   EXPECT_LT(sigma, 0.2);  // and no more than e itself reaches there
 }
 
+TEST(Discrepancy, PredictionNearStcIsTheMeanOverTheSpeedError) {
+  // 800 collisions with true speeds spread evenly over +-12 % of the critical speed (+-6 speed
+  // errors: a flat prior on the true speed across each point's error), measured with independent
+  // Gaussian errors in v0 and e (drawn here, unclipped, so that nothing but the speed error acts).
+  // Conditioned on a measured v0 within 1.5 errors below v0_c, e at the measured speed is 0 while the pairs,
+  // some faster than measured, rebound on average: predicted at the measured v0 those points sit
+  // high; predicted as the mean over their own v0 error (the points the workflow marks near the
+  // stick) they do not
+  Design d = read_design(design_path("clean"));
+  d.series.resize(1);
+  d.series[0].points = 800;
+  d.noise.viscosity_offset = d.noise.film_offset = 0.0;
+  std::vector<Measurement> points = synthesize(d);
+  const DataSet truth = make_data_set(points);
+  ModelSpec spec = baseline_spec(Baseline::glass_transition, truth);
+  std::vector<double> theta(spec.size(), 0.0);
+  theta[0] = std::log(d.series[0].collision.model.glass_transition_pressure);
+  // the speed below which the workflow reads e as 0 (bisection; a little above St_c's speed,
+  // 0.3476 m/s, where e first reaches readable_restitution)
+  double lo = 0.3, hi = 0.4;
+  for (int k = 0; k < 50; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (restitution(point_case(truth, 0, spec, theta), mid) == 0.0 ? lo : hi) = mid;
+  }
+  const double v0_c = hi;
+  const double v0_sigma = 0.02 * v0_c, e_sigma = 0.004;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> unit;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double v_true = v0_c * (0.88 + 0.24 * static_cast<double>(i) / static_cast<double>(points.size() - 1));
+    points[i].v0 = v_true + v0_sigma * unit(rng);
+    points[i].e = restitution(point_case(truth, i, spec, theta), v_true) + e_sigma * unit(rng);
+    points[i].v0_sigma = v0_sigma;
+    points[i].e_sigma = e_sigma;
+    points[i].e_error = ErrorModel::independent;
+  }
+  const DataSet data = make_data_set(points);
+  const std::vector<double> sigma = effective_sigmas(data, spec, theta);
+  ModelSpec marginal = spec;
+  marginal.speed_marginal = near_stick_points(data, spec, theta);
+  double at_measured = 0.0, over_error = 0.0;
+  int below = 0, near = 0;
+  for (std::size_t i = 0; i < data.points.size(); ++i) {
+    const double v0 = data.points[i].v0;
+    const bool straddles = std::abs(v0 - v0_c)<2.9 * v0_sigma, clear = std::abs(v0 - v0_c)> 3.1 * v0_sigma;
+    if (straddles) {
+      EXPECT_TRUE(marginal.speed_marginal[i]) << "v0 = " << v0;
+    }
+    if (clear) {
+      EXPECT_FALSE(marginal.speed_marginal[i]) << "v0 = " << v0;
+    }
+    near += marginal.speed_marginal[i] ? 1 : 0;
+    if (v0 >= v0_c || v0 < v0_c - 1.5 * v0_sigma) continue;
+    ++below;
+    at_measured += (data.points[i].e - predict(data, i, spec, theta)) / sigma[i];
+    over_error += (data.points[i].e - predict(data, i, marginal, theta)) / sigma[i];
+  }
+  ASSERT_GT(below, 50);
+  EXPECT_LT(near, 520);  // the marking is local: 3 speed errors either side of v0_c, half the points
+  // mean pulls of 92 points (seed 7): 0.41 at the measured v0, 0.04 over the error; SE 0.10
+  const double se = 1.0 / std::sqrt(static_cast<double>(below));  // of a mean pull of unit spread
+  EXPECT_GT(at_measured / below, 3.0 * se);                       // e at the measured v0: biased high
+  EXPECT_NEAR(over_error / below, 0.0, 2.0 * se);                 // the mean over the error: not
+  EXPECT_LT(std::abs(over_error), 0.25 * at_measured);            // and by far the smaller
+}
+
 TEST(Discrepancy, EffectiveSigmaIsTheSpreadOfTheResiduals) {
   // 400 collisions at one speed on the steep part of e(v0) (no offsets): the residual e - f(v0)
   // at the measured v0, divided by the noise model's sigma (with the covariance of e = v_f / v0

@@ -160,7 +160,8 @@ struct DiscrepancyResult {
   std::optional<double> gap_after_first;                    ///< with a pair named: the held-out gap of the first alone
   std::vector<double> gap_before_series, gap_after_series;  ///< per series
   std::vector<double> sigma;                                ///< per point
-  std::vector<double> St;                                   ///< per point, nominal
+  std::vector<bool> near_stick;  ///< per point: predicted as the mean over its v0 error (ModelSpec::speed_marginal)
+  std::vector<double> St;        ///< per point, nominal
 };
 
 /// The (1 - a) quantile of max(0, max_j 2 z^T u_j - |u_j|^2) over z ~ N(0, I) (the u_j already

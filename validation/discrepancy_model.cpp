@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+#include <utility>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <gsl/gsl_integration.h>
 
 #include "reference/closed_form.hpp"
 #include "reference/reference_solver.hpp"
@@ -211,8 +216,56 @@ double restitution(const Case& c, double v0) {
   return camera_reading(closed_form ? solve_closed_form(c, v0).e : solve_reference(c, v0).e);
 }
 
+namespace {
+
+/// Gauss-Hermite nodes and weights for E[g(V)], V ~ N(0, 1): GSL's fixed rule for the weight
+/// exp(-x^2), rescaled (x -> sqrt 2 x, w -> w / sqrt pi). Seven nodes (the outermost at 3.75).
+struct StandardNormalRule {
+  std::vector<double> x, w;
+  StandardNormalRule() {
+    const std::unique_ptr<gsl_integration_fixed_workspace, decltype(&gsl_integration_fixed_free)> rule(
+        gsl_integration_fixed_alloc(gsl_integration_fixed_hermite, 7, 0.0, 1.0, 0.0, 0.0), gsl_integration_fixed_free);
+    if (!rule) throw std::runtime_error("gsl_integration_fixed_alloc failed");
+    const double* nodes = gsl_integration_fixed_nodes(rule.get());
+    const double* weights = gsl_integration_fixed_weights(rule.get());
+    std::vector<std::pair<double, double>> rows;  // ascending in x, as speed_spread needs
+    for (std::size_t k = 0; k < gsl_integration_fixed_n(rule.get()); ++k) {
+      rows.emplace_back(std::sqrt(2.0) * nodes[k], weights[k] / std::sqrt(std::numbers::pi));
+    }
+    std::sort(rows.begin(), rows.end());
+    for (const auto& [node, weight] : rows) {
+      x.push_back(node);
+      w.push_back(weight);
+    }
+  }
+};
+
+}  // namespace
+
+SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
+  static const StandardNormalRule rule;
+  // from the fastest node down: once a node sticks, the slower ones stick too (the forces that
+  // hold a pair do not weaken as it slows), and their solves, the costliest near St_c (a stick
+  // is followed to its time limit by the reference solver), are skipped
+  std::vector<double> f(rule.x.size(), 0.0);
+  for (std::size_t k = f.size(); k-- > 0;) {
+    f[k] = restitution(c, std::max(v0 + v0_sigma * rule.x[k], 1e-3 * v0));
+    if (f[k] == 0.0) break;
+  }
+  SpeedSpread s;
+  for (std::size_t k = 0; k < f.size(); ++k) s.mean += rule.w[k] * f[k];
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    s.variance += rule.w[k] * (f[k] - s.mean) * (f[k] - s.mean);
+    s.covariance += rule.w[k] * (f[k] - s.mean) * v0_sigma * rule.x[k];
+  }
+  return s;
+}
+
 double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta) {
-  return restitution(point_case(data, i, spec, theta), data.points.at(i).v0);
+  const Measurement& m = data.points.at(i);
+  const Case c = point_case(data, i, spec, theta);
+  if (i < spec.speed_marginal.size() && spec.speed_marginal[i]) return speed_spread(c, m.v0, m.v0_sigma).mean;
+  return restitution(c, m.v0);
 }
 
 }  // namespace pendular::validation

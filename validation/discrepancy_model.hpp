@@ -64,6 +64,10 @@ struct ModelSpec {
   std::vector<const Candidate*> effects;  ///< the candidates added (none, one, or a second after one)
   std::size_t series_count = 0;
   double rtol = 1e-9;  ///< of the reference solver (synthetic truth uses 1e-12)
+  /// Per point: predicted as the mean of e over the point's own v0 error (speed_spread) instead
+  /// of e at the measured v0. Set once from the baseline for the points near a stick (empty:
+  /// none); every model built on the baseline inherits it, so all are compared alike.
+  std::vector<bool> speed_marginal;
 
   [[nodiscard]] std::size_t baseline_count() const { return baseline == Baseline::glass_transition ? 1 : class_count; }
   /// The strength of effect j (default: the one added last).
@@ -98,7 +102,20 @@ double camera_reading(double e);
 /// reference solver otherwise).
 double restitution(const Case& c, double v0);
 
-/// e of point i at its measured v0 by the same rule.
+/// How e(v0) moves over a point's own v0 error, without linearising it: the mean and variance of
+/// f(V) and its covariance with V for V ~ N(v0, v0_sigma^2), by seven-node Gauss-Hermite
+/// quadrature (GSL's fixed rule; exact for polynomials to degree 13). Where e(v0) is straight
+/// over +-3 v0_sigma they are f(v0), f'^2 v0_sigma^2 and f' v0_sigma^2; near St_c, where e(v0)
+/// bends from 0 within the point's error, they are the real ones (the linearised slope can be 0
+/// just below St_c and collapse the error to e_sigma, and e at the measured v0 be a stick while
+/// the pair at the speeds the point's error allows rebounds on average).
+struct SpeedSpread {
+  double mean = 0.0, variance = 0.0, covariance = 0.0;
+};
+SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma);
+
+/// e of point i as the model predicts it: at its measured v0 by the same rule, or where
+/// spec.speed_marginal says so, the mean over the point's v0 error (speed_spread).
 double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta);
 
 }  // namespace pendular::validation

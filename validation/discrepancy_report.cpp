@@ -144,6 +144,15 @@ std::string data_section(const DataSet& data, const nlohmann::json& j) {
       data.points.size(), data.series.size(), j["provenance"]["data"].get<std::string>(),
       j["provenance"]["data_sha256"].get<std::string>(), j["provenance"]["settings"]["viscosity_offset"].dump(),
       j["provenance"]["settings"]["film_offset"].dump());
+  int near = 0;
+  for (const auto& p : j["points"]) near += p["near_stick"].get<bool>() ? 1 : 0;
+  if (near > 0) {
+    md += fmt::format(
+        "{} point{} near a stick (the speeds within 3 v0_sigma straddle the baseline's St_c): every model predicts {} "
+        "as the mean of e over the point's own v0 error (seven-node Gauss-Hermite), "
+        "the rest at the measured v0.\n",
+        near, near == 1 ? " lies" : "s lie", near == 1 ? "it" : "them");
+  }
   return md;
 }
 
@@ -368,6 +377,7 @@ nlohmann::json points_json(const DataSet& data, const DiscrepancyResult& r) {
                       {"St", r.St[i]},
                       {"e", m.e},
                       {"sigma", r.sigma[i]},
+                      {"near_stick", i < r.near_stick.size() && r.near_stick[i]},
                       {"e_baseline", r.baseline.e_model[i]},
                       {"e_final", r.final_model ? nlohmann::json(r.final_model->e_model[i]) : nlohmann::json()}});
   }

@@ -5,13 +5,11 @@
 #include <limits>
 #include <exception>
 #include <memory>
-#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 #include <gsl/gsl_blas.h>
-#include <gsl/gsl_integration.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
 #include "pendular/errors.hpp"
@@ -132,54 +130,6 @@ std::string to_string(FitStop s) {
   return "unknown";
 }
 
-namespace {
-
-/// Gauss-Hermite nodes and weights for E[g(V)], V ~ N(0, 1): GSL's fixed rule for the weight
-/// exp(-x^2), rescaled (x -> sqrt 2 x, w -> w / sqrt pi). Seven nodes: exact for polynomials to
-/// degree 13, so on a straight e(v0) the spread below is the linearised one to rounding.
-struct StandardNormalRule {
-  std::vector<double> x, w;
-  StandardNormalRule() {
-    const std::unique_ptr<gsl_integration_fixed_workspace, decltype(&gsl_integration_fixed_free)> rule(
-        gsl_integration_fixed_alloc(gsl_integration_fixed_hermite, 7, 0.0, 1.0, 0.0, 0.0), gsl_integration_fixed_free);
-    if (!rule) throw std::runtime_error("gsl_integration_fixed_alloc failed");
-    const double* nodes = gsl_integration_fixed_nodes(rule.get());
-    const double* weights = gsl_integration_fixed_weights(rule.get());
-    for (std::size_t k = 0; k < gsl_integration_fixed_n(rule.get()); ++k) {
-      x.push_back(std::sqrt(2.0) * nodes[k]);
-      w.push_back(weights[k] / std::sqrt(std::numbers::pi));
-    }
-  }
-};
-
-/// How e(v0) moves over a point's own v0 error, without linearising it: the variance of f(V)
-/// and its covariance with V for V ~ N(v0, v0_sigma^2), by quadrature. Where e(v0) is straight
-/// over +-3 v0_sigma they are f'^2 v0_sigma^2 and f' v0_sigma^2; near St_c, where e(v0) bends
-/// from 0 within the point's error, the spread is the real one (the linearised slope can be 0
-/// just below St_c and collapse the sigma to e_sigma).
-struct SpeedSpread {
-  double mean = 0.0, variance = 0.0, covariance = 0.0;
-};
-
-SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
-  static const StandardNormalRule rule;
-  std::vector<double> f(rule.x.size());
-  double mean = 0.0;
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    f[k] = restitution(c, std::max(v0 + v0_sigma * rule.x[k], 1e-3 * v0));
-    mean += rule.w[k] * f[k];
-  }
-  SpeedSpread s;
-  s.mean = mean;
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    s.variance += rule.w[k] * (f[k] - mean) * (f[k] - mean);
-    s.covariance += rule.w[k] * (f[k] - mean) * v0_sigma * rule.x[k];
-  }
-  return s;
-}
-
-}  // namespace
-
 std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta) {
   std::vector<double> sigma, positive;
   for (std::size_t i = 0; i < data.points.size(); ++i) {
@@ -209,6 +159,25 @@ std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec,
   return sigma;
 }
 
+/// Three standard errors: beyond them lie only the quadrature's outermost nodes (+-3.75, weight
+/// 5.5e-4 each), so a stick there moves a point's mean by under 1e-3 of its e, far below any
+/// tracking error.
+constexpr double near_stick_reach = 3.0;
+
+std::vector<bool> near_stick_points(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta) {
+  std::vector<bool> near(data.points.size(), false);
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    const Measurement& m = data.points[i];
+    if (std::isnan(m.v0_sigma) || m.v0_sigma <= 0.0) continue;
+    const Case c = point_case(data, i, spec, theta);
+    const double reach = near_stick_reach * m.v0_sigma;
+    const bool low_sticks = restitution(c, std::max(m.v0 - reach, 1e-3 * m.v0)) == 0.0;
+    const bool high_sticks = restitution(c, m.v0 + reach) == 0.0;
+    near[i] = low_sticks != high_sticks;
+  }
+  return near;
+}
+
 Eigen::MatrixXd whitened_jacobian(const DataSet& data, const ModelSpec& spec, const NoiseModel& noise,
                                   const std::vector<double>& sigma, const std::vector<double>& theta,
                                   const std::vector<double>& e_at_theta, const std::vector<bool>& used) {
@@ -216,24 +185,31 @@ Eigen::MatrixXd whitened_jacobian(const DataSet& data, const ModelSpec& spec, co
   const std::size_t S = spec.series_count;
   Eigen::MatrixXd J =
       Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n + 2 * S), static_cast<Eigen::Index>(spec.size()));
-  auto column = [&](std::vector<double> shifted, auto&& column_of_point) {
+  // forward differences; a point whose solve fails a step forward (a solver's step budget met
+  // at the edge of what it can finish) takes the backward difference instead
+  auto column = [&](const std::vector<std::size_t>& moved, auto&& column_of_point) {
+    std::vector<double> forward = theta, backward = theta;
+    for (std::size_t k : moved) {
+      forward[k] += jacobian_step;
+      backward[k] -= jacobian_step;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       if (!used[i]) continue;
-      const double de = predict(data, i, spec, shifted) - e_at_theta[i];
+      double de = 0.0;
+      try {
+        de = predict(data, i, spec, forward) - e_at_theta[i];
+      } catch (const NumericalError&) {
+        de = e_at_theta[i] - predict(data, i, spec, backward);
+      }
       J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column_of_point(i))) = de / jacobian_step / sigma[i];
     }
   };
-  for (std::size_t k = 0; k < spec.global_count(); ++k) {
-    auto shifted = theta;
-    shifted[k] += jacobian_step;
-    column(shifted, [k](std::size_t) { return k; });
-  }
+  for (std::size_t k = 0; k < spec.global_count(); ++k) column({k}, [k](std::size_t) { return k; });
   // every series' viscosity offset at once (each moves only its own points), then the films
   for (int which = 0; which < 2; ++which) {
-    auto shifted = theta;
-    for (std::size_t s = 0; s < S; ++s)
-      shifted[which == 0 ? spec.viscosity_index(s) : spec.film_index(s)] += jacobian_step;
-    column(shifted, [&](std::size_t i) {
+    std::vector<std::size_t> moved;
+    for (std::size_t s = 0; s < S; ++s) moved.push_back(which == 0 ? spec.viscosity_index(s) : spec.film_index(s));
+    column(moved, [&](std::size_t i) {
       const std::size_t s = data.series_of[i];
       return which == 0 ? spec.viscosity_index(s) : spec.film_index(s);
     });

@@ -8,7 +8,9 @@
 /// Noise model. A point's e = v_rebound / v0 is a ratio of two tracked speeds, so the error of
 /// the residual e - f(v0) at the measured v0 has the variance
 ///   sigma^2 = e_sigma^2 + (f' v0_sigma)^2 + 2 f' e v0_sigma^2 / v0,
-/// the last term the covariance of e's error with v0's (d e / d v0 = -e / v0 at fixed v_rebound).
+/// the last term the covariance of e's error with v0's (d e / d v0 = -e / v0 at fixed v_rebound);
+/// the slope terms are taken over the point's v0 error by quadrature (speed_spread), and the
+/// points near a stick are predicted as their mean over it (near_stick_points).
 /// Each series s carries offsets ln(mu_s/mu) and ln(h0_s/h0) with Gaussian priors of standard
 /// deviations `viscosity_offset` and `film_offset` (calibration errors of a lab's viscometer and
 /// film measurement), fitted with the rest.
@@ -28,6 +30,13 @@ struct NoiseModel {
 /// sigma per point (the formula above) with f' = de/dv0 of the model at theta; a point whose
 /// sigma is 0 (no e_sigma, flat e) gets the median of the others.
 std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta);
+
+/// The points whose prediction should be the mean over their own v0 error (ModelSpec::
+/// speed_marginal): those whose speeds within +-3 v0_sigma straddle the model's stick at theta
+/// (e read 0 at one end, above it at the other). Elsewhere e(v0) is smooth over the point's
+/// error and the mean is e at the measured v0 to O(f'' v0_sigma^2). A point without v0_sigma
+/// is never one.
+std::vector<bool> near_stick_points(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta);
 
 /// Why a fit's iteration ended: GSL's test met; no step lowered the cost (at the optimum); the
 /// last trial steps all failed to solve (boxed in, the small-step test met on rejected steps);
