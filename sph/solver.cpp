@@ -519,11 +519,14 @@ template <int D>
 void Solver<D>::choose_time_step() {
   const double h = s_.smoothing_length();
   const TaitEquation eos = s_.eos();
-  double c_max = 0.0, v_max = 0.0, a_max = 0.0;
+  // the sound speed of the largest pressure the fluid carries (c grows with p): a particle in the
+  // outlet has its pressure held at 0 whatever continuity does to its density, which therefore
+  // must not set the step (it drifted to 1.4 rho0 there, and the step to a third)
+  double p_max = s_.numerics.pressure_floor, v_max = 0.0, a_max = 0.0;
   bool finite = true;
   for (std::size_t a = 0; a < nf_; ++a) {
     finite = finite && std::isfinite(rho_[a]) && u_[a].allFinite() && acc_[a].allFinite() && std::isfinite(drho_[a]);
-    c_max = std::max(c_max, eos.sound_speed(rho_[a]));
+    p_max = std::max(p_max, p_[a]);
     v_max = std::max(v_max, u_[a].norm());
     a_max = std::max(a_max, acc_[a].norm());
   }
@@ -536,6 +539,7 @@ void Solver<D>::choose_time_step() {
     throw std::runtime_error(fmt_time("the fluid or body state is not finite", t_, stats_.steps));
   }
   const double nu = s_.fluid.viscosity / s_.fluid.density;
+  const double c_max = eos.sound_speed(eos.density(p_max));
   stats_.limit_acoustic = s_.numerics.cfl * h / (c_max + v_max);
   stats_.limit_viscous = s_.numerics.viscous_factor * (2.0 / D) * h * h / nu;
   stats_.limit_force = a_max > 0.0 ? s_.numerics.force_factor * std::sqrt(h / a_max) : 1e300;

@@ -39,7 +39,9 @@
 ///    tensile instability clumps them, and continuity drives a stretched particle's density to 0);
 ///  - time step dt = min(cfl h / (c_max + |v|_max), 0.125 (2/D) h^2 / nu, 0.25 sqrt(h / |a|_max)),
 ///    |a|_max over the fluid and the free bodies, with
-///    the local Tait sound speed, and a kick-drift-kick step with one evaluation per step.
+///    c_max the Tait sound speed at the largest fluid pressure of the last evaluation (an outlet
+///    particle's pressure is held at 0, whatever its density), and a kick-drift-kick step with
+///    one evaluation per step.
 /// Symmetry planes and the r-z axis are mirror ghosts; periodic axes use the minimum image.
 #include <cstddef>
 #include <vector>

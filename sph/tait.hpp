@@ -10,12 +10,16 @@
 namespace pendular::sph {
 
 struct TaitEquation {
-  double rho0;         ///< reference density [kg/m^3]
-  double c0;           ///< artificial speed of sound at rho0 [m/s]
-  double gamma = 7.0;  ///< Tait exponent [-]
+  double rho0;                          ///< reference density [kg/m^3]
+  double c0;                            ///< artificial speed of sound at rho0 [m/s]
+  static constexpr double gamma = 7.0;  ///< Tait exponent [-]
 
   [[nodiscard]] double stiffness() const noexcept { return rho0 * c0 * c0 / gamma; }
-  [[nodiscard]] double pressure(double rho) const noexcept { return stiffness() * (std::pow(rho / rho0, gamma) - 1.0); }
+  /// (rho / rho0)^7 by multiplications: evaluated for every particle every step.
+  [[nodiscard]] double pressure(double rho) const noexcept {
+    const double x = rho / rho0, x2 = x * x;
+    return stiffness() * (x2 * x2 * x2 * x - 1.0);
+  }
   /// The inverse; pressures at or below -B (infinite tension) map to a vanishing density floor.
   [[nodiscard]] double density(double p) const noexcept {
     const double s = 1.0 + p / stiffness();

@@ -440,6 +440,11 @@ TEST(Cli, SphCollisionGivesE) {
     EXPECT_TRUE(j["reference"].contains(model)) << model;
   }
   EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated");  // the incompressible film stops it
+  // at the film's exit the fluid carries almost no pressure, so the last step is the Courant limit
+  // 0.25 h / (C0 + |v|) at C0: an outlet particle's density, which continuity lets drift while
+  // its pressure is held at 0, must not set it (it did: 0.88 of the limit here, a third at 10 um)
+  const double courant_at_c0 = 0.25 * 1.3 * 28e-6 / (600.0 * 0.205);
+  EXPECT_GT(j["statistics"]["last_dt_limits"]["acoustic"].get<double>(), 0.97 * courant_at_c0);
   // the fluid entering a wall is detected and fails the run (exit 1) rather than giving an e
   const Result keep = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
                           "/cases/sph-seed.toml --v0 0.205 --quiet --set sph.spacing=28e-6 --set sph.thin_film=keep "
