@@ -1,10 +1,12 @@
 // Synthetic measured data: reproducible from its seed, noise as the tracking error model
 // says, the truth model's effects in the data, the file readable as measured data, bad designs
 // refused by name.
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -69,6 +71,47 @@ TEST(Synthesize, NoiseIsTheTrackingErrorModel) {
   EXPECT_LT(std::abs(mean), 3.0 * se);      // unbiased to 3 standard errors
   EXPECT_NEAR(std::sqrt(pulls), 1.0, 0.1);  // e_sigma is the scatter (400 draws: 3.5 % sd)
   EXPECT_NEAR(std::sqrt(v0_pulls), 1.0, 0.1);
+}
+
+TEST(Synthesize, IndependentErrorsAreDrawnApartFromV0) {
+  // e measured apart from v0 (noise.e_error = "independent"): e_true + N(0, e_sigma), its error
+  // uncorrelated with v0's (a tracked ratio's correlates, -e / sqrt(1 + e^2) ~ -0.5 here), a
+  // stuck pair read as 0, and the model named in the file's e_error column
+  const std::string noise = "seed = 3\n[noise]\ne_error = \"independent\"\ne_sigma = 0.02\n";
+  const std::string series = "[[series]]\nname = \"smooth\"\npreset = \"stainless-steel-smooth\"\n";
+  const Design d =
+      read_design(write_design("pendular_syn_independent.toml", noise + series + "v0 = [0.3, 0.3]\npoints = 400\n"));
+  const Design ratio = read_design(write_design("pendular_syn_ratio.toml", one_speed));
+  const double e_true = solve_reference(preset("stainless-steel-smooth"), 0.3).e;
+  auto moments = [&](const std::vector<Measurement>& rows) {
+    double mean = 0.0, pulls = 0.0, cov = 0.0, var_e = 0.0, var_v = 0.0;
+    for (const Measurement& m : rows) {
+      const double de = m.e - e_true, dv = m.v0 - 0.3;
+      mean += de / rows.size();
+      pulls += std::pow(de / m.e_sigma, 2) / rows.size();
+      cov += de * dv;
+      var_e += de * de;
+      var_v += dv * dv;
+    }
+    return std::array<double, 3>{mean, std::sqrt(pulls), cov / std::sqrt(var_e * var_v)};
+  };
+  const auto rows = synthesize(d);
+  const auto [mean, pull_spread, correlation] = moments(rows);
+  for (const Measurement& m : rows) {
+    EXPECT_EQ(m.e_error, ErrorModel::independent);
+    EXPECT_EQ(m.e_sigma, 0.02);
+  }
+  EXPECT_LT(std::abs(mean), 3.0 * 0.02 / std::sqrt(400.0));  // unbiased to 3 standard errors
+  EXPECT_NEAR(pull_spread, 1.0, 0.1);                        // 400 draws: 3.5 % sd
+  EXPECT_LT(std::abs(correlation), 0.15);                    // 3 / sqrt(400)
+  EXPECT_LT(moments(synthesize(ratio))[2], -0.3);            // the tracked ratio's does correlate
+  // below St_c (0.1 m/s at the preset's 9 MPa): no rebound seen, e = 0
+  const Design stick =
+      read_design(write_design("pendular_syn_stick.toml", noise + series + "v0 = [0.1, 0.1]\npoints = 5\n"));
+  for (const Measurement& m : synthesize(stick)) EXPECT_EQ(m.e, 0.0);
+  const std::string path = (std::filesystem::temp_directory_path() / "pendular_syn_independent.csv").string();
+  write_measurements(path, synthesize(stick), stick);
+  for (const Measurement& m : read_measurements(path)) EXPECT_EQ(m.e_error, ErrorModel::independent);
 }
 
 TEST(Synthesize, TheTruthModelsEffectsAndOffsetsAreInTheData) {
@@ -140,5 +183,9 @@ TEST(Synthesize, BadDesignsAreRefusedByName) {
   EXPECT_NE(error_of("[[series]]\nname = \"a\"\nv0 = [0.5, 0.1]\n").find("v0"), std::string::npos);
   EXPECT_NE(error_of("[[series]]\nname = \"a\"\nv0 = [0.1, 0.5]\npoints = 0\n").find("points"), std::string::npos);
   EXPECT_NE(error_of(std::string(one_speed) + "[truth.effects]\nmagic = 1\n").find("model.effects.magic"),
+            std::string::npos);
+  EXPECT_NE(error_of("[noise]\ne_error = \"both\"\n[[series]]\nname = \"a\"\nv0 = [0.1, 0.5]\n").find("noise.e_error"),
+            std::string::npos);
+  EXPECT_NE(error_of("[noise]\ne_sigma = 0\n[[series]]\nname = \"a\"\nv0 = [0.1, 0.5]\n").find("noise.e_sigma"),
             std::string::npos);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <random>
 
 #include <fmt/format.h>
@@ -65,10 +66,16 @@ NoiseDesign read_noise(const toml::table& file) {
         n.viscosity_offset = number(&node, "noise.viscosity_offset", 0.0);
       else if (k == "film_offset")
         n.film_offset = number(&node, "noise.film_offset", 0.0);
+      else if (k == "e_error") {
+        const std::optional<std::string> text = node.value<std::string>();
+        if (!text) throw InputError("design: noise.e_error must be a string: \"ratio\" or \"independent\"");
+        n.e_error = parse_error_model(*text, "design: noise.e_error");
+      } else if (k == "e_sigma")
+        n.e_sigma = number(&node, "noise.e_sigma", 0.0);
       else {
         throw InputError(
             fmt::format("design: noise.{} is not a known key; allowed: fps, sigma_x, window, "
-                        "viscosity_offset, film_offset",
+                        "viscosity_offset, film_offset, e_error, e_sigma",
                         k));
       }
     }
@@ -79,6 +86,8 @@ NoiseDesign read_noise(const toml::table& file) {
   require(n.viscosity_offset >= 0.0 && n.viscosity_offset < 0.3, "noise.viscosity_offset", n.viscosity_offset,
           "0 <= offset < 0.3 (relative)");
   require(n.film_offset >= 0.0 && n.film_offset < 0.3, "noise.film_offset", n.film_offset, "0 <= offset < 0.3");
+  require(std::isfinite(n.e_sigma) && n.e_sigma > 0.0 && n.e_sigma < 0.5, "noise.e_sigma", n.e_sigma,
+          "0 < e_sigma < 0.5");
   return n;
 }
 
@@ -200,10 +209,17 @@ std::vector<Measurement> synthesize(const Design& design,
       m.series = s.name;
       m.collision = reported;
       m.v0 = std::max(1e-6, v0 + sigma * gauss(rng));
-      const double vf = o.e * v0 + sigma * gauss(rng);
-      m.e = std::clamp(vf / m.v0, 0.0, 1.0);
       m.v0_sigma = sigma;
-      m.e_sigma = sigma * std::sqrt(1.0 + m.e * m.e) / m.v0;
+      m.e_error = design.noise.e_error;
+      if (m.e_error == ErrorModel::ratio) {
+        const double vf = o.e * v0 + sigma * gauss(rng);
+        m.e = std::clamp(vf / m.v0, 0.0, 1.0);
+        m.e_sigma = sigma * std::sqrt(1.0 + m.e * m.e) / m.v0;
+      } else {
+        const double noise = design.noise.e_sigma * gauss(rng);  // drawn for every row: one stream per seed
+        m.e = o.e > 0.0 ? std::min(o.e + noise, 1.0) : 0.0;
+        m.e_sigma = design.noise.e_sigma;
+      }
       rows.push_back(m);
       if (progress) progress(rows.size(), total);
     }
@@ -225,7 +241,9 @@ void write_measurements(const std::string& path, const std::vector<Measurement>&
                      {"window", design.noise.window},
                      {"speed_sigma", speed_sigma(design.noise)},
                      {"viscosity_offset", design.noise.viscosity_offset},
-                     {"film_offset", design.noise.film_offset}};
+                     {"film_offset", design.noise.film_offset},
+                     {"e_error", to_string(design.noise.e_error)},
+                     {"e_sigma", design.noise.e_sigma}};
     out << "# Synthetic collisions (pendular synthesize): the reference solver at rtol 1e-12 under the truth\n"
            "# model below, with tracking noise on v0 and the rebound speed and hidden per-series offsets in\n"
            "# viscosity and film thickness (the columns give the nominal values). SI units.\n";
@@ -248,8 +266,8 @@ void write_measurements(const std::string& path, const std::vector<Measurement>&
                  c.striker.radius, c.striker.density, c.striker.youngs_modulus, c.striker.poisson_ratio,
                  c.restitution_dry, c.liquid.viscosity, c.liquid.film_thickness, c.model.roughness, m.v0, m.v0_sigma,
                  m.e, m.e_sigma)
-          << fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g}\n", c.liquid.surface_tension, c.liquid.density,
-                         c.model.effects.contact_angle, c.model.effects.bridge_volume);
+          << fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g},{}\n", c.liquid.surface_tension, c.liquid.density,
+                         c.model.effects.contact_angle, c.model.effects.bridge_volume, to_string(m.e_error));
     }
     if (!out) throw InputError("--out " + path + ": writing failed");
   }

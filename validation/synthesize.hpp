@@ -8,7 +8,8 @@
 ///    window of N frames by Holoborodko's differentiator, gives each relative speed the standard
 ///    error sqrt(2) sigma_x sqrt(40) / (8 dt N) (validation/tracking.hpp); v0 and the rebound
 ///    speed are drawn with it, e = vf / v0 (0 when it would be negative: a stuck pair is seen
-///    at rest), e_sigma propagated;
+///    at rest), e_sigma propagated; or, with noise.e_error = "independent", e measured apart
+///    from v0 with its own error noise.e_sigma (a stuck pair read as 0);
 ///  - per-series systematic offsets: each series' true viscosity and film thickness are its
 ///    nominal ones times (1 + N(0, offset)); the file reports the nominal ones, as a lab would.
 /// Written in the measured-data CSV (validation/measured_data.hpp), reproducible from a seed.
@@ -35,6 +36,11 @@ struct NoiseDesign {
   int window = 50;                ///< frames averaged on each side of the collision
   double viscosity_offset = 0.0;  ///< relative standard deviation of a per-series viscosity offset
   double film_offset = 0.0;       ///< relative standard deviation of a per-series film offset
+  /// How e is measured: `ratio` (e = v_f / v0 from the same tracking, so e's error shares v0's)
+  /// or `independent` (e measured apart, e.g. from rebound heights: e_true + N(0, e_sigma), a
+  /// stuck pair read as 0); written per row in the e_error column.
+  ErrorModel e_error = ErrorModel::ratio;
+  double e_sigma = 0.01;  ///< standard error of an independently measured e [-]
 };
 
 struct Design {

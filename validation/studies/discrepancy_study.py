@@ -38,6 +38,9 @@ CASES = {
     'clean': (None, 'glass-transition', []),
     # clean, a third of the points within +-15 % of St_c: no false alarm from the bend of e(v0)
     'clean-near-stc': (None, 'glass-transition', []),
+    # the same at P_gt = 5 and 50 MPa with e measured apart from v0 (its error independent of v0's)
+    'clean-near-stc-independent-5mpa': (None, 'glass-transition', []),
+    'clean-near-stc-independent-50mpa': (None, 'glass-transition', []),
     'roughness': ('roughness', 'glass-transition', []),
     'seed-story': ('roughness', 'glass-transition', []),
     'capillary': ('capillary', 'glass-transition', []),
