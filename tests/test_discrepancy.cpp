@@ -341,14 +341,15 @@ TEST(Discrepancy, EffectiveSigmaCoversTheBendOfEAtStc) {
   EXPECT_LT(sigma, 0.2);  // and no more than e itself reaches there
 }
 
-TEST(Discrepancy, PredictionNearStcIsTheMeanOverTheSpeedError) {
+TEST(Discrepancy, PullNearStcIsMarginalisedOverTheSpeedError) {
   // 800 collisions with true speeds spread evenly over +-12 % of the critical speed (+-6 speed
   // errors: a flat prior on the true speed across each point's error), measured with independent
   // Gaussian errors in v0 and e (drawn here, unclipped, so that nothing but the speed error acts).
-  // Conditioned on a measured v0 within 1.5 errors below v0_c, e at the measured speed is 0 while the pairs,
-  // some faster than measured, rebound on average: predicted at the measured v0 those points sit
-  // high; predicted as the mean over their own v0 error (the points the workflow marks near the
-  // stick) they do not
+  // Conditioned on a measured v0 within 1.5 errors below v0_c, e at the measured speed is 0 while
+  // the pairs, some faster than measured, rebound on average: their pulls at the measured v0 sit
+  // high. Marginalised over the speed error (the points the workflow marks near the stick: the
+  // quantile of e under the predictive distribution), the pulls of every marked point are
+  // standard normal
   Design d = read_design(design_path("clean"));
   d.series.resize(1);
   d.series[0].points = 800;
@@ -380,31 +381,40 @@ TEST(Discrepancy, PredictionNearStcIsTheMeanOverTheSpeedError) {
   const DataSet data = make_data_set(points);
   const std::vector<double> sigma = effective_sigmas(data, spec, theta);
   ModelSpec marginal = spec;
-  marginal.speed_marginal = near_stick_points(data, spec, theta);
-  double at_measured = 0.0, over_error = 0.0;
+  const std::vector<bool> near_points = near_stick_points(data, spec, theta);
+  marginal.near_stick_sigma.assign(near_points.size(), 0.0);
+  for (std::size_t i = 0; i < near_points.size(); ++i) marginal.near_stick_sigma[i] = near_points[i] ? sigma[i] : 0.0;
+  double at_measured = 0.0, over_error = 0.0, sum = 0.0, sum2 = 0.0;
   int below = 0, near = 0;
   for (std::size_t i = 0; i < data.points.size(); ++i) {
     const double v0 = data.points[i].v0;
     const bool straddles = std::abs(v0 - v0_c)<2.9 * v0_sigma, clear = std::abs(v0 - v0_c)> 3.1 * v0_sigma;
     if (straddles) {
-      EXPECT_TRUE(marginal.speed_marginal[i]) << "v0 = " << v0;
+      EXPECT_TRUE(near_points[i]) << "v0 = " << v0;
     }
     if (clear) {
-      EXPECT_FALSE(marginal.speed_marginal[i]) << "v0 = " << v0;
+      EXPECT_FALSE(near_points[i]) << "v0 = " << v0;
     }
-    near += marginal.speed_marginal[i] ? 1 : 0;
+    if (!near_points[i]) continue;
+    ++near;
+    const double pull = (data.points[i].e - predict(data, i, marginal, theta)) / sigma[i];
+    sum += pull;
+    sum2 += pull * pull;
     if (v0 >= v0_c || v0 < v0_c - 1.5 * v0_sigma) continue;
     ++below;
     at_measured += (data.points[i].e - predict(data, i, spec, theta)) / sigma[i];
-    over_error += (data.points[i].e - predict(data, i, marginal, theta)) / sigma[i];
+    over_error += pull;
   }
   ASSERT_GT(below, 50);
   EXPECT_LT(near, 520);  // the marking is local: 3 speed errors either side of v0_c, half the points
-  // mean pulls of 92 points (seed 7): 0.41 at the measured v0, 0.04 over the error; SE 0.10
+  // seed 7: below the stick mean pulls 0.41 at the measured v0 and 0.01 marginalised (92 points,
+  // SE 0.10); over the 400 marked points mean -0.01, spread 1.04
   const double se = 1.0 / std::sqrt(static_cast<double>(below));  // of a mean pull of unit spread
   EXPECT_GT(at_measured / below, 3.0 * se);                       // e at the measured v0: biased high
-  EXPECT_NEAR(over_error / below, 0.0, 2.0 * se);                 // the mean over the error: not
-  EXPECT_LT(std::abs(over_error), 0.25 * at_measured);            // and by far the smaller
+  EXPECT_NEAR(over_error / below, 0.0, 2.0 * se);                 // marginalised: not
+  const double mean = sum / near, spread = std::sqrt(sum2 / near - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 3.0 / std::sqrt(static_cast<double>(near)));
+  EXPECT_NEAR(spread, 1.0, 0.1);  // standard normal quantiles: 400 draws give a 3.5 % sd
 }
 
 TEST(Discrepancy, EffectiveSigmaIsTheSpreadOfTheResiduals) {

@@ -270,19 +270,21 @@ SeparatingMeasurement separate(const DataSet& data, const CandidateScore& a, con
 }
 
 /// Step 1: the baseline fit; sigmas re-evaluated once at its optimum, then fixed for every
-/// model (out.sigma, out.baseline); the points near a stick marked there (spec.speed_marginal)
-/// and predicted as their mean over the v0 error by this and every later model.
+/// model (out.sigma, out.baseline); the points near a stick marked there (spec.near_stick_sigma),
+/// whose pulls are their quantile residuals under this and every later model.
 Fit fit_baseline(const DataSet& data, ModelSpec& spec, const DiscrepancySettings& settings, DiscrepancyResult& out) {
   say(settings, "fitting the " + spec.name() + " baseline");
   std::vector<double> sigma = effective_sigmas(data, spec, std::vector<double>(spec.size(), 0.0));
   std::vector<double> start = baseline_start(data, spec, sigma);
   sigma = effective_sigmas(data, spec, start);
   Fit base = fit_model(data, spec, settings.noise, sigma, start);
-  spec.speed_marginal = near_stick_points(data, spec, base.theta);
+  const std::vector<bool> near = near_stick_points(data, spec, base.theta);
   sigma = effective_sigmas(data, spec, base.theta);
+  spec.near_stick_sigma.assign(near.size(), 0.0);
+  for (std::size_t i = 0; i < near.size(); ++i) spec.near_stick_sigma[i] = near[i] ? sigma[i] : 0.0;
   base = fit_model(data, spec, settings.noise, sigma, base.theta);
   out.sigma = sigma;
-  out.near_stick = spec.speed_marginal;
+  out.near_stick = near;
   out.baseline = summarise(base, data);
   return base;
 }

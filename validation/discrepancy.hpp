@@ -160,7 +160,7 @@ struct DiscrepancyResult {
   std::optional<double> gap_after_first;                    ///< with a pair named: the held-out gap of the first alone
   std::vector<double> gap_before_series, gap_after_series;  ///< per series
   std::vector<double> sigma;                                ///< per point
-  std::vector<bool> near_stick;  ///< per point: predicted as the mean over its v0 error (ModelSpec::speed_marginal)
+  std::vector<bool> near_stick;  ///< per point: its pull the quantile residual (ModelSpec::near_stick_sigma)
   std::vector<double> St;        ///< per point, nominal
 };
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_integration.h>
 
 #include "reference/closed_form.hpp"
@@ -219,16 +220,16 @@ double restitution(const Case& c, double v0) {
 namespace {
 
 /// Gauss-Hermite nodes and weights for E[g(V)], V ~ N(0, 1): GSL's fixed rule for the weight
-/// exp(-x^2), rescaled (x -> sqrt 2 x, w -> w / sqrt pi). Seven nodes (the outermost at 3.75).
+/// exp(-x^2), rescaled (x -> sqrt 2 x, w -> w / sqrt pi), ascending in x.
 struct StandardNormalRule {
   std::vector<double> x, w;
-  StandardNormalRule() {
+  explicit StandardNormalRule(std::size_t n) {
     const std::unique_ptr<gsl_integration_fixed_workspace, decltype(&gsl_integration_fixed_free)> rule(
-        gsl_integration_fixed_alloc(gsl_integration_fixed_hermite, 7, 0.0, 1.0, 0.0, 0.0), gsl_integration_fixed_free);
+        gsl_integration_fixed_alloc(gsl_integration_fixed_hermite, n, 0.0, 1.0, 0.0, 0.0), gsl_integration_fixed_free);
     if (!rule) throw std::runtime_error("gsl_integration_fixed_alloc failed");
     const double* nodes = gsl_integration_fixed_nodes(rule.get());
     const double* weights = gsl_integration_fixed_weights(rule.get());
-    std::vector<std::pair<double, double>> rows;  // ascending in x, as speed_spread needs
+    std::vector<std::pair<double, double>> rows;
     for (std::size_t k = 0; k < gsl_integration_fixed_n(rule.get()); ++k) {
       rows.emplace_back(std::sqrt(2.0) * nodes[k], weights[k] / std::sqrt(std::numbers::pi));
     }
@@ -240,18 +241,34 @@ struct StandardNormalRule {
   }
 };
 
-}  // namespace
-
-SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
-  static const StandardNormalRule rule;
-  // from the fastest node down: once a node sticks, the slower ones stick too (the forces that
-  // hold a pair do not weaken as it slows), and their solves, the costliest near St_c (a stick
-  // is followed to its time limit by the reference solver), are skipped
+/// e at each node's speed v0 + v0_sigma x_k, from the fastest node down: once a node sticks,
+/// the slower ones stick too (the forces that hold a pair do not weaken as it slows), and their
+/// solves, the costliest near St_c (a stick is followed to its time limit by the reference
+/// solver), are skipped.
+std::vector<double> node_restitutions(const Case& c, double v0, double v0_sigma, const StandardNormalRule& rule) {
   std::vector<double> f(rule.x.size(), 0.0);
   for (std::size_t k = f.size(); k-- > 0;) {
     f[k] = restitution(c, std::max(v0 + v0_sigma * rule.x[k], 1e-3 * v0));
     if (f[k] == 0.0) break;
   }
+  return f;
+}
+
+/// Twelve nodes for the quantile (outermost at 5.5, 0.6-0.8 apart inside 3): the tail of f(V)
+/// beyond a stick, where a measured rebound below St_c finds its probability, needs more than
+/// the seven of the moments (twenty moved the test's pull spread from 1.045 to 1.029 at 1.3
+/// times the cost).
+constexpr std::size_t quantile_nodes = 12;
+
+/// Quantiles beyond this many standard deviations are held there (Phi^-1 of a CDF within
+/// rounding of 0 or 1).
+constexpr double quantile_cap = 30.0;
+
+}  // namespace
+
+SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
+  static const StandardNormalRule rule(7);
+  const std::vector<double> f = node_restitutions(c, v0, v0_sigma, rule);
   SpeedSpread s;
   for (std::size_t k = 0; k < f.size(); ++k) s.mean += rule.w[k] * f[k];
   for (std::size_t k = 0; k < f.size(); ++k) {
@@ -261,10 +278,33 @@ SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
   return s;
 }
 
+double quantile_pull(const Case& c, const Measurement& m) {
+  static const StandardNormalRule rule(quantile_nodes);
+  const std::vector<double> f = node_restitutions(c, m.v0, m.v0_sigma, rule);
+  const double se = std::isnan(m.e_sigma) ? 0.0 : m.e_sigma, sv = m.v0_sigma / m.v0;
+  // e's error at a known speed: all of e_sigma, or for a tracked ratio the rebound speed's share
+  // (e_sigma^2 = s^2 + e^2 (v0_sigma / v0)^2), not below half of e_sigma
+  const double s2 = m.e_error == ErrorModel::ratio ? se * se - m.e * m.e * sv * sv : se * se;
+  const double s = std::sqrt(std::max(s2, 0.25 * se * se));
+  double below = 0.0, above = 0.0;  // P(e' <= e) and P(e' > e), each summed for its own tail's accuracy
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const double v = m.v0 + m.v0_sigma * rule.x[k];
+    const double g = m.e_error == ErrorModel::ratio ? f[k] * std::max(v, 1e-3 * m.v0) / m.v0 : f[k];
+    const double z = s > 0.0 ? (m.e - g) / s : (m.e >= g ? quantile_cap : -quantile_cap);
+    below += rule.w[k] * gsl_cdf_ugaussian_P(z);
+    above += rule.w[k] * gsl_cdf_ugaussian_Q(z);
+  }
+  const double q =
+      below < above ? gsl_cdf_ugaussian_Pinv(std::max(below, 1e-300)) : gsl_cdf_ugaussian_Qinv(std::max(above, 1e-300));
+  return std::clamp(q, -quantile_cap, quantile_cap);
+}
+
 double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta) {
   const Measurement& m = data.points.at(i);
   const Case c = point_case(data, i, spec, theta);
-  if (i < spec.speed_marginal.size() && spec.speed_marginal[i]) return speed_spread(c, m.v0, m.v0_sigma).mean;
+  if (i < spec.near_stick_sigma.size() && spec.near_stick_sigma[i] > 0.0) {
+    return m.e - spec.near_stick_sigma[i] * quantile_pull(c, m);
+  }
   return restitution(c, m.v0);
 }
 

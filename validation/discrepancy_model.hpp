@@ -64,10 +64,10 @@ struct ModelSpec {
   std::vector<const Candidate*> effects;  ///< the candidates added (none, one, or a second after one)
   std::size_t series_count = 0;
   double rtol = 1e-9;  ///< of the reference solver (synthetic truth uses 1e-12)
-  /// Per point: predicted as the mean of e over the point's own v0 error (speed_spread) instead
-  /// of e at the measured v0. Set once from the baseline for the points near a stick (empty:
-  /// none); every model built on the baseline inherits it, so all are compared alike.
-  std::vector<bool> speed_marginal;
+  /// Per point: 0, or for a point near a stick the sigma through which its pull is its quantile
+  /// residual (predict). Set once from the baseline's fit (empty: none); every model built on
+  /// the baseline inherits it, so all are compared alike.
+  std::vector<double> near_stick_sigma;
 
   [[nodiscard]] std::size_t baseline_count() const { return baseline == Baseline::glass_transition ? 1 : class_count; }
   /// The strength of effect j (default: the one added last).
@@ -114,8 +114,20 @@ struct SpeedSpread {
 };
 SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma);
 
-/// e of point i as the model predicts it: at its measured v0 by the same rule, or where
-/// spec.speed_marginal says so, the mean over the point's v0 error (speed_spread).
+/// A point near a stick, marginalised over its true speed: the quantile of the measured e
+/// under the model's predictive distribution, F(e) = sum_k w_k Phi((e - g_k) / s) over a
+/// 12-node Gauss-Hermite rule in V ~ N(v0, v0_sigma^2), with g_k = f(V_k) (e measured apart from
+/// v0) or f(V_k) V_k / v0 (a tracked ratio: the rebound speed divided by the measured v0) and s
+/// the error e has at a known speed; returned as Phi^-1(F). A standard normal variate when the
+/// model is right, however far from Gaussian f(V) is across the stick (a measured rebound below
+/// the model's St_c is as likely as the speeds that reach St_c, not a 9-sigma miss of a mean near 0):
+/// the quantile residual of Dunn & Smyth (1996, J. Comput. Graph. Stat. 5, 236).
+double quantile_pull(const Case& c, const Measurement& m);
+
+/// e of point i as the model predicts it: at its measured v0 by the same rule, or for a point
+/// near a stick (spec.near_stick_sigma[i] > 0) the value e - sigma_i quantile_pull, so that the
+/// point's pull (e - prediction) / sigma_i, in every fit, screen and held-out gap, is its
+/// quantile residual.
 double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta);
 
 }  // namespace pendular::validation

@@ -10,7 +10,7 @@
 ///   sigma^2 = e_sigma^2 + (f' v0_sigma)^2 + 2 f' e v0_sigma^2 / v0,
 /// the last term the covariance of e's error with v0's (d e / d v0 = -e / v0 at fixed v_rebound);
 /// the slope terms are taken over the point's v0 error by quadrature (speed_spread), and the
-/// points near a stick are predicted as their mean over it (near_stick_points).
+/// points near a stick are marginalised over it (near_stick_points, quantile_pull).
 /// Each series s carries offsets ln(mu_s/mu) and ln(h0_s/h0) with Gaussian priors of standard
 /// deviations `viscosity_offset` and `film_offset` (calibration errors of a lab's viscometer and
 /// film measurement), fitted with the rest.
@@ -31,11 +31,11 @@ struct NoiseModel {
 /// sigma is 0 (no e_sigma, flat e) gets the median of the others.
 std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta);
 
-/// The points whose prediction should be the mean over their own v0 error (ModelSpec::
-/// speed_marginal): those whose speeds within +-3 v0_sigma straddle the model's stick at theta
+/// The points whose pull should be marginalised over their own v0 error (quantile_pull,
+/// ModelSpec::near_stick_sigma): those whose speeds within +-3 v0_sigma straddle the model's stick at theta
 /// (e read 0 at one end, above it at the other). Elsewhere e(v0) is smooth over the point's
-/// error and the mean is e at the measured v0 to O(f'' v0_sigma^2). A point without v0_sigma
-/// is never one.
+/// error and the Gaussian pull (e - f(v0)) / sigma is the quantile residual to O(f'' v0_sigma^2). A point without
+/// v0_sigma is never one.
 std::vector<bool> near_stick_points(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta);
 
 /// Why a fit's iteration ended: GSL's test met; no step lowered the cost (at the optimum); the
