@@ -4,6 +4,7 @@
 // it, the gap on held-out series shrinks to about the noise, an effect outside the catalogue is
 // not given a confident wrong name, and the seed's story names roughness. The designs are the
 // files in validation/designs (README, "Discrepancy workflow").
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -415,6 +416,35 @@ TEST(Discrepancy, PullNearStcIsMarginalisedOverTheSpeedError) {
   const double mean = sum / near, spread = std::sqrt(sum2 / near - mean * mean);
   EXPECT_NEAR(mean, 0.0, 3.0 / std::sqrt(static_cast<double>(near)));
   EXPECT_NEAR(spread, 1.0, 0.1);  // standard normal quantiles: 400 draws give a 3.5 % sd
+  // the same collisions tracked as synthesize tracks them: e = v_f / v0 with the rebound speed's
+  // own error, clipped at 0 (a clipped e is censored). The marked points' pulls add 1 to chi^2 on
+  // average, the censored ones among them included
+  std::vector<Measurement> tracked = points;
+  for (std::size_t i = 0; i < tracked.size(); ++i) {
+    const double v_true = v0_c * (0.88 + 0.24 * static_cast<double>(i) / static_cast<double>(points.size() - 1));
+    tracked[i].v0 = v_true + v0_sigma * unit(rng);
+    const double vf = restitution(point_case(truth, i, spec, theta), v_true) * v_true + v0_sigma * unit(rng);
+    tracked[i].e = std::clamp(vf / tracked[i].v0, 0.0, 1.0);
+    tracked[i].e_sigma = v0_sigma * std::sqrt(1.0 + tracked[i].e * tracked[i].e) / tracked[i].v0;
+    tracked[i].e_error = ErrorModel::ratio;
+  }
+  const DataSet ratio = make_data_set(tracked);
+  const std::vector<double> ratio_sigma = effective_sigmas(ratio, spec, theta);
+  const std::vector<bool> ratio_near = near_stick_points(ratio, spec, theta);
+  ModelSpec ratio_marginal = spec;
+  ratio_marginal.near_stick_sigma.assign(ratio_near.size(), 0.0);
+  double chi2 = 0.0;
+  int marked = 0, censored = 0;
+  for (std::size_t i = 0; i < ratio_near.size(); ++i)
+    ratio_marginal.near_stick_sigma[i] = ratio_near[i] ? ratio_sigma[i] : 0.0;
+  for (std::size_t i = 0; i < ratio_near.size(); ++i) {
+    if (!ratio_near[i]) continue;
+    ++marked;
+    censored += ratio.points[i].e == 0.0 ? 1 : 0;
+    chi2 += std::pow((ratio.points[i].e - predict(ratio, i, ratio_marginal, theta)) / ratio_sigma[i], 2);
+  }
+  ASSERT_GT(censored, 50);
+  EXPECT_NEAR(chi2 / marked, 1.0, 0.2);  // 406 marked, 117 censored (seed 7): 0.99; sd of such a mean 0.07
 }
 
 TEST(Discrepancy, EffectiveSigmaIsTheSpreadOfTheResiduals) {

@@ -105,9 +105,9 @@ TEST(Synthesize, IndependentErrorsAreDrawnApartFromV0) {
   EXPECT_NEAR(pull_spread, 1.0, 0.1);                        // 400 draws: 3.5 % sd
   EXPECT_LT(std::abs(correlation), 0.15);                    // 3 / sqrt(400)
   EXPECT_LT(moments(synthesize(ratio))[2], -0.3);            // the tracked ratio's does correlate
-  // below St_c (0.1 m/s at the preset's 9 MPa): no rebound seen, e = 0
+  // well below St_c (0.05 m/s; 0.15 m/s at the preset's 9 MPa): no rebound seen, e = 0
   const Design stick =
-      read_design(write_design("pendular_syn_stick.toml", noise + series + "v0 = [0.1, 0.1]\npoints = 5\n"));
+      read_design(write_design("pendular_syn_stick.toml", noise + series + "v0 = [0.05, 0.05]\npoints = 5\n"));
   for (const Measurement& m : synthesize(stick)) EXPECT_EQ(m.e, 0.0);
   const std::string path = (std::filesystem::temp_directory_path() / "pendular_syn_independent.csv").string();
   write_measurements(path, synthesize(stick), stick);

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_integration.h>
+#include <gsl/gsl_randist.h>
 
 #include "reference/closed_form.hpp"
 #include "reference/reference_solver.hpp"
@@ -294,9 +295,17 @@ double quantile_pull(const Case& c, const Measurement& m) {
     below += rule.w[k] * gsl_cdf_ugaussian_P(z);
     above += rule.w[k] * gsl_cdf_ugaussian_Q(z);
   }
-  const double q =
+  const double c_at_e =
       below < above ? gsl_cdf_ugaussian_Pinv(std::max(below, 1e-300)) : gsl_cdf_ugaussian_Qinv(std::max(above, 1e-300));
-  return std::clamp(q, -quantile_cap, quantile_cap);
+  const double c_clamped = std::clamp(c_at_e, -quantile_cap, quantile_cap);
+  if (m.e != 0.0) return c_clamped;
+  // e read exactly 0 (a stick, or a tracked rebound clipped there) is censored: it says only
+  // that e' <= 0, probability F(0) = Phi(c) (c = c_clamped). Its pull is minus the root of E[Z^2 | Z <= c], so
+  // that censored and measured points alike add 1 to chi^2 on average when the model is right
+  // (P(Z <= c) E[Z^2 | Z <= c] + P(Z > c) E[Z^2 | Z > c] = 1), smooth in c
+  // (phi / Phi stays representable over the clamped range: Phi(-30) ~ 5e-198)
+  const double inverse_mills = gsl_ran_ugaussian_pdf(c_clamped) / gsl_cdf_ugaussian_P(c_clamped);
+  return -std::sqrt(std::max(1.0 - c_clamped * inverse_mills, 0.0));
 }
 
 double predict(const DataSet& data, std::size_t i, const ModelSpec& spec, const std::vector<double>& theta) {

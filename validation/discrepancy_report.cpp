@@ -65,7 +65,10 @@ std::string write_plot(const std::filesystem::path& dir, const DataSet& data, co
     named = base;
     for (const std::string& id : r.effects) named = with_effect(*named, find_candidate(id));
   }
-  std::string points = "# measured points: series index, St, e, sigma, e_baseline and e_final at the point (fitted)\n",
+  std::string points =
+                  "# measured points: series index, St, e, sigma, e_baseline and e_final at the point (fitted; for a "
+                  "point near "
+                  "a stick the value that gives its quantile pull)\n",
               curves = "# model curves: series index, St, e_baseline, e_final\n";
   for (std::size_t i = 0; i < data.points.size(); ++i) {
     points += fmt::format("{},{:.8g},{:.8g},{:.6g},{:.8g},{}\n", data.series_of[i], r.St[i], data.points[i].e,
@@ -148,10 +151,11 @@ std::string data_section(const DataSet& data, const nlohmann::json& j) {
   for (const auto& p : j["points"]) near += p["near_stick"].get<bool>() ? 1 : 0;
   if (near > 0) {
     md += fmt::format(
-        "{} point{} near a stick (the speeds within 3 v0_sigma straddle the baseline's St_c): every model predicts {} "
-        "as the mean of e over the point's own v0 error (seven-node Gauss-Hermite), "
-        "the rest at the measured v0.\n",
-        near, near == 1 ? " lies" : "s lie", near == 1 ? "it" : "them");
+        "{} point{} near a stick (the speeds within 3 v0_sigma straddle the baseline's St_c): for every model {} "
+        "pull is the quantile of the measured e under the model's predictive distribution over the true speed "
+        "(12-node Gauss-Hermite; an e of exactly 0 censored), and {} e_baseline and e_final are the values that "
+        "give that pull (e - sigma q), not e at the measured v0.\n",
+        near, near == 1 ? " lies" : "s lie", near == 1 ? "its" : "their", near == 1 ? "its" : "their");
   }
   return md;
 }

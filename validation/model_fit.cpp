@@ -159,16 +159,17 @@ std::vector<double> effective_sigmas(const DataSet& data, const ModelSpec& spec,
   return sigma;
 }
 
-/// Three standard errors: beyond them lie only the quadrature's outermost nodes (+-3.75, weight
-/// 5.5e-4 each), so a stick there moves a point's mean by under 1e-3 of its e, far below any
-/// tracking error.
+/// Three standard errors: a stick further off moves a point's quantile only in the tail beyond
+/// 3 (the 12-node rule's outer nodes there, at 3.2, 4.3 and 5.5, weigh 2.2e-3, 4.8e-5 and
+/// 1.5e-7), where the Gaussian pull and the quantile agree to within the rule's resolution.
 constexpr double near_stick_reach = 3.0;
 
 std::vector<bool> near_stick_points(const DataSet& data, const ModelSpec& spec, const std::vector<double>& theta) {
   std::vector<bool> near(data.points.size(), false);
   for (std::size_t i = 0; i < near.size(); ++i) {
     const Measurement& m = data.points[i];
-    if (std::isnan(m.v0_sigma) || m.v0_sigma <= 0.0) continue;
+    // without e_sigma the predictive CDF is a step in every node (no error at a known speed)
+    if (std::isnan(m.v0_sigma) || m.v0_sigma <= 0.0 || std::isnan(m.e_sigma) || m.e_sigma <= 0.0) continue;
     const Case c = point_case(data, i, spec, theta);
     const double reach = near_stick_reach * m.v0_sigma;
     const bool low_sticks = restitution(c, std::max(m.v0 - reach, 1e-3 * m.v0)) == 0.0;
