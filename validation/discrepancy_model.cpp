@@ -282,7 +282,7 @@ SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma) {
 double quantile_pull(const Case& c, const Measurement& m) {
   static const StandardNormalRule rule(quantile_nodes);
   const std::vector<double> f = node_restitutions(c, m.v0, m.v0_sigma, rule);
-  const double se = std::isnan(m.e_sigma) ? 0.0 : m.e_sigma, sv = m.v0_sigma / m.v0;
+  const double se = m.e_sigma, sv = m.v0_sigma / m.v0;
   // e's error at a known speed: all of e_sigma, or for a tracked ratio the rebound speed's share
   // (e_sigma^2 = s^2 + e^2 (v0_sigma / v0)^2), not below half of e_sigma
   const double s2 = m.e_error == ErrorModel::ratio ? se * se - m.e * m.e * sv * sv : se * se;
@@ -291,7 +291,7 @@ double quantile_pull(const Case& c, const Measurement& m) {
   for (std::size_t k = 0; k < f.size(); ++k) {
     const double v = m.v0 + m.v0_sigma * rule.x[k];
     const double g = m.e_error == ErrorModel::ratio ? f[k] * std::max(v, 1e-3 * m.v0) / m.v0 : f[k];
-    const double z = s > 0.0 ? (m.e - g) / s : (m.e >= g ? quantile_cap : -quantile_cap);
+    const double z = (m.e - g) / s;
     below += rule.w[k] * gsl_cdf_ugaussian_P(z);
     above += rule.w[k] * gsl_cdf_ugaussian_Q(z);
   }

@@ -122,6 +122,7 @@ SpeedSpread speed_spread(const Case& c, double v0, double v0_sigma);
 /// model is right, however far from Gaussian f(V) is across the stick (a measured rebound below
 /// the model's St_c is as likely as the speeds that reach St_c, not a 9-sigma miss of a mean near 0):
 /// the quantile residual of Dunn & Smyth (1996, J. Comput. Graph. Stat. 5, 236).
+/// Precondition: m.v0_sigma > 0 and m.e_sigma > 0 (near_stick_points marks no other point).
 double quantile_pull(const Case& c, const Measurement& m);
 
 /// e of point i as the model predicts it: at its measured v0 by the same rule, or for a point
