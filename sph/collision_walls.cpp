@@ -17,6 +17,21 @@ bool interlocking(const SphRun& run) { return run.rough_pair() && run.pair3.alig
 /// The fluid particles deeper than this inside a wall fail the run.
 double allowed_depth(const SphRun& run) { return 0.5 * run.spec.numerics.spacing; }
 
+/// The fluid in a film thinner than the particles resolve leaves the model (beside what the set-up
+/// already removes), each particle counted in `removed` as it goes.
+template <int D, class InThinFilm>
+void keep_out_of_thin_film(System<D>& system, InThinFilm in_thin_film, const std::shared_ptr<long>& removed) {
+  const auto outer_keep = system.keep_fluid;
+  system.keep_fluid = [outer_keep, in_thin_film](const Vec<D>& x, const std::vector<RigidBody<D>>& bodies) {
+    return outer_keep(x, bodies) && !in_thin_film(x, bodies);
+  };
+  system.on_removed = [outer_keep, outer_removed = system.on_removed, in_thin_film, removed](
+                          const Vec<D>& x, const std::vector<RigidBody<D>>& bodies) {
+    if (outer_removed) outer_removed(x, bodies);
+    if (outer_keep(x, bodies) && in_thin_film(x, bodies)) ++*removed;  // left for the film, not the outlet
+  };
+}
+
 }  // namespace
 
 double gap_factor(const SphRun& run) { return run.sphere_sphere ? 2.0 : 1.0; }
@@ -58,16 +73,13 @@ void add_collision_physics(const SphRun& run, System<2>& system, const std::shar
     // the local gap: the vertical one under the smooth sphere; with rings the distances to the body
     // and to the mid-plane added (under a ring's flank the vertical gap overstates the gap)
     const bool rings = run.spec.ring_radius > 0.0;
-    system.keep_fluid = [outer = system.keep_fluid, body, thin, thin_removed, rings](
-                            const Vec<2>& x, const std::vector<RigidBody<2>>& bodies) {
-      if (!outer(x, bodies)) return false;
+    auto in_thin_film = [body, thin, rings](const Vec<2>& x, const std::vector<RigidBody<2>>& bodies) {
       const double dz = bodies[0].displacement[1];
       const double gap = rings ? std::min(body->surface_height(x[0], dz), body->signed_distance(x, dz) + x[1])
                                : body->surface_height(x[0], dz);
-      if (gap > thin) return true;
-      ++*thin_removed;
-      return false;
+      return gap <= thin;
     };
+    keep_out_of_thin_film<2>(system, in_thin_film, thin_removed);
   }
 }
 
@@ -92,16 +104,13 @@ void add_collision_physics(const SphRun& run, System<3>& system, const std::shar
     const bool pair = interlocking(run);
     // the local half gap: the distances to the two walls added (central: the sphere and the
     // mid-plane; interlocking: half the distances to both spheres)
-    system.keep_fluid = [outer = system.keep_fluid, upper, lower, pair, thin, thin_removed](
-                            const Vec<3>& x, const std::vector<RigidBody<3>>& bodies) {
-      if (!outer(x, bodies)) return false;
+    auto in_thin_film = [upper, lower, pair, thin](const Vec<3>& x, const std::vector<RigidBody<3>>& bodies) {
       const double to_upper = upper->signed_distance(x, bodies[0].displacement[2]);
       const double half_gap =
           pair ? 0.5 * (to_upper + lower->signed_distance(x, bodies[1].displacement[2])) : to_upper + x[2];
-      if (half_gap > thin) return true;
-      ++*thin_removed;
-      return false;
+      return half_gap <= thin;
     };
+    keep_out_of_thin_film<3>(system, in_thin_film, thin_removed);
   }
 }
 

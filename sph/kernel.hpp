@@ -11,33 +11,43 @@
 namespace pendular::sph {
 
 template <int D>
-struct WendlandC2 {
+class WendlandC2 {
+ public:
   static_assert(D == 2 || D == 3, "planar/r-z (2) or 3D (3)");
-  double h;  ///< smoothing length [m]
+  /// The kernel of smoothing length h [m]; its constants are computed once here, so that the
+  /// pair loops multiply instead of divide.
+  explicit WendlandC2(double h_)
+      : h(h_),
+        inverse_h_(1.0 / h_),
+        alpha_(D == 2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_) : 21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)),
+        gradient_coefficient_(-5.0 * alpha_ / (h_ * h_)) {}
+
+  const double h;  ///< smoothing length [m]
 
   [[nodiscard]] double support() const noexcept { return 2.0 * h; }
   [[nodiscard]] double support_squared() const noexcept { return 4.0 * h * h; }
-  [[nodiscard]] double alpha() const noexcept {
-    return D == 2 ? 7.0 / (4.0 * std::numbers::pi * h * h) : 21.0 / (16.0 * std::numbers::pi * h * h * h);
-  }
+  [[nodiscard]] double alpha() const noexcept { return alpha_; }
   [[nodiscard]] double value(double r) const noexcept {
-    const double q = r / h;
+    const double q = r * inverse_h_;
     if (q >= 2.0) return 0.0;
     const double t = 1.0 - 0.5 * q;
-    return alpha() * t * t * t * t * (2.0 * q + 1.0);
+    return alpha_ * t * t * t * t * (2.0 * q + 1.0);
   }
   /// dW/dr
   [[nodiscard]] double derivative(double r) const noexcept {
-    const double q = r / h;
+    const double q = r * inverse_h_;
     if (q >= 2.0) return 0.0;
     const double t = 1.0 - 0.5 * q;
-    return -5.0 * alpha() * q * t * t * t / h;
+    return -5.0 * alpha_ * q * t * t * t * inverse_h_;
   }
   /// F = (dW/dr) / r, so that grad_a W_ab = F x_ab (finite at r = 0); r < 2h.
   [[nodiscard]] double gradient_factor(double r) const noexcept {
-    const double t = 1.0 - 0.5 * r / h;
-    return -5.0 * alpha() * t * t * t / (h * h);
+    const double t = 1.0 - 0.5 * r * inverse_h_;
+    return gradient_coefficient_ * t * t * t;
   }
+
+ private:
+  double inverse_h_, alpha_, gradient_coefficient_;
 };
 
 }  // namespace pendular::sph

@@ -195,7 +195,10 @@ void Solver<D>::remove_and_reflect() {
   if (!s_.keep_fluid) return;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n_real_; ++i) {
-    if (i < nf_ && !s_.keep_fluid(x_[i], s_.bodies)) continue;
+    if (i < nf_ && !s_.keep_fluid(x_[i], s_.bodies)) {
+      if (s_.on_removed) s_.on_removed(x_[i], s_.bodies);
+      continue;
+    }
     x_[kept] = x_[i];
     u_[kept] = u_[i];
     rho_[kept] = rho_[i];
@@ -308,6 +311,14 @@ bool Solver<D>::neighbours_stale() const {
   for (const Mirror& m : s_.mirrors) {
     for (std::size_t i = 0; i < nf_; ++i) {
       if (m.side * (x_[i][m.axis] - m.position) < 0.0) return true;
+    }
+  }
+  // a fluid particle that has left the model (the outlet, a film thinner than the particles)
+  // leaves in the step it does so, not at the next rebuild: otherwise when it leaves, and so
+  // e, would depend on the skin
+  if (s_.keep_fluid) {
+    for (std::size_t i = 0; i < nf_; ++i) {
+      if (!s_.keep_fluid(x_[i], s_.bodies)) return true;
     }
   }
   return false;
@@ -461,58 +472,59 @@ void Solver<D>::second_pass() {
   const double delta_coefficient = s_.numerics.delta * h * s_.fluid.sound_speed;
   const std::vector<Periodic>& periodic = s_.periodic;
   const std::size_t n_bodies = s_.bodies.size();
-  std::vector<Vec<D>> forces(n_bodies, Vec<D>::Zero());
-#pragma omp parallel
-  {
-    std::vector<Vec<D>> local(n_bodies, Vec<D>::Zero());
-#pragma omp for schedule(static)
-    for (std::size_t a = 0; a < nf_; ++a) {
-      Vec<D> acc = Vec<D>::Zero();
-      double diffusion = 0.0;
-      const double wa = w_[a], inv_rho_wa = 1.0 / (rho_[a] * wa), pa_wa = p_[a] * wa;
-      const double nu_a = mu / rho_[a];
-      for (std::size_t k = list_.begin(a); k < list_.end(a); ++k) {
-        const std::size_t b = list_[k];
-        Vec<D> x_ab = x_[a] - x_[b];
-        minimum_image<D>(x_ab, periodic);
-        const double F = pair_factor_[k];
-        if (F == 0.0) continue;
-        const double r2 = x_ab.squaredNorm(), inverse = pair_inverse_[k];
-        const double Vb = vol_[b];
-        const bool wall = kind_[b] >= 0;
-        const Vec<D> u_ab = wall ? Vec<D>(no_slip_factor<D>(x_ab, normal_[b], depth_[b], cap) * (u_[a] - u_[b]))
-                                 : Vec<D>(u_[a] - u_[b]);
-        // corrected, still antisymmetric: (p_a w_a L_a + p_b w_b L_b) grad W (walls: L_a)
-        const auto& Lb = wall ? correction_[a] : correction_[b];
-        const Vec<D> pressure_pair = (-Vb * inv_rho_wa * F) * (pa_wa * correction_[a] + (p_[b] * w_[b]) * Lb) * x_ab;
-        const double scale =
-            wall ? 2.0 * laplacian_scale_[a] : 4.0 / (1.0 / laplacian_scale_[a] + 1.0 / laplacian_scale_[b]);
-        const double viscous = nu_a * Vb * scale * F * r2 * inverse;
-        Vec<D> pair = pressure_pair + viscous * u_ab;
-        // r-z: this pair's share of nu (1/r) du/dr, the corrected gradient's (L grad W) . e_r
-        if (rz) pair -= (nu_a / wa) * Vb * F * (correction_[a].row(0).dot(x_ab)) * u_ab;
-        acc += pair;
-        if (wall) {
-          // a ghost wall point b' stands for the real wall b meeting the mirrored fluid a':
-          // its reaction on the body is the pair force reflected back
-          local[static_cast<std::size_t>(kind_[b])] -= mass_[a] * pair.cwiseProduct(reflection_[b]);
-        } else {
-          const Vec<D> psi = (-2.0 * (rho_[b] - rho_[a]) * inverse) * x_ab - (grad_rho_[a] + grad_rho_[b]);
-          diffusion += Vb * F * psi.dot(x_ab);
-        }
+  // each fluid particle's reaction on each body, summed below in particle order: the forces, and
+  // so every digit of a run, do not depend on how many threads shared the loop
+  reaction_.assign(nf_ * n_bodies, Vec<D>::Zero());
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < nf_; ++a) {
+    Vec<D>* local = reaction_.data() + a * n_bodies;
+    Vec<D> acc = Vec<D>::Zero();
+    double diffusion = 0.0;
+    const double wa = w_[a], inv_rho_wa = 1.0 / (rho_[a] * wa), pa_wa = p_[a] * wa;
+    const double nu_a = mu / rho_[a];
+    for (std::size_t k = list_.begin(a); k < list_.end(a); ++k) {
+      const std::size_t b = list_[k];
+      Vec<D> x_ab = x_[a] - x_[b];
+      minimum_image<D>(x_ab, periodic);
+      const double F = pair_factor_[k];
+      if (F == 0.0) continue;
+      const double r2 = x_ab.squaredNorm(), inverse = pair_inverse_[k];
+      const double Vb = vol_[b];
+      const bool wall = kind_[b] >= 0;
+      const Vec<D> u_ab =
+          wall ? Vec<D>(no_slip_factor<D>(x_ab, normal_[b], depth_[b], cap) * (u_[a] - u_[b])) : Vec<D>(u_[a] - u_[b]);
+      // corrected, still antisymmetric: (p_a w_a L_a + p_b w_b L_b) grad W (walls: L_a)
+      const auto& Lb = wall ? correction_[a] : correction_[b];
+      const Vec<D> pressure_pair = (-Vb * inv_rho_wa * F) * (pa_wa * correction_[a] + (p_[b] * w_[b]) * Lb) * x_ab;
+      const double scale =
+          wall ? 2.0 * laplacian_scale_[a] : 4.0 / (1.0 / laplacian_scale_[a] + 1.0 / laplacian_scale_[b]);
+      const double viscous = nu_a * Vb * scale * F * r2 * inverse;
+      Vec<D> pair = pressure_pair + viscous * u_ab;
+      // r-z: this pair's share of nu (1/r) du/dr, the corrected gradient's (L grad W) . e_r
+      if (rz) pair -= (nu_a / wa) * Vb * F * (correction_[a].row(0).dot(x_ab)) * u_ab;
+      acc += pair;
+      if (wall) {
+        // a ghost wall point b' stands for the real wall b meeting the mirrored fluid a':
+        // its reaction on the body is the pair force reflected back
+        local[static_cast<std::size_t>(kind_[b])] -= mass_[a] * pair.cwiseProduct(reflection_[b]);
+      } else {
+        const Vec<D> psi = (-2.0 * (rho_[b] - rho_[a]) * inverse) * x_ab - (grad_rho_[a] + grad_rho_[b]);
+        diffusion += Vb * F * psi.dot(x_ab);
       }
-      if (rz) {
-        const double r = x_[a][0];
-        acc[0] += p_[a] / (rho_[a] * r);
-        hoop_rate_[a] = nu_a / (r * r);  // -nu u_r / r^2, integrated semi-implicitly in step()
-      }
-      acc_[a] = acc + s_.body_acceleration;
-      drho_[a] = -rho_[a] * div_[a] + delta_coefficient * diffusion;
     }
-#pragma omp critical
-    for (std::size_t k = 0; k < n_bodies; ++k) forces[k] += local[k];
+    if (rz) {
+      const double r = x_[a][0];
+      acc[0] += p_[a] / (rho_[a] * r);
+      hoop_rate_[a] = nu_a / (r * r);  // -nu u_r / r^2, integrated semi-implicitly in step()
+    }
+    acc_[a] = acc + s_.body_acceleration;
+    drho_[a] = -rho_[a] * div_[a] + delta_coefficient * diffusion;
   }
-  for (std::size_t k = 0; k < n_bodies; ++k) s_.bodies[k].fluid_force = forces[k];
+  for (std::size_t k = 0; k < n_bodies; ++k) {
+    Vec<D> force = Vec<D>::Zero();
+    for (std::size_t a = 0; a < nf_; ++a) force += reaction_[a * n_bodies + k];
+    s_.bodies[k].fluid_force = force;
+  }
 }
 
 template <int D>

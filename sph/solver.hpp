@@ -140,6 +140,7 @@ class Solver {
   std::vector<Eigen::Matrix<double, D, D>> correction_;  ///< Bonet-Lok L_a
   std::vector<double> hoop_rate_;                        ///< r-z: nu / r^2 of the viscous hoop term (0 otherwise)
   std::vector<Vec<D>> body_acc_;                         ///< per body, for the wall pressure (Adami's a_w)
+  std::vector<Vec<D>> reaction_;  ///< per fluid particle and body: the particle's force on the body
 
   VerletList<D> list_;
   // per listed pair of a fluid centre, from the first pass for the second: F = (dW/dr) / r

@@ -91,10 +91,12 @@ struct System {
   std::vector<Mirror> mirrors;
   std::vector<Periodic> periodic;
   std::vector<RigidBody<D>> bodies;
-  /// Fluid particles for which this is false are removed at the next neighbour-list build
-  /// (outflow past the truncated domain, liquid squeezed below what the particles resolve); it
-  /// sees the bodies as they are then. Empty: none removed.
+  /// Fluid particles for which this is false are removed in the step they become so (outflow past
+  /// the truncated domain, liquid squeezed below what the particles resolve); it sees the bodies as
+  /// they are then, and is asked again at will: no side effects. Empty: none removed.
   std::function<bool(const Vec<D>&, const std::vector<RigidBody<D>>&)> keep_fluid;
+  /// Called once for each fluid particle removed, where it was (to count the reasons). Empty: none.
+  std::function<void(const Vec<D>&, const std::vector<RigidBody<D>>&)> on_removed;
   /// Open boundary: fluid particles where this is true are held at p = 0 (rho = rho0), so the
   /// pressure vanishes at the edge of a truncated domain as the lubrication law assumes.
   std::function<bool(const Vec<D>&)> pressure_outlet;

@@ -248,9 +248,10 @@ TEST(SphRung7, FreeSphereFollowsTheReferenceTrajectory) {
   EXPECT_LT(worst_gap, 0.03);  // of the distance closed; measured 1.7 %
 }
 
-// OpenMP: two threads give the one-thread run (each particle's sums keep their order; only the
-// body-force reduction may round differently).
-TEST(SphParallel, TwoThreadsReproduceOne) {
+// OpenMP: two and three threads give the one-thread run to the last digit (each particle's sums
+// keep their order, and the bodies' forces are summed in particle order after the loop), so a
+// run's digits do not depend on the machine's cores or load.
+TEST(SphParallel, ThreadsReproduceOneToTheLastDigit) {
   const SphereGapCase c = sphere_plane_case(5);
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
@@ -258,13 +259,48 @@ TEST(SphParallel, TwoThreadsReproduceOne) {
     for (int i = 0; i < 300; ++i) s.step();
     return s;
   };
-  const Solver<2> one = run(1), two = run(2);
+  const Solver<2> one = run(1);
+  for (int threads : {2, 3}) {
+    const Solver<2> more = run(threads);
+    ASSERT_EQ(one.particle_count(), more.particle_count());
+    for (std::size_t i = 0; i < one.particle_count(); ++i) {
+      ASSERT_EQ(one.position(i), more.position(i)) << threads << " threads, particle " << i;
+      ASSERT_EQ(one.density(i), more.density(i)) << threads << " threads, particle " << i;
+    }
+    EXPECT_EQ(one.body(0).fluid_force, more.body(0).fluid_force) << threads << " threads";
+  }
   omp_set_num_threads(1);
-  ASSERT_EQ(one.particle_count(), two.particle_count());
-  double dx = 0.0;
-  for (std::size_t i = 0; i < one.particle_count(); ++i) dx = std::max(dx, (one.position(i) - two.position(i)).norm());
-  EXPECT_LT(dx, 1e-12 * c.spec.numerics.spacing);  // reduction rounding, amplified over 300 steps
-  EXPECT_NEAR(one.body(0).fluid_force[1], two.body(0).fluid_force[1], 1e-9 * std::abs(one.body(0).fluid_force[1]));
+}
+
+// A fluid particle that has left the model is removed in the step it leaves, not at the next
+// neighbour-list build: otherwise when it goes, and with it e, depends on the list's skin (e at
+// 20 um moved by 0.004 between skins of 0.08 and 0.25). Here the model ends at a level that rises
+// from the plane ten times as fast as the sphere descends, sweeping through the film's lowest layers.
+TEST(SphSolver, ParticlesLeaveInTheStepTheyLeaveTheModel) {
+  const SphereGapCase c = sphere_plane_case(5);
+  System<2> system = sphere_gap(c.spec);
+  const auto keep = system.keep_fluid;
+  ASSERT_TRUE(keep);
+  const double dx = c.spec.numerics.spacing;
+  auto level = [dx](const std::vector<RigidBody<2>>& bodies) { return 0.25 * dx - 10.0 * bodies[0].displacement[1]; };
+  system.keep_fluid = [keep, level](const Vec<2>& x, const std::vector<RigidBody<2>>& bodies) {
+    return keep(x, bodies) && x[1] > level(bodies);
+  };
+  long removed = 0;
+  system.on_removed = [&removed](const Vec<2>&, const std::vector<RigidBody<2>>&) { ++removed; };
+  Solver<2> s(std::move(system));
+  const long at_start = removed;  // past the outlet at the start
+  const auto& kept = s.system().keep_fluid;
+  for (int step = 0; step < 400; ++step) {
+    s.step();
+    for (std::size_t i = 0; i < s.fluid_count(); ++i) {
+      ASSERT_TRUE(kept(s.position(i), s.system().bodies)) << "step " << step << ", particle " << i;
+    }
+  }
+  std::printf("removed %ld at the start, %ld in the run (level %.3g spacings)\n", at_start, removed - at_start,
+              level(s.system().bodies) / dx);
+  EXPECT_GT(removed, at_start + 10);  // the level swept through a layer of the film
+  EXPECT_EQ(removed, s.statistics().removed);
 }
 
 // The cross-check's reference side: one solve sampled at many instants (CVODE's dense output)
