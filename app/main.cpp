@@ -1,7 +1,10 @@
 /// pendular: wet binary collisions of liquid-coated spheres. Exit status 0 on success, 2 for bad
 /// input (the message names the field, its value and the allowed range), 1 for a numerical
 /// failure (with the solver's own diagnosis).
+#include <cstdlib>
 #include <iostream>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <gsl/gsl_errno.h>
@@ -20,9 +23,21 @@ void report(const char* kind, const char* what) {
   if (pendular::cli::Ranks::world().root()) std::cerr << "pendular: " << kind << what << '\n';
 }
 
+/// OpenMP's threads sleep rather than spin while they wait between the SPH's parallel loops.
+/// Spinning, two runs sharing the two cores of a machine at two threads each were 4x slower than
+/// at one thread each; sleeping, 1.1x (and an idle 10 um collision on two threads 2.5 % slower
+/// than spinning). libgomp reads OMP_WAIT_POLICY once, as it is loaded, before main: when it is
+/// unset, pendular sets it and executes itself again, once. A policy the user set is kept.
+void wait_passively_in_openmp(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only if it failed: then go on as the policy is
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  wait_passively_in_openmp(argv);
   const pendular::cli::Ranks::Session mpi(argc, argv);
   gsl_set_error_handler_off();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);

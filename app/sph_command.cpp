@@ -88,9 +88,11 @@ void print_run(const sph::CollisionRunResult& r, const std::string& folder, bool
              r.fluid_particles, r.stopped_by, last.t);
   if (r.collision) {
     const sph::CollisionReadout& c = *r.collision;
-    fmt::print("e = {:.4f} ({}), peak film pressure {:.4g} MPa at a gap of {:.4g} um, closest gap {:.4g} um\n", c.e,
-               c.rebound ? "rebound" : "agglomerated", 1e-6 * c.peak_pressure, 1e6 * c.peak_pressure_gap,
-               1e6 * c.closest_gap);
+    const std::string e = c.separating_at_end
+                              ? "none: the spheres still parted at sph.end_time; raise it or leave it out"
+                              : fmt::format("{:.4f}", c.e);
+    fmt::print("e = {} ({}), peak film pressure {:.4g} MPa at a gap of {:.4g} um, closest gap {:.4g} um\n", e,
+               sph::collision_outcome(c), 1e-6 * c.peak_pressure, 1e6 * c.peak_pressure_gap, 1e6 * c.closest_gap);
     if (r.summary.contains("reference")) {
       for (const auto& [name, ref] : r.summary["reference"].items()) {
         if (ref.contains("e"))

@@ -123,6 +123,8 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     s.h_ratio = number("1 <= h_ratio <= 2.5");
   else if (key == "delta")
     s.delta = number("0 <= delta <= 1");
+  else if (key == "cfl")
+    s.cfl = number("0 < cfl <= 0.5");
   else if (key == "density_scale")
     s.density_scale = number("> 0");
   else if (key == "domain_radius")
@@ -144,7 +146,7 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
   else {
     throw InputError(
         fmt::format("{} is not a known key; allowed: stage, geometry, motion, spacing, c0_factor, h_ratio, "
-                    "delta, density_scale, domain_radius, end_time, stop_gap, output_interval, "
+                    "delta, cfl, density_scale, domain_radius, end_time, stop_gap, output_interval, "
                     "asperity_radius, asperity_pitch, alignment, ring_radius, ring_pitch, start, thin_film, "
                     "thin_film_gap, "
                     "cavitation_pressure, threads, max_particles",
@@ -232,6 +234,7 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   require(std::isfinite(s.c0_factor) && s.c0_factor >= 100.0, "sph.c0_factor", s.c0_factor,
           ">= 100 (C0 must exceed the film's flow speed, ~100 v0 in the thin gap)");
   require(s.h_ratio >= 1.0 && s.h_ratio <= 2.5, "sph.h_ratio", s.h_ratio, "1 <= h_ratio <= 2.5");
+  require(s.cfl > 0.0 && s.cfl <= 0.5, "sph.cfl", s.cfl, "0 < cfl <= 0.5");
   require(s.delta >= 0.0 && s.delta <= 1.0, "sph.delta", s.delta, "0 <= delta <= 1");
   require(std::isfinite(s.density_scale) && s.density_scale > 0.0, "sph.density_scale", s.density_scale, "> 0");
   const bool collision = s.stage == SphStage::collision;
@@ -301,6 +304,7 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   run.spec.fluid = {c.liquid.density * s.density_scale, c.liquid.viscosity, s.c0_factor * v0};
   run.spec.numerics.spacing = dx;
   run.spec.numerics.h_ratio = s.h_ratio;
+  run.spec.numerics.cfl = s.cfl;
   run.spec.numerics.delta = s.delta;
   run.spec.radius = R;
   run.spec.gap = gap;
@@ -389,7 +393,8 @@ ResourceEstimate estimate_resources(const SphRun& run) {
 int choose_threads(int requested, double particles) {
   if (requested > 0) return requested;
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  if (particles < 20000.0) return 1;  // a few thousand particles: the threads' overhead outweighs their share
+  // below ~1000 particles a step is too short to share (983 particles, two threads: 1.09x)
+  if (particles < 1000.0) return 1;
   double load = 0.0;
   if (getloadavg(&load, 1) != 1) load = 0.0;
   const int idle = cores - static_cast<int>(std::lround(load));
@@ -404,6 +409,7 @@ nlohmann::json settings_json(const SphRun& r) {
           {"c0", r.spec.fluid.sound_speed},
           {"h_ratio", r.spec.numerics.h_ratio},
           {"delta", r.spec.numerics.delta},
+          {"cfl", r.spec.numerics.cfl},
           {"density_scale", r.settings.density_scale},
           {"fluid_density", r.spec.fluid.density},
           {"domain_radius", r.spec.domain_radius},
@@ -421,9 +427,10 @@ nlohmann::json settings_json(const SphRun& r) {
           {"thin_film_gap", r.settings.thin_film_gap},
           {"cavitation_pressure", r.settings.cavitation_pressure},
           {"threads", r.threads},
+          {"openmp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset (spinning)"},
           {"estimated_particles", r.particles},
           {"estimated_memory_bytes", r.memory},
-          {"time_step", "min(cfl h/(c_max+|v|max), 0.125 h^2/nu, 0.25 sqrt(h/|a|max)), cfl 0.25"}};
+          {"time_step", "min(cfl h/(c_max+|v|max), 0.125 h^2/nu, 0.25 sqrt(h/|a|max))"}};
 }
 
 }  // namespace pendular::sph

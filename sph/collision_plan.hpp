@@ -49,6 +49,7 @@ struct SphSettings {
   double c0_factor = 600.0;       ///< C0 = c0_factor v0 (the seed's PASIMODO choice)
   double h_ratio = 1.3;
   double delta = 0.1;
+  double cfl = 0.35;                      ///< acoustic Courant number of the time step
   double density_scale = 1.0;             ///< fluid density multiplier (mass scaling)
   std::optional<double> domain_radius;    ///< [m]; default model.domain_radius, else where the gap doubles
   std::optional<double> end_time;         ///< [s]; default: until the gap is stop_gap spacings
@@ -109,7 +110,9 @@ struct ResourceEstimate {
 };
 ResourceEstimate estimate_resources(const SphRun& run);
 /// OpenMP threads for a run of `particles` when asked for `requested` (0: automatic: one per core
-/// not busy by the 1-minute load average, one for runs too small to share, at least one).
+/// not busy by the 1-minute load average, one for runs too small to share, at least one). A run's
+/// digits do not depend on the count (each particle's sums keep their order, the bodies' forces
+/// are summed in particle order).
 int choose_threads(int requested, double particles);
 
 /// The run of case `c` at impact speed `v0` with settings `s`.

@@ -225,8 +225,11 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
 /// The collision stage: steps from film contact through solid contact and rebound until the gap
 /// is back at h0 (rebound: e from the separation speed there, interpolated between the steps
 /// around it), the separation arrests (the relative speed below 1e-3 v0 after it exceeded it:
-/// agglomerated) or end_time (agglomerated). Records rows and snapshots as advance() does, and
-/// for the 3D rough pair its flow sections.
+/// agglomerated) or end_time. The default end time bounds only the approach and contact (a pair
+/// not parting by then is agglomerated); a parting pair runs on to its exit or arrest, which comes
+/// within h0 / (1e-3 v0) = 1000 crossings. A given end_time reached while the pair parts leaves
+/// the outcome open ("separating", no e). Records rows and snapshots (at most 1000, and the last)
+/// as advance() does, and for the 3D rough pair its flow sections.
 template <int D>
 std::string advance_collision(const SphRun& run, const std::filesystem::path& folder, Solver<D>& solver,
                               std::vector<BodyRow>& rows, std::vector<std::pair<double, std::string>>& snapshots,
@@ -239,13 +242,15 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
   auto motion = [&] { return pair_motion(run, solver.system().bodies); };
   double next_row = run.output_interval / 10.0, next_snapshot = run.output_interval, shown = 0.0;
   bool separating = false;
+  const bool end_time_given = run.settings.end_time.has_value();
+  auto bounded = [&] { return end_time_given || !separating; };
   out.closest_gap = motion().gap;
   out.peak_pressure = -std::numeric_limits<double>::infinity();
-  while (solver.time() < run.end_time) {
+  while (!bounded() || solver.time() < run.end_time) {
     const double t_before = solver.time();
     const PairMotion before = motion();
     try {
-      solver.step(run.end_time);
+      solver.step(bounded() ? run.end_time : std::numeric_limits<double>::infinity());
     } catch (const std::runtime_error& e) {
       throw NumericalError(fmt::format("SPH after {} steps: {}", solver.statistics().steps, e.what()));
     }
@@ -271,14 +276,14 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       rows.push_back(body_row(run, solver));
       next_row += run.output_interval / 10.0;
     }
-    if (solver.time() >= next_snapshot) {
+    if (solver.time() >= next_snapshot && snapshots.size() < 1000) {
       snapshot(folder, solver, snapshots);
       next_snapshot += run.output_interval;
     }
     write_due_frames(run, folder, solver, next_frame);
     if (v_sep > arrest) separating = true;
     // a half for the approach (to contact), a half for the separation (back to h0), or the time
-    const double done = std::max(solver.time() / run.end_time,
+    const double done = std::max(bounded() ? solver.time() / run.end_time : 0.0,
                                  separating ? 0.5 + 0.5 * std::clamp(h / h0, 0.0, 1.0) : 0.5 * (1.0 - h / h0));
     shown = std::max(shown, std::min(done, 1.0));
     if (progress) progress(static_cast<std::size_t>(1000.0 * shown), 1000);
@@ -295,6 +300,7 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
     }
   }
   flow.plot();
+  out.separating_at_end = separating;
   return "end_time";
 }
 
@@ -451,8 +457,8 @@ nlohmann::json matched_references(const SphRun& run, const CollisionReadout& o) 
 
 /// The collision stage's keys of the summary.
 void add_collision_summary(const SphRun& run, const CollisionReadout& o, nlohmann::json& summary) {
-  summary["e"] = o.e;
-  summary["outcome"] = o.rebound ? "rebound" : "agglomerated";
+  summary["e"] = o.separating_at_end ? nlohmann::json() : nlohmann::json(o.e);
+  summary["outcome"] = collision_outcome(o);
   summary["peak_pressure"] = o.peak_pressure;
   summary["peak_pressure_gap"] = o.peak_pressure_gap;
   summary["peak_pressure_time"] = o.peak_pressure_time;
@@ -508,6 +514,11 @@ CollisionRunResult run_in(const SphRun& run, const std::filesystem::path& folder
 }
 
 }  // namespace
+
+std::string collision_outcome(const CollisionReadout& o) {
+  if (o.rebound) return "rebound";
+  return o.separating_at_end ? "separating" : "agglomerated";
+}
 
 const io::RowSchema<BodyRow>& body_schema() {
   static const io::RowSchema<BodyRow> schema = {

@@ -37,6 +37,8 @@ const io::RowSchema<BodyRow>& body_schema();
 struct CollisionReadout {
   double e = 0.0;  ///< separation speed at the film's exit (gap back at h0) over v0; 0 when agglomerated
   bool rebound = false;
+  /// The run reached a given sph.end_time while the spheres still parted: no e to report.
+  bool separating_at_end = false;
   double peak_pressure = 0.0;       ///< [Pa] the largest fluid pressure of the run
   double peak_pressure_gap = 0.0;   ///< [m] the gap then
   double peak_pressure_time = 0.0;  ///< [s]
@@ -44,14 +46,17 @@ struct CollisionReadout {
   /// central pressure, where the Reynolds pressure peaks (peak_pressure is one particle's, and
   /// carries the compression spikes of particles squeezed before they leave a thin film)
   double peak_centre_pressure = 0.0;
-  double closest_gap = 0.0;         ///< [m] the smallest gap of the smooth surfaces (negative: overlap)
-  double max_overlap = 0.0;         ///< [m] of the solid contact (with rings: of the ring tips)
-  double contact_duration = 0.0;    ///< [s] time in solid contact
-  double removed_thin_film = 0.0;   ///< fluid particles removed from a gap below thin_film_gap
+  double closest_gap = 0.0;        ///< [m] the smallest gap of the smooth surfaces (negative: overlap)
+  double max_overlap = 0.0;        ///< [m] of the solid contact (with rings: of the ring tips)
+  double contact_duration = 0.0;   ///< [s] time in solid contact
+  double removed_thin_film = 0.0;  ///< fluid particles removed from a gap below thin_film_gap
   /// Where the SPH force first fell 10 % below the truncated law on the approach (the film no
   /// longer resolved) [m]; NaN if it never did.
   double force_departure_gap = 0.0;
 };
+
+/// "rebound", "agglomerated", or "separating" (cut by a given end_time before the film's exit).
+std::string collision_outcome(const CollisionReadout& o);
 
 struct CollisionRunResult {
   std::vector<BodyRow> rows;

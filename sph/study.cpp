@@ -397,8 +397,9 @@ const io::RowSchema<StudyRow>& study_schema() {
       {"spacing", "m", "SPH particle spacing", &StudyRow::spacing},
       {"c0_factor", "-", "artificial speed of sound over v0", &StudyRow::c0_factor},
       {"density_scale", "-", "fluid density multiplier k", &StudyRow::density_scale},
-      {"e", "-", "coefficient of restitution (film-exit read-out); NaN when the run failed", &StudyRow::e},
-      {"outcome", "-", "rebound, agglomerated or failed", &StudyRow::outcome},
+      {"e", "-", "coefficient of restitution (film-exit read-out); NaN when the run failed or was cut while separating",
+       &StudyRow::e},
+      {"outcome", "-", "rebound, agglomerated, separating (cut by end_time) or failed", &StudyRow::outcome},
       {"peak_pressure", "Pa", "largest fluid pressure of the run", &StudyRow::peak_pressure},
       {"peak_pressure_gap", "m", "the gap at the peak pressure", &StudyRow::peak_pressure_gap},
       {"closest_gap", "m", "smallest gap (negative: solid overlap)", &StudyRow::closest_gap},
@@ -595,8 +596,8 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
     try {
       const CollisionRunResult r = run_collision(p, folder / "runs" / name, inner);
       const CollisionReadout& o = *r.collision;
-      row.e = o.e;
-      row.outcome = o.rebound ? "rebound" : "agglomerated";
+      row.e = o.separating_at_end ? std::numeric_limits<double>::quiet_NaN() : o.e;
+      row.outcome = collision_outcome(o);
       row.peak_pressure = o.peak_pressure;
       row.peak_pressure_gap = o.peak_pressure_gap;
       row.peak_centre_pressure = o.peak_centre_pressure;
@@ -665,7 +666,7 @@ StudyResult rows_from_runs(const std::filesystem::path& folder, StudyContext& ct
     r.spacing = j.at("sph").at("spacing");
     r.c0_factor = j.at("sph").at("c0_factor");
     r.density_scale = j.at("sph").at("density_scale");
-    r.e = j.at("e");
+    r.e = j.at("e").is_null() ? std::numeric_limits<double>::quiet_NaN() : j.at("e").get<double>();
     r.outcome = j.at("outcome");
     r.peak_pressure = j.at("peak_pressure");
     r.peak_pressure_gap = j.at("peak_pressure_gap");

@@ -100,10 +100,10 @@ std::vector<int> share_runs(const std::vector<SphRun>& plans, int ranks);
 
 /// Runs the plans coarse to fine into `folder`/runs/, writes study.csv, study.h5, study.json and the
 /// plots (sph_e.png, sph_pressure.png, sph_fields.png with their gnuplot scripts). A run that fails
-/// (the fluid entering a wall, a state that is not finite, memory or disk running out) is a row with outcome "failed" and its
-/// message; the study goes on. Divided by `share`, each rank runs its runs (share_runs) and rank 0
-/// writes the study from every rank's rows, the same files as one process would write but for the
-/// wall times; the other ranks return an empty result.
+/// (the fluid entering a wall, a state that is not finite, memory or disk running out) is a row with outcome "failed"
+/// and its message; the study goes on. Divided by `share`, each rank runs its runs (share_runs) and rank 0 writes the
+/// study from every rank's rows, the same files as one process would write but for the wall times; the other ranks
+/// return an empty result.
 StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& folder,
                       const StudyProgress& progress = {}, const StudyShare& share = {});
 

@@ -441,10 +441,25 @@ TEST(Cli, SphCollisionGivesE) {
   }
   EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated");  // the incompressible film stops it
   // at the film's exit the fluid carries almost no pressure, so the last step is the Courant limit
-  // 0.25 h / (C0 + |v|) at C0: an outlet particle's density, which continuity lets drift while
+  // cfl h / (C0 + |v|) at C0: an outlet particle's density, which continuity lets drift while
   // its pressure is held at 0, must not set it (it did: 0.88 of the limit here, a third at 10 um)
-  const double courant_at_c0 = 0.25 * 1.3 * 28e-6 / (600.0 * 0.205);
+  const double cfl = j["sph"]["cfl"];
+  EXPECT_EQ(cfl, 0.35);
+  const double courant_at_c0 = cfl * 1.3 * 28e-6 / (600.0 * 0.205);
   EXPECT_GT(j["statistics"]["last_dt_limits"]["acoustic"].get<double>(), 0.97 * courant_at_c0);
+  // a given end time that cuts the separation leaves the outcome open: no e, not "agglomerated"
+  // (the default end time bounds only the approach and contact; a parting pair runs on to h0)
+  const double cut = j["peak_pressure_time"].get<double>() + 2.0 * j["contact_duration"].get<double>();
+  const Result cut_run = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
+                                 "/cases/sph-seed.toml --v0 0.205 --quiet --json --set sph.spacing=28e-6 "
+                                 "--set sph.end_time=" +
+                                 std::to_string(cut) + " --out " + folder + "_cut",
+                             false);
+  ASSERT_EQ(cut_run.status, 0) << cut_run.out;
+  const auto cut_json = nlohmann::json::parse(cut_run.out);
+  EXPECT_EQ(cut_json["outcome"], "separating");
+  EXPECT_EQ(cut_json["stopped_by"], "end_time");
+  EXPECT_TRUE(cut_json["e"].is_null());
   // the fluid entering a wall is detected and fails the run (exit 1) rather than giving an e
   const Result keep = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
                           "/cases/sph-seed.toml --v0 0.205 --quiet --set sph.spacing=28e-6 --set sph.thin_film=keep "
