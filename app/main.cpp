@@ -3,6 +3,7 @@
 /// failure (with the solver's own diagnosis).
 #include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include <unistd.h>
 
@@ -23,21 +24,26 @@ void report(const char* kind, const char* what) {
   if (pendular::cli::Ranks::world().root()) std::cerr << "pendular: " << kind << what << '\n';
 }
 
-/// OpenMP's threads sleep rather than spin while they wait between the SPH's parallel loops.
-/// Spinning, two runs sharing the two cores of a machine at two threads each were 4x slower than
-/// at one thread each; sleeping, 1.1x (and an idle 10 um collision on two threads 2.5 % slower
-/// than spinning). libgomp reads OMP_WAIT_POLICY once, as it is loaded, before main: when it is
-/// unset, pendular sets it and executes itself again, once. A policy the user set is kept.
-void wait_passively_in_openmp(char** argv) {
+/// For the SPH commands, OpenMP's threads sleep rather than spin while they wait between the
+/// parallel loops. Spinning, two runs sharing the two cores of a machine at two threads each were
+/// 4x slower than at one thread each; sleeping, 1.1x (and an idle 10 um collision on two threads
+/// 2.5 % slower than spinning). libgomp reads OMP_WAIT_POLICY once, as it is loaded, before main:
+/// when it is unset, pendular sets it and executes itself again, once (a policy the user set is
+/// kept, and then nothing is executed again: e.g. under valgrind, set it).
+void wait_passively_in_openmp(int argc, char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  // the command is the first argument that is not an option (mpirun passes none before it)
+  const std::string command = argc > 1 ? argv[1] : "";
+  if (command != "sph" && command != "sph-study") return;
   if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;
-  execv("/proc/self/exe", argv);  // returns only if it failed: then go on as the policy is
+  execv("/proc/self/exe", argv);  // returns only if it failed: then the policy stays as it was
+  unsetenv("OMP_WAIT_POLICY");    // (so that the summary does not record a policy libgomp never read)
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  wait_passively_in_openmp(argv);
+  wait_passively_in_openmp(argc, argv);
   const pendular::cli::Ranks::Session mpi(argc, argv);
   gsl_set_error_handler_off();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);

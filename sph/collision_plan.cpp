@@ -124,7 +124,7 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
   else if (key == "delta")
     s.delta = number("0 <= delta <= 1");
   else if (key == "cfl")
-    s.cfl = number("0 < cfl <= 0.5");
+    s.cfl = number("0 < cfl <= 0.3");
   else if (key == "density_scale")
     s.density_scale = number("> 0");
   else if (key == "domain_radius")
@@ -234,7 +234,8 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   require(std::isfinite(s.c0_factor) && s.c0_factor >= 100.0, "sph.c0_factor", s.c0_factor,
           ">= 100 (C0 must exceed the film's flow speed, ~100 v0 in the thin gap)");
   require(s.h_ratio >= 1.0 && s.h_ratio <= 2.5, "sph.h_ratio", s.h_ratio, "1 <= h_ratio <= 2.5");
-  require(s.cfl > 0.0 && s.cfl <= 0.5, "sph.cfl", s.cfl, "0 < cfl <= 0.5");
+  // beyond 0.3 the ladder's squeeze film (rung 5) no longer gives the same force (docs/sph.md)
+  require(s.cfl > 0.0 && s.cfl <= 0.3, "sph.cfl", s.cfl, "0 < cfl <= 0.3");
   require(s.delta >= 0.0 && s.delta <= 1.0, "sph.delta", s.delta, "0 <= delta <= 1");
   require(std::isfinite(s.density_scale) && s.density_scale > 0.0, "sph.density_scale", s.density_scale, "> 0");
   const bool collision = s.stage == SphStage::collision;

@@ -49,7 +49,7 @@ struct SphSettings {
   double c0_factor = 600.0;       ///< C0 = c0_factor v0 (the seed's PASIMODO choice)
   double h_ratio = 1.3;
   double delta = 0.1;
-  double cfl = 0.35;                      ///< acoustic Courant number of the time step
+  double cfl = 0.3;                       ///< acoustic Courant number of the time step
   double density_scale = 1.0;             ///< fluid density multiplier (mass scaling)
   std::optional<double> domain_radius;    ///< [m]; default model.domain_radius, else where the gap doubles
   std::optional<double> end_time;         ///< [s]; default: until the gap is stop_gap spacings

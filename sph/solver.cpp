@@ -316,12 +316,12 @@ bool Solver<D>::neighbours_stale() const {
   // a fluid particle that has left the model (the outlet, a film thinner than the particles)
   // leaves in the step it does so, not at the next rebuild: otherwise when it leaves, and so
   // e, would depend on the skin
+  bool left = false;
   if (s_.keep_fluid) {
-    for (std::size_t i = 0; i < nf_; ++i) {
-      if (!s_.keep_fluid(x_[i], s_.bodies)) return true;
-    }
+#pragma omp parallel for schedule(static) reduction(|| : left)
+    for (std::size_t i = 0; i < nf_; ++i) left = left || !s_.keep_fluid(x_[i], s_.bodies);
   }
-  return false;
+  return left;
 }
 
 /// Ghost points copy their source's state, mirrored: position and vector fields reflected (the
@@ -474,10 +474,11 @@ void Solver<D>::second_pass() {
   const std::size_t n_bodies = s_.bodies.size();
   // each fluid particle's reaction on each body, summed below in particle order: the forces, and
   // so every digit of a run, do not depend on how many threads shared the loop
-  reaction_.assign(nf_ * n_bodies, Vec<D>::Zero());
+  reaction_.resize(nf_ * n_bodies);
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < nf_; ++a) {
     Vec<D>* local = reaction_.data() + a * n_bodies;
+    for (std::size_t k = 0; k < n_bodies; ++k) local[k].setZero();
     Vec<D> acc = Vec<D>::Zero();
     double diffusion = 0.0;
     const double wa = w_[a], inv_rho_wa = 1.0 / (rho_[a] * wa), pa_wa = p_[a] * wa;

@@ -65,7 +65,7 @@ struct Numerics {
   double spacing;        ///< initial particle spacing dx [m]
   double h_ratio = 1.3;  ///< smoothing length h / dx
   double delta = 0.1;    ///< delta-SPH coefficient (Antuono et al. 2010)
-  double cfl = 0.35;     ///< acoustic Courant number: dt <= cfl h / (c_max + |v|_max)
+  double cfl = 0.3;      ///< acoustic Courant number: dt <= cfl h / (c_max + |v|_max)
   /// dt <= viscous_factor (2 / D) h^2 / nu: 0.125 h^2 / nu in 2D (PySPH, GPUSPH); in 3D the
   /// normalised Morris operator with 0.125 went unstable in the rest test, 0.083 is stable
   double viscous_factor = 0.125;

@@ -394,22 +394,22 @@ TEST(Cli, SphRunAndBadInput) {
     std::string set;
     std::string needle;
   };
-  for (const Bad& b :
-       {Bad{"sph.spacing=1e-4", "sph.spacing = 0.0001"}, Bad{"sph.typo=1", "sph.typo"},
-        Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=30", "sph.c0_factor = 30"},
-        Bad{"target.radius=0.01", "equal spheres"},
-        Bad{"sph.asperity_radius=2e-5", "rough-plane-3d"},  // asperities need the 3D geometry
-        Bad{"sph.geometry=rough-plane-3d --set sph.stage=approach --set sph.asperity_radius=1e-3",
-            "sph.asperity_radius = 0.001"},
-        Bad{"sph.stage=bounce", "sph.stage"}, Bad{"sph.thin_film_gap=3", "sph.thin_film_gap = 3"},
-        Bad{"sph.cavitation_pressure=5", "sph.cavitation_pressure = 5"}, Bad{"sph.threads=-1", "sph.threads = -1"},
-        Bad{"sph.motion=prescribed", "sph.stage"}, Bad{"sph.end_time=-1", "sph.end_time = -1"},
-        Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
-        Bad{"sph.ring_radius=1e-6 --set sph.ring_pitch=1e-4", "sph.ring_radius = 1e-06"},
-        Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=4e-5", "sph.ring_pitch = 4e-05"},
-        Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=1e-4 --set sph.start=lubrication", "sph.start"},
-        // resources are estimated and refused before anything is allocated
-        Bad{"sph.spacing=1e-7", "sph.max_particles"}, Bad{"sph.spacing=1e-12", "particles"}}) {
+  for (const Bad& b : {Bad{"sph.spacing=1e-4", "sph.spacing = 0.0001"}, Bad{"sph.typo=1", "sph.typo"},
+                       Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=30", "sph.c0_factor = 30"},
+                       Bad{"target.radius=0.01", "equal spheres"},
+                       Bad{"sph.asperity_radius=2e-5", "rough-plane-3d"},  // asperities need the 3D geometry
+                       Bad{"sph.geometry=rough-plane-3d --set sph.stage=approach --set sph.asperity_radius=1e-3",
+                           "sph.asperity_radius = 0.001"},
+                       Bad{"sph.stage=bounce", "sph.stage"}, Bad{"sph.thin_film_gap=3", "sph.thin_film_gap = 3"},
+                       Bad{"sph.cavitation_pressure=5", "sph.cavitation_pressure = 5"},
+                       Bad{"sph.threads=-1", "sph.threads = -1"}, Bad{"sph.motion=prescribed", "sph.stage"},
+                       Bad{"sph.end_time=-1", "sph.end_time = -1"}, Bad{"sph.cfl=0.4", "sph.cfl = 0.4"},
+                       Bad{"sph.cfl=0", "sph.cfl = 0"}, Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
+                       Bad{"sph.ring_radius=1e-6 --set sph.ring_pitch=1e-4", "sph.ring_radius = 1e-06"},
+                       Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=4e-5", "sph.ring_pitch = 4e-05"},
+                       Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=1e-4 --set sph.start=lubrication", "sph.start"},
+                       // resources are estimated and refused before anything is allocated
+                       Bad{"sph.spacing=1e-7", "sph.max_particles"}, Bad{"sph.spacing=1e-12", "particles"}}) {
     const Result bad = run(base + " --set " + b.set + " --out " + bad_folder);
     EXPECT_EQ(bad.status, 2) << b.set << "\n" << bad.out;
     EXPECT_NE(bad.out.find(b.needle), std::string::npos) << b.set << "\n" << bad.out;
@@ -444,7 +444,7 @@ TEST(Cli, SphCollisionGivesE) {
   // cfl h / (C0 + |v|) at C0: an outlet particle's density, which continuity lets drift while
   // its pressure is held at 0, must not set it (it did: 0.88 of the limit here, a third at 10 um)
   const double cfl = j["sph"]["cfl"];
-  EXPECT_EQ(cfl, 0.35);
+  EXPECT_EQ(cfl, 0.3);
   const double courant_at_c0 = cfl * 1.3 * 28e-6 / (600.0 * 0.205);
   EXPECT_GT(j["statistics"]["last_dt_limits"]["acoustic"].get<double>(), 0.97 * courant_at_c0);
   // a given end time that cuts the separation leaves the outcome open: no e, not "agglomerated"
