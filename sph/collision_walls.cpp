@@ -21,9 +21,9 @@ double allowed_depth(const SphRun& run) { return 0.5 * run.spec.numerics.spacing
 /// already removes), each particle counted in `removed` as it goes.
 template <int D, class InThinFilm>
 void keep_out_of_thin_film(System<D>& system, InThinFilm in_thin_film, const std::shared_ptr<long>& removed) {
-  const auto outer_keep = system.keep_fluid ? system.keep_fluid
-                                            : std::function<bool(const Vec<D>&, const std::vector<RigidBody<D>>&)>(
-                                                  [](const Vec<D>&, const std::vector<RigidBody<D>>&) { return true; });
+  auto outer_keep = [outer = system.keep_fluid](const Vec<D>& x, const std::vector<RigidBody<D>>& bodies) {
+    return !outer || outer(x, bodies);
+  };
   system.keep_fluid = [outer_keep, in_thin_film](const Vec<D>& x, const std::vector<RigidBody<D>>& bodies) {
     return outer_keep(x, bodies) && !in_thin_film(x, bodies);
   };

@@ -67,8 +67,7 @@ std::string write_plot(const std::filesystem::path& dir, const DataSet& data, co
   }
   std::string points =
                   "# measured points: series index, St, e, sigma, e_baseline and e_final at the point (fitted; for a "
-                  "point near "
-                  "a stick the value that gives its quantile pull)\n",
+                  "point near a stick the value that gives its quantile pull)\n",
               curves = "# model curves: series index, St, e_baseline, e_final\n";
   for (std::size_t i = 0; i < data.points.size(); ++i) {
     points += fmt::format("{},{:.8g},{:.8g},{:.6g},{:.8g},{}\n", data.series_of[i], r.St[i], data.points[i].e,
