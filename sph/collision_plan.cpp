@@ -125,6 +125,8 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     s.delta = number("0 <= delta <= 1");
   else if (key == "cfl")
     s.cfl = number("0 < cfl <= 0.3");
+  else if (key == "viscous_factor")
+    s.viscous_factor = number("0 < viscous_factor <= 0.09");
   else if (key == "density_scale")
     s.density_scale = number("> 0");
   else if (key == "domain_radius")
@@ -146,7 +148,7 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
   else {
     throw InputError(
         fmt::format("{} is not a known key; allowed: stage, geometry, motion, spacing, c0_factor, h_ratio, "
-                    "delta, cfl, density_scale, domain_radius, end_time, stop_gap, output_interval, "
+                    "delta, cfl, viscous_factor, density_scale, domain_radius, end_time, stop_gap, output_interval, "
                     "asperity_radius, asperity_pitch, alignment, ring_radius, ring_pitch, start, thin_film, "
                     "thin_film_gap, "
                     "cavitation_pressure, threads, max_particles",
@@ -236,6 +238,11 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   require(s.h_ratio >= 1.0 && s.h_ratio <= 2.5, "sph.h_ratio", s.h_ratio, "1 <= h_ratio <= 2.5");
   // beyond 0.3 the ladder's squeeze film (rung 5) no longer gives the same force (docs/sph.md)
   require(s.cfl > 0.0 && s.cfl <= 0.3, "sph.cfl", s.cfl, "0 < cfl <= 0.3");
+  // 0.125 h^2/nu bounds the plain Morris operator; beside walls whose no-slip velocity is extrapolated
+  // (up to 4x) the seed pair at 20 um, k = 1, gave the same e to 2e-6 at 0.03, 0.06, 0.09, and leaked
+  // at 0.10, erred by -0.003 at 0.11, by +0.016 at 0.125 (docs/sph.md)
+  require(s.viscous_factor > 0.0 && s.viscous_factor <= 0.09, "sph.viscous_factor", s.viscous_factor,
+          "0 < viscous_factor <= 0.09");
   require(s.delta >= 0.0 && s.delta <= 1.0, "sph.delta", s.delta, "0 <= delta <= 1");
   require(std::isfinite(s.density_scale) && s.density_scale > 0.0, "sph.density_scale", s.density_scale, "> 0");
   const bool collision = s.stage == SphStage::collision;
@@ -306,6 +313,7 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   run.spec.numerics.spacing = dx;
   run.spec.numerics.h_ratio = s.h_ratio;
   run.spec.numerics.cfl = s.cfl;
+  run.spec.numerics.viscous_factor = s.viscous_factor;
   run.spec.numerics.delta = s.delta;
   run.spec.radius = R;
   run.spec.gap = gap;
@@ -411,6 +419,7 @@ nlohmann::json settings_json(const SphRun& r) {
           {"h_ratio", r.spec.numerics.h_ratio},
           {"delta", r.spec.numerics.delta},
           {"cfl", r.spec.numerics.cfl},
+          {"viscous_factor", r.spec.numerics.viscous_factor},
           {"density_scale", r.settings.density_scale},
           {"fluid_density", r.spec.fluid.density},
           {"domain_radius", r.spec.domain_radius},
@@ -431,7 +440,7 @@ nlohmann::json settings_json(const SphRun& r) {
           {"openmp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset (spinning)"},
           {"estimated_particles", r.particles},
           {"estimated_memory_bytes", r.memory},
-          {"time_step", "min(cfl h/(c_max+|v|max), 0.125 h^2/nu, 0.25 sqrt(h/|a|max))"}};
+          {"time_step", "min(cfl h/(c_max+|v|max), viscous_factor (2/D) h^2/nu, 0.25 sqrt(h/|a|max))"}};
 }
 
 }  // namespace pendular::sph

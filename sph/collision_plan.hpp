@@ -50,6 +50,7 @@ struct SphSettings {
   double h_ratio = 1.3;
   double delta = 0.1;
   double cfl = 0.3;                       ///< acoustic Courant number of the time step
+  double viscous_factor = 0.08;           ///< viscous step: dt <= viscous_factor (2/D) h^2 / nu
   double density_scale = 1.0;             ///< fluid density multiplier (mass scaling)
   std::optional<double> domain_radius;    ///< [m]; default model.domain_radius, else where the gap doubles
   std::optional<double> end_time;         ///< [s]; default: until the gap is stop_gap spacings

@@ -224,10 +224,12 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
 
 /// The collision stage: steps from film contact through solid contact and rebound until the gap
 /// is back at h0 (rebound: e from the separation speed there, interpolated between the steps
-/// around it), the separation arrests (the relative speed below 1e-3 v0 after it exceeded it:
-/// agglomerated) or end_time. The default end time bounds only the approach and contact (a pair
-/// not parting by then is agglomerated); a parting pair runs on to its exit or arrest, which comes
-/// within h0 / (1e-3 v0) = 1000 crossings. A given end_time reached while the pair parts leaves
+/// around it), the pair arrests (agglomerated: the relative speed below 1e-3 v0 after a
+/// separation exceeded it, or, before any separation, below it for a tenth of a film crossing
+/// h0/v0: a film that has stopped the pair lets it creep on ever slower, and any rebound from
+/// there would be below 1e-3) or end_time. The default end time bounds only the approach and
+/// contact (a pair not parting by then is agglomerated); a parting pair runs on to its exit or
+/// arrest, which comes within h0 / (1e-3 v0) = 1000 crossings. A given end_time reached while the pair parts leaves
 /// the outcome open ("separating", no e). Records rows and snapshots (at most 1000, and the last)
 /// as advance() does, and for the 3D rough pair its flow sections.
 template <int D>
@@ -242,6 +244,10 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
   auto motion = [&] { return pair_motion(run, solver.system().bodies); };
   double next_row = run.output_interval / 10.0, next_snapshot = run.output_interval, shown = 0.0;
   bool separating = false;
+  // the approach arrests once the pair has moved at most 1e-3 v0 for this long without parting
+  // (a Hertz turnaround passes below that speed in about a microsecond)
+  const double arrest_time = 0.1 * h0 / v0;
+  double slow_since = std::numeric_limits<double>::quiet_NaN();
   const bool end_time_given = run.settings.end_time.has_value();
   auto bounded = [&] { return end_time_given || !separating; };
   out.closest_gap = motion().gap;
@@ -295,6 +301,14 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       return "film exit";
     }
     if (separating && v_sep <= arrest) {
+      flow.plot();
+      return "arrest";
+    }
+    if (std::abs(v_sep) > arrest) {
+      slow_since = std::numeric_limits<double>::quiet_NaN();
+    } else if (std::isnan(slow_since)) {
+      slow_since = solver.time();
+    } else if (solver.time() - slow_since >= arrest_time) {
       flow.plot();
       return "arrest";
     }

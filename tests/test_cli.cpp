@@ -404,7 +404,9 @@ TEST(Cli, SphRunAndBadInput) {
                        Bad{"sph.cavitation_pressure=5", "sph.cavitation_pressure = 5"},
                        Bad{"sph.threads=-1", "sph.threads = -1"}, Bad{"sph.motion=prescribed", "sph.stage"},
                        Bad{"sph.end_time=-1", "sph.end_time = -1"}, Bad{"sph.cfl=0.4", "sph.cfl = 0.4"},
-                       Bad{"sph.cfl=0", "sph.cfl = 0"}, Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
+                       Bad{"sph.cfl=0", "sph.cfl = 0"}, Bad{"sph.viscous_factor=0.1", "sph.viscous_factor = 0.1"},
+                       Bad{"sph.viscous_factor=0", "sph.viscous_factor = 0"},
+                       Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
                        Bad{"sph.ring_radius=1e-6 --set sph.ring_pitch=1e-4", "sph.ring_radius = 1e-06"},
                        Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=4e-5", "sph.ring_pitch = 4e-05"},
                        Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=1e-4 --set sph.start=lubrication", "sph.start"},
@@ -467,6 +469,57 @@ TEST(Cli, SphCollisionGivesE) {
                           folder + "_keep");
   EXPECT_EQ(keep.status, 1) << keep.out;
   EXPECT_NE(keep.out.find("inside the sphere"), std::string::npos) << keep.out;
+}
+
+// A film that stops the pair before contact (v0 = 0.02 m/s, St = 0.3: the rigid film stops it at a
+// gap of 93.5 um, 3.3 spacings): the approach creeps on ever slower, and the run ends in arrest
+// (below 1e-3 v0 for a tenth of a film crossing), agglomerated, at 19 ms instead of the default
+// end time of 168 ms; the SPH's closest gap, 94.9 um, is the rigid film's.
+TEST(Cli, SphFilmThatStopsThePairEndsInArrest) {
+  const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_arrest").string();
+  std::filesystem::remove_all(folder);
+  const Result r = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
+                           "/cases/sph-seed.toml --v0 0.02 --quiet --json --set sph.spacing=28e-6 --set sph.threads=1 "
+                           "--out " +
+                           folder,
+                       false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "agglomerated");
+  EXPECT_EQ(j["stopped_by"], "arrest");
+  EXPECT_EQ(j["e"].get<double>(), 0.0);
+  EXPECT_LT(j["final"]["t"].get<double>(), 0.2 * j["sph"]["end_time"].get<double>());
+  EXPECT_LT(std::abs(j["final"]["approach_speed"].get<double>()), 1e-3 * 0.02);
+  EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated");
+  // resolved by more than three spacings the SPH film carries the law's force (within 2 %)
+  EXPECT_NEAR(j["closest_gap"].get<double>(), j["reference"]["rigid_film"]["closest_gap"].get<double>(),
+              0.03 * j["reference"]["rigid_film"]["closest_gap"].get<double>());
+}
+
+// The time step and the mass scaling do not set e. The seed pair at 28 um with the real liquid
+// (k = 1, where the viscous limit sets the step): halving the viscous factor moves e by 2e-4
+// (0.43667 / 0.43647 at 0.08 / 0.05; 0.125, the plain Morris operator's limit, gave 0.4241, and 0.10
+// leaked at 20 um, so the key stops at 0.09); the fluid ten times denser (k = 10, an acoustic step
+// five times longer) gives 0.43409.
+TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
+  const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_k").string();
+  auto e_of = [&](const std::string& set) {
+    std::filesystem::remove_all(folder);
+    const Result r =
+        run(std::string("sph ") + PENDULAR_SOURCE_DIR +
+                "/cases/sph-seed.toml --v0 0.205 --quiet --json --set sph.spacing=28e-6 --set sph.threads=1 " + set +
+                " --out " + folder,
+            false);
+    EXPECT_EQ(r.status, 0) << set << "\n" << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["outcome"], "rebound") << set;
+    return j["e"].get<double>();
+  };
+  const double real_liquid = e_of("--set sph.density_scale=1");
+  const double finer_step = e_of("--set sph.density_scale=1 --set sph.viscous_factor=0.05");
+  const double scaled = e_of("--set sph.density_scale=10");
+  EXPECT_NEAR(finer_step, real_liquid, 1e-3);  // converged in time: 2e-4 measured, 0.0126 at 0.125
+  EXPECT_NEAR(scaled, real_liquid, 5e-3);      // the mass scaling's allowance (2.6e-3 measured)
 }
 
 // The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse
