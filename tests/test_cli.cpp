@@ -519,7 +519,7 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   const double finer_step = e_of("--set sph.density_scale=1 --set sph.viscous_factor=0.05");
   const double scaled = e_of("--set sph.density_scale=10");
   EXPECT_NEAR(finer_step, real_liquid, 1e-3);  // converged in time: 2e-4 measured, 0.0126 at 0.125
-  EXPECT_NEAR(scaled, real_liquid, 5e-3);      // the mass scaling's allowance (2.6e-3 measured)
+  EXPECT_NEAR(scaled, real_liquid, 5e-3);      // the mass scaling's allowance (2.6e-3 here; 0.012 at 10 um)
 }
 
 // The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse
