@@ -300,15 +300,12 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       flow.plot();
       return "film exit";
     }
-    if (separating && v_sep <= arrest) {
-      flow.plot();
-      return "arrest";
-    }
     if (std::abs(v_sep) > arrest) {
       slow_since = std::numeric_limits<double>::quiet_NaN();
     } else if (std::isnan(slow_since)) {
       slow_since = solver.time();
-    } else if (solver.time() - slow_since >= arrest_time) {
+    }
+    if ((separating && v_sep <= arrest) || solver.time() - slow_since >= arrest_time) {  // NaN: false
       flow.plot();
       return "arrest";
     }
