@@ -50,6 +50,12 @@ ThinFilm parse_thin_film(const std::string& text) {
   throw InputError("sph.thin_film = \"" + text + "\" is not allowed; allowed: keep, remove");
 }
 
+MassScaling parse_mass_scaling(const std::string& text) {
+  if (text == "stiffness") return MassScaling::stiffness;
+  if (text == "sound-speed") return MassScaling::sound_speed;
+  throw InputError("sph.mass_scaling = \"" + text + "\" is not allowed; allowed: stiffness, sound-speed");
+}
+
 double number_of(const toml::node& node, const std::string& field, const std::string& range) {
   if (auto v = node.value<double>()) return *v;
   throw InputError(fmt::format("{} = {} is not a number; allowed: {}", field, toml_text(node), range));
@@ -84,6 +90,7 @@ std::string_view to_string(SphereMotion m) { return m == SphereMotion::free ? "f
 std::string_view to_string(SphStage s) { return s == SphStage::collision ? "collision" : "approach"; }
 std::string_view to_string(FilmStart s) { return s == FilmStart::lubrication ? "lubrication" : "rest"; }
 std::string_view to_string(ThinFilm t) { return t == ThinFilm::keep ? "keep" : "remove"; }
+std::string_view to_string(MassScaling m) { return m == MassScaling::stiffness ? "stiffness" : "sound-speed"; }
 std::string_view to_string(Alignment a) { return a == Alignment::central ? "central" : "interlocking"; }
 
 void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& node) {
@@ -101,6 +108,8 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     s.alignment = parse_alignment(text("central, interlocking"));
   else if (key == "thin_film")
     s.thin_film = parse_thin_film(text("keep, remove"));
+  else if (key == "mass_scaling")
+    s.mass_scaling = parse_mass_scaling(text("stiffness, sound-speed"));
   else if (key == "thin_film_gap")
     s.thin_film_gap = number("0 < thin_film_gap <= 2 [spacings]");
   else if (key == "cavitation_pressure")
@@ -146,13 +155,13 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
   else if (key == "ring_pitch")
     s.ring_pitch = number(">= 2 ring_radius [m]");
   else {
-    throw InputError(
-        fmt::format("{} is not a known key; allowed: stage, geometry, motion, spacing, c0_factor, h_ratio, "
-                    "delta, cfl, viscous_factor, density_scale, domain_radius, end_time, stop_gap, output_interval, "
-                    "asperity_radius, asperity_pitch, alignment, ring_radius, ring_pitch, start, thin_film, "
-                    "thin_film_gap, "
-                    "cavitation_pressure, threads, max_particles",
-                    field));
+    throw InputError(fmt::format(
+        "{} is not a known key; allowed: stage, geometry, motion, spacing, c0_factor, h_ratio, "
+        "delta, cfl, viscous_factor, density_scale, mass_scaling, domain_radius, end_time, stop_gap, output_interval, "
+        "asperity_radius, asperity_pitch, alignment, ring_radius, ring_pitch, start, thin_film, "
+        "thin_film_gap, "
+        "cavitation_pressure, threads, max_particles",
+        field));
   }
 }
 
@@ -245,6 +254,14 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
           "0 < viscous_factor <= 0.09");
   require(s.delta >= 0.0 && s.delta <= 1.0, "sph.delta", s.delta, "0 <= delta <= 1");
   require(std::isfinite(s.density_scale) && s.density_scale > 0.0, "sph.density_scale", s.density_scale, "> 0");
+  // the sound speed the fluid is given: mass scaling at the film's stiffness divides C0 by sqrt(k),
+  // and the flow in the thin gap must stay below it as it must below C0 (above)
+  const double sound_factor =
+      s.mass_scaling == MassScaling::stiffness ? s.c0_factor / std::sqrt(s.density_scale) : s.c0_factor;
+  require(sound_factor >= 100.0 * (1.0 - 1e-12), "sph.density_scale", s.density_scale,
+          fmt::format("<= {:.4g} (with mass_scaling = \"stiffness\" the sound speed is c0_factor / sqrt(k) = {:.4g} "
+                      "v0 and must stay >= 100 v0)",
+                      s.c0_factor * s.c0_factor / 1e4, sound_factor));
   const bool collision = s.stage == SphStage::collision;
   if (!collision && run.rough_pair()) {
     throw InputError(
@@ -309,7 +326,7 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
           run.output_interval,
           fmt::format(">= end_time / 1000 = {} s (at most 1000 snapshots)", run.end_time / 1000.0));
   run.stop_gap = s.stop_gap * dx;
-  run.spec.fluid = {c.liquid.density * s.density_scale, c.liquid.viscosity, s.c0_factor * v0};
+  run.spec.fluid = {c.liquid.density * s.density_scale, c.liquid.viscosity, sound_factor * v0};
   run.spec.numerics.spacing = dx;
   run.spec.numerics.h_ratio = s.h_ratio;
   run.spec.numerics.cfl = s.cfl;
@@ -421,6 +438,7 @@ nlohmann::json settings_json(const SphRun& r) {
           {"cfl", r.spec.numerics.cfl},
           {"viscous_factor", r.spec.numerics.viscous_factor},
           {"density_scale", r.settings.density_scale},
+          {"mass_scaling", std::string(to_string(r.settings.mass_scaling))},
           {"fluid_density", r.spec.fluid.density},
           {"domain_radius", r.spec.domain_radius},
           {"end_time", r.end_time},

@@ -34,11 +34,16 @@ enum class FilmStart { lubrication, rest };
 /// of state; it must not enter the walls), or removed from the model (a film the particles cannot
 /// resolve; its mass is reported).
 enum class ThinFilm { keep, remove };
+/// What the fluid's density multiplier k (density_scale) keeps: the film's stiffness rho0 C0^2,
+/// the sound speed then C0 / sqrt(k) (mass scaling proper: the liquid k times heavier, as
+/// compressible as the real one at C0), or the sound speed C0 (the film k times stiffer).
+enum class MassScaling { stiffness, sound_speed };
 std::string_view to_string(FilmGeometry g);
 std::string_view to_string(SphereMotion m);
 std::string_view to_string(SphStage s);
 std::string_view to_string(FilmStart s);
 std::string_view to_string(ThinFilm t);
+std::string_view to_string(MassScaling m);
 std::string_view to_string(Alignment a);
 
 struct SphSettings {
@@ -46,22 +51,23 @@ struct SphSettings {
   FilmGeometry geometry = FilmGeometry::sphere_sphere;
   SphereMotion motion = SphereMotion::free;
   std::optional<double> spacing;  ///< dx [m]; default: a sixteenth of the film
-  double c0_factor = 600.0;       ///< C0 = c0_factor v0 (the seed's PASIMODO choice)
+  double c0_factor = 600.0;       ///< C0 = c0_factor v0 (the seed's PASIMODO choice); see mass_scaling
   double h_ratio = 1.3;
   double delta = 0.1;
-  double cfl = 0.3;                       ///< acoustic Courant number of the time step
-  double viscous_factor = 0.08;           ///< viscous step: dt <= viscous_factor (2/D) h^2 / nu
-  double density_scale = 1.0;             ///< fluid density multiplier (mass scaling)
-  std::optional<double> domain_radius;    ///< [m]; default model.domain_radius, else where the gap doubles
-  std::optional<double> end_time;         ///< [s]; default: until the gap is stop_gap spacings
-  double stop_gap = 5.0;                  ///< [spacings] stop below this gap (SPH does not resolve less)
-  std::optional<double> output_interval;  ///< [s] between particle snapshots; default 1/40 of h0 / v0
-  double asperity_radius = 0.0;           ///< 3D: hemispherical asperities [m] (0: smooth)
-  double asperity_pitch = 0.0;            ///< 3D: their square grid's pitch [m]
-  std::optional<Alignment> alignment;     ///< rough-spheres-3d: tip on tip (default central), or tip into a trough
-  double ring_radius = 0.0;               ///< sphere-sphere (r-z): ring roughness, semicircular ridges [m] (0: smooth)
-  double ring_pitch = 0.0;                ///< their spacing along the sphere's surface [m]
-  std::optional<FilmStart> start;  ///< default: lubrication in r-z, rest in 3D (no film solution over asperities)
+  double cfl = 0.3;                                   ///< acoustic Courant number of the time step
+  double viscous_factor = 0.08;                       ///< viscous step: dt <= viscous_factor (2/D) h^2 / nu
+  double density_scale = 1.0;                         ///< fluid density multiplier k (mass scaling)
+  MassScaling mass_scaling = MassScaling::stiffness;  ///< what k keeps: rho0 C0^2, or C0
+  std::optional<double> domain_radius;                ///< [m]; default model.domain_radius, else where the gap doubles
+  std::optional<double> end_time;                     ///< [s]; default: until the gap is stop_gap spacings
+  double stop_gap = 5.0;                              ///< [spacings] stop below this gap (SPH does not resolve less)
+  std::optional<double> output_interval;              ///< [s] between particle snapshots; default 1/40 of h0 / v0
+  double asperity_radius = 0.0;                       ///< 3D: hemispherical asperities [m] (0: smooth)
+  double asperity_pitch = 0.0;                        ///< 3D: their square grid's pitch [m]
+  std::optional<Alignment> alignment;  ///< rough-spheres-3d: tip on tip (default central), or tip into a trough
+  double ring_radius = 0.0;            ///< sphere-sphere (r-z): ring roughness, semicircular ridges [m] (0: smooth)
+  double ring_pitch = 0.0;             ///< their spacing along the sphere's surface [m]
+  std::optional<FilmStart> start;      ///< default: lubrication in r-z, rest in 3D (no film solution over asperities)
   ThinFilm thin_film = ThinFilm::remove;
   double thin_film_gap = 0.5;  ///< [spacings] local gap (sphere to mid-plane or plane) below which the film is thin
   double cavitation_pressure = -101325.0;  ///< [Pa] gauge: the fluid's pressure floor (-1 atm: vacuum)

@@ -394,24 +394,27 @@ TEST(Cli, SphRunAndBadInput) {
     std::string set;
     std::string needle;
   };
-  for (const Bad& b : {Bad{"sph.spacing=1e-4", "sph.spacing = 0.0001"}, Bad{"sph.typo=1", "sph.typo"},
-                       Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=30", "sph.c0_factor = 30"},
-                       Bad{"target.radius=0.01", "equal spheres"},
-                       Bad{"sph.asperity_radius=2e-5", "rough-plane-3d"},  // asperities need the 3D geometry
-                       Bad{"sph.geometry=rough-plane-3d --set sph.stage=approach --set sph.asperity_radius=1e-3",
-                           "sph.asperity_radius = 0.001"},
-                       Bad{"sph.stage=bounce", "sph.stage"}, Bad{"sph.thin_film_gap=3", "sph.thin_film_gap = 3"},
-                       Bad{"sph.cavitation_pressure=5", "sph.cavitation_pressure = 5"},
-                       Bad{"sph.threads=-1", "sph.threads = -1"}, Bad{"sph.motion=prescribed", "sph.stage"},
-                       Bad{"sph.end_time=-1", "sph.end_time = -1"}, Bad{"sph.cfl=0.4", "sph.cfl = 0.4"},
-                       Bad{"sph.cfl=0", "sph.cfl = 0"}, Bad{"sph.viscous_factor=0.1", "sph.viscous_factor = 0.1"},
-                       Bad{"sph.viscous_factor=0", "sph.viscous_factor = 0"},
-                       Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
-                       Bad{"sph.ring_radius=1e-6 --set sph.ring_pitch=1e-4", "sph.ring_radius = 1e-06"},
-                       Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=4e-5", "sph.ring_pitch = 4e-05"},
-                       Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=1e-4 --set sph.start=lubrication", "sph.start"},
-                       // resources are estimated and refused before anything is allocated
-                       Bad{"sph.spacing=1e-7", "sph.max_particles"}, Bad{"sph.spacing=1e-12", "particles"}}) {
+  for (const Bad& b :
+       {Bad{"sph.spacing=1e-4", "sph.spacing = 0.0001"}, Bad{"sph.typo=1", "sph.typo"},
+        Bad{"sph.geometry=cube", "sph.geometry"}, Bad{"sph.c0_factor=30", "sph.c0_factor = 30"},
+        Bad{"target.radius=0.01", "equal spheres"},
+        Bad{"sph.asperity_radius=2e-5", "rough-plane-3d"},  // asperities need the 3D geometry
+        Bad{"sph.geometry=rough-plane-3d --set sph.stage=approach --set sph.asperity_radius=1e-3",
+            "sph.asperity_radius = 0.001"},
+        Bad{"sph.stage=bounce", "sph.stage"}, Bad{"sph.thin_film_gap=3", "sph.thin_film_gap = 3"},
+        Bad{"sph.cavitation_pressure=5", "sph.cavitation_pressure = 5"}, Bad{"sph.threads=-1", "sph.threads = -1"},
+        Bad{"sph.motion=prescribed", "sph.stage"}, Bad{"sph.end_time=-1", "sph.end_time = -1"},
+        Bad{"sph.cfl=0.4", "sph.cfl = 0.4"}, Bad{"sph.cfl=0", "sph.cfl = 0"},
+        Bad{"sph.viscous_factor=0.1", "sph.viscous_factor = 0.1"},
+        Bad{"sph.viscous_factor=0", "sph.viscous_factor = 0"}, Bad{"sph.mass_scaling=volume", "sph.mass_scaling"},
+        // stiffness kept: C0 / sqrt(k) = 600 / 10 v0 would be below the film's flow speed
+        Bad{"sph.density_scale=100", "sph.density_scale = 100"},
+        Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
+        Bad{"sph.ring_radius=1e-6 --set sph.ring_pitch=1e-4", "sph.ring_radius = 1e-06"},
+        Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=4e-5", "sph.ring_pitch = 4e-05"},
+        Bad{"sph.ring_radius=3e-5 --set sph.ring_pitch=1e-4 --set sph.start=lubrication", "sph.start"},
+        // resources are estimated and refused before anything is allocated
+        Bad{"sph.spacing=1e-7", "sph.max_particles"}, Bad{"sph.spacing=1e-12", "particles"}}) {
     const Result bad = run(base + " --set " + b.set + " --out " + bad_folder);
     EXPECT_EQ(bad.status, 2) << b.set << "\n" << bad.out;
     EXPECT_NE(bad.out.find(b.needle), std::string::npos) << b.set << "\n" << bad.out;
@@ -421,7 +424,7 @@ TEST(Cli, SphRunAndBadInput) {
 
 // `pendular sph` through the whole collision (the default stage) at a coarse spacing: the sphere
 // reaches solid contact and rebounds, e is read at the film's exit, and the reference solver on the
-// matched models is reported beside it. Figures at 28 um: e = 0.430, peak 45.6 MPa.
+// matched models is reported beside it. Figures at 28 um: e = 0.438, peak 6.3 MPa.
 TEST(Cli, SphCollisionGivesE) {
   const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_collision").string();
   std::filesystem::remove_all(folder);
@@ -444,14 +447,16 @@ TEST(Cli, SphCollisionGivesE) {
   EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated");  // the incompressible film stops it
   // at the film's exit the fluid carries almost no pressure, so the last step is the Courant limit
   // cfl h / (C0 + |v|) at C0: an outlet particle's density, which continuity lets drift while
-  // its pressure is held at 0, must not set it (it did: 0.88 of the limit here, a third at 10 um)
+  // its pressure is held at 0, must not set it (it did: 0.88 of the limit here, a third at 10 um);
+  // |v| at the exit is a few v0, 3 % of the sound speed C0 / sqrt(k) (0.969 of the limit measured)
   const double cfl = j["sph"]["cfl"];
   EXPECT_EQ(cfl, 0.3);
-  const double courant_at_c0 = cfl * 1.3 * 28e-6 / (600.0 * 0.205);
-  EXPECT_GT(j["statistics"]["last_dt_limits"]["acoustic"].get<double>(), 0.97 * courant_at_c0);
+  const double courant_at_c0 = cfl * 1.3 * 28e-6 / j["sph"]["c0"].get<double>();
+  EXPECT_GT(j["statistics"]["last_dt_limits"]["acoustic"].get<double>(), 0.95 * courant_at_c0);
   // a given end time that cuts the separation leaves the outcome open: no e, not "agglomerated"
   // (the default end time bounds only the approach and contact; a parting pair runs on to h0)
-  const double cut = j["peak_pressure_time"].get<double>() + 2.0 * j["contact_duration"].get<double>();
+  // (at 28 um the contact ends at 0.38 of the exit time, 1.1 of 3.0 ms: 0.6 of it is in the separation)
+  const double cut = 0.6 * j["final"]["t"].get<double>();
   const Result cut_run = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
                                  "/cases/sph-seed.toml --v0 0.205 --quiet --json --set sph.spacing=28e-6 "
                                  "--set sph.end_time=" +
@@ -474,13 +479,15 @@ TEST(Cli, SphCollisionGivesE) {
 // A film that stops the pair before contact (v0 = 0.02 m/s, St = 0.3: the rigid film stops it at a
 // gap of 93.5 um, 3.3 spacings): the approach creeps on ever slower, and the run ends in arrest
 // (below 1e-3 v0 for a tenth of a film crossing), agglomerated, at 19 ms instead of the default
-// end time of 168 ms; the SPH's closest gap, 94.9 um, is the rigid film's.
+// end time of 168 ms; the SPH's closest gap, 94.9 um, is the rigid film's. C0 = 1900 v0 = 38 m/s:
+// at the seed's 600 v0 (12 m/s, rho0 C0^2 = 0.14 MPa) the film's 38 kPa would compress the liquid
+// by a quarter, and it stops the pair at 104 um (k = 1 and k = 10 alike), no longer the rigid law.
 TEST(Cli, SphFilmThatStopsThePairEndsInArrest) {
   const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_arrest").string();
   std::filesystem::remove_all(folder);
   const Result r = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
                            "/cases/sph-seed.toml --v0 0.02 --quiet --json --set sph.spacing=28e-6 --set sph.threads=1 "
-                           "--out " +
+                           "--set sph.c0_factor=1900 --out " +
                            folder,
                        false);
   ASSERT_EQ(r.status, 0) << r.out;
@@ -499,11 +506,11 @@ TEST(Cli, SphFilmThatStopsThePairEndsInArrest) {
 // The time step and the mass scaling do not set e. The seed pair at 28 um with the real liquid
 // (k = 1, where the viscous limit sets the step): halving the viscous factor moves e by 2e-4
 // (0.43667 / 0.43647 at 0.08 / 0.05; 0.125, the plain Morris operator's limit, gave 0.4241, and 0.10
-// leaked at 20 um, so the key stops at 0.09); the fluid ten times denser (k = 10, an acoustic step
-// five times longer) gives 0.43409.
+// leaked at 20 um, so the key stops at 0.09); the fluid ten times denser at the film's stiffness
+// (k = 10, C0 / sqrt(10)) gives 0.43774; at C0 itself (the film ten times stiffer) 0.43409.
 TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_k").string();
-  auto e_of = [&](const std::string& set) {
+  auto run_with = [&](const std::string& set) {
     std::filesystem::remove_all(folder);
     const Result r =
         run(std::string("sph ") + PENDULAR_SOURCE_DIR +
@@ -513,13 +520,18 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
     EXPECT_EQ(r.status, 0) << set << "\n" << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["outcome"], "rebound") << set;
-    return j["e"].get<double>();
+    return j;
   };
-  const double real_liquid = e_of("--set sph.density_scale=1");
-  const double finer_step = e_of("--set sph.density_scale=1 --set sph.viscous_factor=0.05");
-  const double scaled = e_of("--set sph.density_scale=10");
-  EXPECT_NEAR(finer_step, real_liquid, 1e-3);  // converged in time: 2e-4 measured, 0.0126 at 0.125
-  EXPECT_NEAR(scaled, real_liquid, 5e-3);      // the mass scaling's allowance (2.6e-3 here; 0.012 at 10 um)
+  const double real_liquid = run_with("--set sph.density_scale=1")["e"];
+  const double finer_step = run_with("--set sph.density_scale=1 --set sph.viscous_factor=0.05")["e"];
+  const auto scaled = run_with("--set sph.density_scale=10");
+  EXPECT_NEAR(finer_step, real_liquid, 1e-3);                 // converged in time: 2e-4 measured, 0.0126 at 0.125
+  EXPECT_NEAR(scaled["e"].get<double>(), real_liquid, 5e-3);  // the mass scaling's allowance (1.1e-3 here)
+  // the stiffness kept: the sound speed is C0 / sqrt(k), to rounding
+  EXPECT_NEAR(scaled["sph"]["c0"].get<double>(), 600.0 * 0.205 / std::sqrt(10.0), 1e-12);
+  const auto stiffer = run_with("--set sph.density_scale=10 --set sph.mass_scaling=sound-speed");
+  EXPECT_NEAR(stiffer["sph"]["c0"].get<double>(), 600.0 * 0.205, 1e-12);
+  EXPECT_NEAR(stiffer["e"].get<double>(), real_liquid, 5e-3);  // 2.6e-3 here; +0.012 at 10 um (docs/sph.md)
 }
 
 // The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse

@@ -61,7 +61,9 @@ COMBINED = {
 
 def run_series(pendular, out, name):
     folder = os.path.join(out, name)
-    command = [pendular, 'sph-study', CASE, '--v0', V0] + SERIES[name] + ['--out', folder, '--quiet']
+    # the stored series were made when the density scale kept C0 (the film k times stiffer)
+    command = [pendular, 'sph-study', CASE, '--v0', V0] + SERIES[name] + [
+        '--set', 'sph.mass_scaling="sound-speed"', '--out', folder, '--quiet']
     subprocess.run(command, check=True)
     return name
 
