@@ -39,9 +39,13 @@ struct CollisionReadout {
   bool rebound = false;
   /// The run reached a given sph.end_time while the spheres still parted: no e to report.
   bool separating_at_end = false;
-  double peak_pressure = 0.0;       ///< [Pa] the largest fluid pressure of the run
+  /// [Pa] the largest fluid pressure of the approach and contact (until the pair parts): the
+  /// squeezed film's. In the separation the Reynolds film is in tension; what positive pressure a
+  /// particle carries there comes from the parting film's disorder, reported as peak_exit_pressure.
+  double peak_pressure = 0.0;
   double peak_pressure_gap = 0.0;   ///< [m] the gap then
   double peak_pressure_time = 0.0;  ///< [s]
+  double peak_exit_pressure = 0.0;  ///< [Pa] the largest fluid pressure while the pair parts
   /// [Pa] the largest mean pressure of the fluid within two spacings of the axis: the film's
   /// central pressure, where the Reynolds pressure peaks (peak_pressure is one particle's, and
   /// carries the compression spikes of particles squeezed before they leave a thin film)

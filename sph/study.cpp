@@ -93,8 +93,8 @@ std::string run_name(const SphRun& r) {
 double estimated_work(const SphRun& r) {
   const double h = r.spec.numerics.h_ratio * r.spec.numerics.spacing;
   const double nu = r.spec.fluid.viscosity / r.spec.fluid.density;
-  const double dt = std::min(r.spec.numerics.cfl * h / (1.1 * r.spec.fluid.sound_speed),
-                             r.spec.numerics.viscous_factor * h * h / nu);
+  const double dt =
+      std::min(r.spec.numerics.cfl * h / (1.1 * r.spec.fluid.sound_speed), r.spec.numerics.viscous_factor * h * h / nu);
   const double crossing = r.spec.gap / r.spec.speed;
   return r.particles * std::min(4.0 * crossing, r.end_time) / dt;
 }
@@ -401,7 +401,7 @@ const io::RowSchema<StudyRow>& study_schema() {
       {"e", "-", "coefficient of restitution (film-exit read-out); NaN when the run failed or was cut while separating",
        &StudyRow::e},
       {"outcome", "-", "rebound, agglomerated, separating (cut by end_time) or failed", &StudyRow::outcome},
-      {"peak_pressure", "Pa", "largest fluid pressure of the run", &StudyRow::peak_pressure},
+      {"peak_pressure", "Pa", "largest fluid pressure of the approach and contact", &StudyRow::peak_pressure},
       {"peak_pressure_gap", "m", "the gap at the peak pressure", &StudyRow::peak_pressure_gap},
       {"closest_gap", "m", "smallest gap (negative: solid overlap)", &StudyRow::closest_gap},
       {"particles", "-", "particles at the end (fluid and walls)", &StudyRow::particles},

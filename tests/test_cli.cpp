@@ -532,6 +532,12 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   const auto stiffer = run_with("--set sph.density_scale=10 --set sph.mass_scaling=sound-speed");
   EXPECT_NEAR(stiffer["sph"]["c0"].get<double>(), 600.0 * 0.205, 1e-12);
   EXPECT_NEAR(stiffer["e"].get<double>(), real_liquid, 5e-3);  // 2.6e-3 here; +0.012 at 10 um (docs/sph.md)
+  // the peak pressure is the squeezed film's, where the gap is thin (27.8 um, one spacing, in both);
+  // the parting film's particle spikes (45.9 MPa at a 62 um gap in the stiffer film) are reported apart
+  for (const auto* j : {&scaled, &stiffer}) {
+    EXPECT_LT((*j)["peak_pressure_gap"].get<double>(), 2.0 * 28e-6);
+    EXPECT_TRUE((*j).contains("peak_exit_pressure"));
+  }
 }
 
 // The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse
