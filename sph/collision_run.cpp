@@ -404,9 +404,9 @@ double force_departure_gap(const std::vector<BodyRow>& rows, double h0) {
 }
 
 /// The reference solver on the matched models: the case's own minimum separation; the glass
-/// transition at the SPH's peak pressure; a constant h_min where the SPH force left the law;
-/// none (h_min 1 nm, the rigid incompressible film); and the case's with the cavitation effect at
-/// the SPH's floor.
+/// transition at the SPH's peak pressure, and at its peak central pressure; a constant h_min where the SPH force left
+/// the law; none (h_min 1 nm, the rigid incompressible film); and the case's with the cavitation effect at the SPH's
+/// floor.
 nlohmann::json matched_references(const SphRun& run, const CollisionReadout& o) {
   nlohmann::json out = nlohmann::json::object();
   const Case base = matched_case(run);
@@ -431,6 +431,13 @@ nlohmann::json matched_references(const SphRun& run, const CollisionReadout& o) 
     gt.model.min_separation = MinSeparation::glass_transition;
     gt.model.glass_transition_pressure = o.peak_pressure;
     solve("glass_transition_at_peak_pressure", "glass transition with P_gt = the SPH's peak film pressure", gt);
+  }
+  if (o.peak_centre_pressure > 0.0) {
+    Case gt = base;
+    gt.model.min_separation = MinSeparation::glass_transition;
+    gt.model.glass_transition_pressure = o.peak_centre_pressure;
+    solve("glass_transition_at_peak_centre_pressure",
+          "glass transition with P_gt = the SPH film's peak central pressure (no single-particle spikes)", gt);
   }
   if (std::isfinite(o.force_departure_gap) && o.force_departure_gap < run.c.liquid.film_thickness) {
     Case hm = base;

@@ -441,7 +441,8 @@ TEST(Cli, SphCollisionGivesE) {
   EXPECT_GT(j["peak_pressure"].get<double>(), 1e6);  // MPa in the squeezed film
   EXPECT_LT(j["closest_gap"].get<double>(), 0.0);    // solid contact (Hertz overlap)
   EXPECT_GT(j["removed_thin_film"].get<double>(), 0.0);
-  for (const char* model : {"case", "rigid_film", "constant_at_thin_film_gap", "glass_transition_at_peak_pressure"}) {
+  for (const char* model : {"case", "rigid_film", "constant_at_thin_film_gap", "glass_transition_at_peak_pressure",
+                            "glass_transition_at_peak_centre_pressure"}) {
     EXPECT_TRUE(j["reference"].contains(model)) << model;
   }
   EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated");  // the incompressible film stops it
