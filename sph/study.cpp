@@ -214,6 +214,9 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
           "set xlabel 'SPH particle spacing [µm]'\nset ylabel 'coefficient of restitution e'\nset key top left\n"
           "set xrange [-1:*]\nset yrange [0:*]\n";
     std::string plot = "plot ";
+    // what k > 1 kept (runs made before the key kept C0)
+    const std::string kept =
+        ctx.sph_json.value("mass_scaling", std::string("sound-speed")) == "stiffness" ? "ρ0C0² kept" : "C0 kept";
     for (const Extrapolation& x : r.extrapolations) {
       // the headline fit, drawn where e >= 0, and the extrapolated e (clipped at 0) with its sigma
       const auto headline =
@@ -227,9 +230,10 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
           std::isfinite(x.spacing_at_zero) ? fmt::format(", 0 below {:.2g} um", 1e6 * x.spacing_at_zero) : "";
       plot += fmt::format(
           "'study.csv' using ($2 == {0} && $3 == {1} && $4 >= 0 ? $1*1e6 : 1/0):4 with points pt 7 ps 1.3 "
-          "title 'C0 = {0} v0, k = {1}', (({2}) >= 0 ? ({2}) : 1/0) with lines dt 2 title '{3}', "
+          "title 'C0 = {0} v0, k = {1}{7}', (({2}) >= 0 ? ({2}) : 1/0) with lines dt 2 title '{3}', "
           "'-' using 1:2:3 with yerrorbars pt 5 ps 1.5 title 'extrapolated: e = {4:.3f} +- {5:.3f}{6}', ",
-          x.c0_factor, x.density_scale, curve, headline->name, std::max(0.0, x.e0), x.sigma, vanishes);
+          x.c0_factor, x.density_scale, curve, headline->name, std::max(0.0, x.e0), x.sigma, vanishes,
+          x.density_scale == 1.0 ? "" : " (" + kept + ")");
     }
     if (r.extrapolations.empty()) {
       plot += "'study.csv' using ($1*1e6):4 with points pt 7 title 'SPH', ";
