@@ -259,8 +259,8 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   const double sound_factor =
       s.mass_scaling == MassScaling::stiffness ? s.c0_factor / std::sqrt(s.density_scale) : s.c0_factor;
   require(sound_factor >= 100.0 * (1.0 - 1e-12), "sph.density_scale", s.density_scale,
-          fmt::format("<= {:.4g} (with mass_scaling = \"stiffness\" the sound speed is c0_factor / sqrt(k) = {:.4g} "
-                      "v0 and must stay >= 100 v0)",
+          fmt::format("0 < density_scale <= (c0_factor / 100)^2 = {} (with mass_scaling = \"stiffness\" the sound "
+                      "speed is c0_factor / sqrt(k) = {:.4g} v0 and must stay >= 100 v0; or raise sph.c0_factor)",
                       s.c0_factor * s.c0_factor / 1e4, sound_factor));
   const bool collision = s.stage == SphStage::collision;
   if (!collision && run.rough_pair()) {

@@ -264,11 +264,13 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
     if (instantaneous && motion().gap <= reach && motion().rate < 0.0) instantaneous_rebound(run, solver);
     const PairMotion now = motion();
     const double h = now.gap, v_sep = now.rate, p_max = max_fluid_pressure(solver);
-    out.peak_centre_pressure =
-        std::max(out.peak_centre_pressure, centre_pressure(solver, 2.0 * run.spec.numerics.spacing));
     if (separating) {
-      out.peak_exit_pressure = std::max(out.peak_exit_pressure, p_max);
-    } else if (p_max > out.peak_pressure) {
+      out.peak_exit_pressure = std::max(std::isnan(out.peak_exit_pressure) ? p_max : out.peak_exit_pressure, p_max);
+    } else {
+      out.peak_centre_pressure =
+          std::max(out.peak_centre_pressure, centre_pressure(solver, 2.0 * run.spec.numerics.spacing));
+    }
+    if (!separating && p_max > out.peak_pressure) {
       out.peak_pressure = p_max;
       out.peak_pressure_gap = h;
       out.peak_pressure_time = solver.time();
@@ -483,7 +485,7 @@ void add_collision_summary(const SphRun& run, const CollisionReadout& o, nlohman
   summary["peak_pressure_gap"] = o.peak_pressure_gap;
   summary["peak_pressure_time"] = o.peak_pressure_time;
   summary["peak_centre_pressure"] = o.peak_centre_pressure;
-  summary["peak_exit_pressure"] = o.peak_exit_pressure;
+  summary["peak_exit_pressure"] = number_or_null(o.peak_exit_pressure);
   summary["closest_gap"] = o.closest_gap;
   summary["max_overlap"] = o.max_overlap;
   summary["contact_duration"] = o.contact_duration;

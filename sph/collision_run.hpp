@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -39,14 +40,17 @@ struct CollisionReadout {
   bool rebound = false;
   /// The run reached a given sph.end_time while the spheres still parted: no e to report.
   bool separating_at_end = false;
-  /// [Pa] the largest fluid pressure of the approach and contact (until the pair parts): the
-  /// squeezed film's. In the separation the Reynolds film is in tension; what positive pressure a
-  /// particle carries there comes from the parting film's disorder, reported as peak_exit_pressure.
+  /// [Pa] the largest fluid pressure until the pair starts to separate (faster than 1e-3 v0:
+  /// about the maximum overlap): the squeezed film's. In the separation the Reynolds film is in
+  /// tension; what positive pressure a particle carries there comes from the parting film's
+  /// disorder, reported as peak_exit_pressure.
   double peak_pressure = 0.0;
   double peak_pressure_gap = 0.0;   ///< [m] the gap then
   double peak_pressure_time = 0.0;  ///< [s]
-  double peak_exit_pressure = 0.0;  ///< [Pa] the largest fluid pressure while the pair parts
-  /// [Pa] the largest mean pressure of the fluid within two spacings of the axis: the film's
+  /// [Pa] the largest fluid pressure while the pair separates; NaN (null) if it never does
+  double peak_exit_pressure = std::numeric_limits<double>::quiet_NaN();
+  /// [Pa] the largest mean pressure of the fluid within two spacings of the axis until the pair
+  /// starts to separate (as peak_pressure): the film's
   /// central pressure, where the Reynolds pressure peaks (peak_pressure is one particle's, and
   /// carries the compression spikes of particles squeezed before they leave a thin film)
   double peak_centre_pressure = 0.0;

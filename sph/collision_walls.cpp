@@ -175,10 +175,10 @@ void WallCheck<D>::operator()(const Solver<D>& s) const {
                : fmt::format("(x, y, z) = ({:.4g}, {:.4g}, {:.4g})", 1e6 * x[0], 1e6 * x[1], 1e6 * x[D - 1]);
     throw NumericalError(fmt::format(
         "SPH: fluid particle {} at {} um is {:.3g} um inside the {} at t = {:.6g} s (gap {:.4g} um, step {}): the "
-        "fluid's pressure did not keep it out of the wall, so the run has no e; raise sph.c0_factor (now {}) or use a "
-        "finer sph.spacing (now {} m)",
+        "fluid's pressure did not keep it out of the wall, so the run has no e; stiffen the fluid (raise "
+        "sph.c0_factor, now {}: its sound speed is {:.4g} v0) or use a finer sph.spacing (now {} m)",
         i, at, 1e6 * depth, wall, s.time(), 1e6 * pair_motion(run_, s.system().bodies).gap, s.statistics().steps,
-        run_.settings.c0_factor, run_.spec.numerics.spacing));
+        run_.settings.c0_factor, run_.spec.fluid.sound_speed / run_.v0, run_.spec.numerics.spacing));
   }
 }
 

@@ -406,7 +406,7 @@ const io::RowSchema<StudyRow>& study_schema() {
       {"e", "-", "coefficient of restitution (film-exit read-out); NaN when the run failed or was cut while separating",
        &StudyRow::e},
       {"outcome", "-", "rebound, agglomerated, separating (cut by end_time) or failed", &StudyRow::outcome},
-      {"peak_pressure", "Pa", "largest fluid pressure of the approach and contact", &StudyRow::peak_pressure},
+      {"peak_pressure", "Pa", "largest fluid pressure until the pair starts to separate", &StudyRow::peak_pressure},
       {"peak_pressure_gap", "m", "the gap at the peak pressure", &StudyRow::peak_pressure_gap},
       {"closest_gap", "m", "smallest gap (negative: solid overlap)", &StudyRow::closest_gap},
       {"particles", "-", "particles at the end (fluid and walls)", &StudyRow::particles},

@@ -535,10 +535,8 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   EXPECT_NEAR(stiffer["e"].get<double>(), real_liquid, 5e-3);  // 2.6e-3 here; +0.012 at 10 um (docs/sph.md)
   // the peak pressure is the squeezed film's, where the gap is thin (27.8 um, one spacing, in both);
   // the parting film's particle spikes (45.9 MPa at a 62 um gap in the stiffer film) are reported apart
-  for (const auto* j : {&scaled, &stiffer}) {
-    EXPECT_LT((*j)["peak_pressure_gap"].get<double>(), 2.0 * 28e-6);
-    EXPECT_TRUE((*j).contains("peak_exit_pressure"));
-  }
+  for (const auto* j : {&scaled, &stiffer}) EXPECT_LT((*j)["peak_pressure_gap"].get<double>(), 2.0 * 28e-6);
+  EXPECT_GT(stiffer["peak_exit_pressure"].get<double>(), stiffer["peak_pressure"].get<double>());
 }
 
 // The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse
@@ -604,7 +602,7 @@ TEST(Cli, SphStudy) {
     }
     EXPECT_EQ(run["outcome"], "rebound");
   }
-  // e falls as the film is resolved further (0.430 at 28 um, 0.400 at 25 um)
+  // e falls as the film is resolved further (0.438 at 28 um)
   EXPECT_LT(j["runs"][1]["e"].get<double>(), j["runs"][0]["e"].get<double>());
   ASSERT_TRUE(j["e_extrapolated"].is_number());
   EXPECT_GT(j["e_extrapolated_sigma"].get<double>(), 0.0);

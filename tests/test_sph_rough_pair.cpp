@@ -1,5 +1,6 @@
 // The 3D rough pair's geometry (asperities on both spheres, central and interlocking), its
-// lattice, and the solid contact on the tips: the parts with exact answers.
+// lattice, and the solid contact on the tips: the parts with exact answers; and what the [sph]
+// plan gives the fluid (its mass scaling) and the collision stage's physics.
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "pendular/errors.hpp"
 #include "sph/collision_plan.hpp"
 #include "sph/collision_walls.hpp"
 #include "sph/rough_pair.hpp"
@@ -153,6 +155,25 @@ TEST(SphRoughPair, ContactOnTheTips) {
 }  // namespace
 
 namespace {
+
+// The density scale k keeps the film's stiffness by default: the fluid's sound speed is
+// c0_factor v0 / sqrt(k), and k is refused where that falls below 100 v0 ((600 / 100)^2 = 36);
+// with mass_scaling = "sound-speed" the sound speed stays c0_factor v0 at any k.
+TEST(SphMassScaling, StiffnessKeptUnlessSoundSpeedAsked) {
+  const std::string file = std::string(PENDULAR_SOURCE_DIR) + "/cases/sph-seed.toml";
+  auto planned = [&](const std::vector<std::string>& sets) {
+    std::vector<std::string> case_sets;
+    const SphSettings settings = read_sph_settings(file, sets, case_sets);
+    return plan(load_case(CaseSource{file, std::nullopt, case_sets}), 0.205, settings);
+  };
+  EXPECT_NEAR(planned({"sph.density_scale=36"}).spec.fluid.sound_speed, 100.0 * 0.205, 1e-12);
+  EXPECT_NEAR(planned({"sph.density_scale=4"}).spec.fluid.density, 4.0 * 970.0, 1e-9);
+  EXPECT_NEAR(planned({"sph.density_scale=4"}).spec.fluid.sound_speed, 300.0 * 0.205, 1e-12);
+  EXPECT_THROW(planned({"sph.density_scale=37"}), InputError);
+  const SphRun kept = planned({"sph.density_scale=100", "sph.mass_scaling=\"sound-speed\""});
+  EXPECT_NEAR(kept.spec.fluid.sound_speed, 600.0 * 0.205, 1e-12);
+  EXPECT_NEAR(kept.spec.fluid.density, 100.0 * 970.0, 1e-9);
+}
 
 // An approach-stage run gets none of the collision stage's physics: no solid contact and no
 // thin-film removal (the film is followed as it is until stop_gap).
