@@ -265,15 +265,15 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
     const PairMotion now = motion();
     const double h = now.gap, v_sep = now.rate, p_max = max_fluid_pressure(solver);
     if (separating) {
-      out.peak_exit_pressure = std::max(std::isnan(out.peak_exit_pressure) ? p_max : out.peak_exit_pressure, p_max);
+      out.peak_exit_pressure = std::fmax(out.peak_exit_pressure, p_max);  // NaN until the first
     } else {
       out.peak_centre_pressure =
           std::max(out.peak_centre_pressure, centre_pressure(solver, 2.0 * run.spec.numerics.spacing));
-    }
-    if (!separating && p_max > out.peak_pressure) {
-      out.peak_pressure = p_max;
-      out.peak_pressure_gap = h;
-      out.peak_pressure_time = solver.time();
+      if (p_max > out.peak_pressure) {
+        out.peak_pressure = p_max;
+        out.peak_pressure_gap = h;
+        out.peak_pressure_time = solver.time();
+      }
     }
     const double contact = h - reach;
     out.closest_gap = std::min(out.closest_gap, h);

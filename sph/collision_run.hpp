@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 

@@ -554,7 +554,7 @@ void Solver<D>::choose_time_step() {
   const double nu = s_.fluid.viscosity / s_.fluid.density;
   const double c_max = eos.sound_speed(eos.density(p_max));
   stats_.limit_acoustic = s_.numerics.cfl * h / (c_max + v_max);
-  stats_.limit_viscous = s_.numerics.viscous_factor * (2.0 / D) * h * h / nu;
+  stats_.limit_viscous = s_.numerics.viscous_step(D, h, nu);
   stats_.limit_force = a_max > 0.0 ? s_.numerics.force_factor * std::sqrt(h / a_max) : 1e300;
   dt_next_ = std::min({stats_.limit_acoustic, stats_.limit_viscous, stats_.limit_force});
   if (!(dt_next_ > 0.0) || !std::isfinite(dt_next_)) {

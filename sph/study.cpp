@@ -93,9 +93,8 @@ std::string run_name(const SphRun& r) {
 double estimated_work(const SphRun& r) {
   const double h = r.spec.numerics.h_ratio * r.spec.numerics.spacing;
   const double nu = r.spec.fluid.viscosity / r.spec.fluid.density;
-  const double dimensions = r.spatial ? 3.0 : 2.0;  // the solver's viscous limit f_nu (2/D) h^2/nu
   const double dt = std::min(r.spec.numerics.cfl * h / (1.1 * r.spec.fluid.sound_speed),
-                             r.spec.numerics.viscous_factor * (2.0 / dimensions) * h * h / nu);
+                             r.spec.numerics.viscous_step(r.spatial ? 3 : 2, h, nu));
   const double crossing = r.spec.gap / r.spec.speed;
   return r.particles * std::min(4.0 * crossing, r.end_time) / dt;
 }

@@ -69,6 +69,10 @@ struct Numerics {
   /// dt <= viscous_factor (2 / D) h^2 / nu: 0.125 h^2 / nu in 2D (PySPH, GPUSPH); in 3D the
   /// normalised Morris operator with 0.125 went unstable in the rest test, 0.083 is stable
   double viscous_factor = 0.125;
+  /// The viscous step limit viscous_factor (2 / D) h^2 / nu of a D-dimensional run.
+  [[nodiscard]] double viscous_step(int dimensions, double h, double nu) const noexcept {
+    return viscous_factor * (2.0 / dimensions) * h * h / nu;
+  }
   double force_factor = 0.25;  ///< dt <= force_factor sqrt(h / |a|_max)
   double skin = 0.15;          ///< Verlet-list skin, as a fraction of the kernel support
   /// No slip: the wall particle b takes u_b = v_w - (d_b / d_a)(u_a - v_w) for fluid particle a
