@@ -104,9 +104,9 @@ struct SphRun {
   double particles;        ///< estimated particle count (fluid and walls)
   double memory;           ///< estimated memory [bytes]
   int threads;             ///< OpenMP threads the run uses
-  /// Times [s] at which the particles are also written as frame_K.csv (r, z, pressure, owner):
-  /// the pressure-field pictures of a study. Empty: none.
-  std::vector<double> frame_times;
+  /// Write the particles as frame_K.csv (r, z, pressure, owner) at five moments of the run's own
+  /// collision (sph/field_frames.hpp): the pressure-field pictures of a study.
+  bool field_frames = false;
 };
 
 /// The particles of a plan before any is made: fluid by the gap's area (r-z) or volume (3D) over

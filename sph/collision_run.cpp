@@ -18,6 +18,7 @@
 #include "reference/reference_solver.hpp"
 #include "sph/collision_walls.hpp"
 #include "sph/crosscheck.hpp"
+#include "sph/field_frames.hpp"
 #include "sph/flow_sections.hpp"
 #include "src/collision_model.hpp"
 #include "src/outcome.hpp"
@@ -143,41 +144,6 @@ void fill_reference(const CrossCheck& x, std::vector<BodyRow>& rows) {
   }
 }
 
-/// One particle of a pressure-field frame.
-struct FrameRow {
-  double r, z, pressure, owner;
-};
-
-/// The particles now as frame_K.csv, for the frames whose time has come (next: the next frame),
-/// or for all that are left.
-template <int D>
-void write_due_frames(const SphRun& run, const std::filesystem::path& folder, const Solver<D>& s, std::size_t& next,
-                      bool all_left = false) {
-  static const io::RowSchema<FrameRow> schema = {
-      {"r", "m", "radial position (3D: s = (x + y) / sqrt 2 in the section x = y)", &FrameRow::r},
-      {"z", "m", "axial position above the mid-plane or plane", &FrameRow::z},
-      {"pressure", "Pa", "gauge pressure (boundary particles: the wall's extrapolated pressure)", &FrameRow::pressure},
-      {"owner", "-", "-1 fluid, else the body (0 the sphere, 1 the plane)", &FrameRow::owner}};
-  while (next < run.frame_times.size() && (all_left || s.time() >= run.frame_times[next])) {
-    std::vector<FrameRow> rows;
-    rows.reserve(s.particle_count());
-    for (std::size_t i = 0; i < s.particle_count(); ++i) {
-      const Vec<D>& x = s.position(i);
-      double r = x[0];
-      if constexpr (D == 3) {  // the diagonal section x = y, which holds asperities of both grids
-        if (std::abs(x[0] - x[1]) / std::numbers::sqrt2 >= 0.75 * run.spec.numerics.spacing) continue;
-        r = (x[0] + x[1]) / std::numbers::sqrt2;
-      }
-      rows.push_back({r, x[D - 1], s.pressure(i), static_cast<double>(s.owner(i))});
-    }
-    const double gap = pair_motion(run, s.system().bodies).gap;
-    const nlohmann::json meta = {
-        {"t", s.time()}, {"gap", gap}, {"frame", next}, {"spacing", run.spec.numerics.spacing}};
-    io::write_table((folder / fmt::format("frame_{}.csv", next)).string(), io::row_table(rows, schema, meta));
-    ++next;
-  }
-}
-
 /// The particles now, as one more snapshot of the series.
 template <int D>
 void snapshot(const std::filesystem::path& folder, const Solver<D>& s,
@@ -192,7 +158,7 @@ void snapshot(const std::filesystem::path& folder, const Solver<D>& s,
 template <int D>
 std::string advance(const SphRun& run, const std::filesystem::path& folder, Solver<D>& solver,
                     std::vector<BodyRow>& rows, std::vector<std::pair<double, std::string>>& snapshots,
-                    std::size_t& next_frame, const RunProgress& progress) {
+                    FieldFrames<D>& frames, const RunProgress& progress) {
   constexpr int axis = D - 1;
   const double start_gap = run.spec.gap;
   const WallCheck<D> check_walls(run);
@@ -213,7 +179,8 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
       snapshot(folder, solver, snapshots);
       next_snapshot += run.output_interval;
     }
-    write_due_frames(run, folder, solver, next_frame);
+    const double surface_gap = pair_motion(run, solver.system().bodies).gap;
+    frames.observe(solver, surface_gap, surface_gap - tip_reach(run), false, max_fluid_pressure(solver));
     const double done = std::max(solver.time() / run.end_time, (start_gap - g) / (start_gap - run.stop_gap));
     if (progress) progress(static_cast<std::size_t>(1000.0 * std::min(done, 1.0)), 1000);
     if (g <= run.stop_gap) return "stop_gap";
@@ -235,7 +202,7 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
 template <int D>
 std::string advance_collision(const SphRun& run, const std::filesystem::path& folder, Solver<D>& solver,
                               std::vector<BodyRow>& rows, std::vector<std::pair<double, std::string>>& snapshots,
-                              std::size_t& next_frame, const RunProgress& progress, CollisionReadout& out) {
+                              FieldFrames<D>& frames, const RunProgress& progress, CollisionReadout& out) {
   const double h0 = run.c.liquid.film_thickness, v0 = run.v0, reach = tip_reach(run);
   const double arrest = 1e-3 * v0;
   const bool instantaneous = run.c.model.contact == ContactLaw::instantaneous;
@@ -290,8 +257,8 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       snapshot(folder, solver, snapshots);
       next_snapshot += run.output_interval;
     }
-    write_due_frames(run, folder, solver, next_frame);
     if (v_sep > arrest) separating = true;
+    frames.observe(solver, h, contact, separating, p_max);
     // a half for the approach (to contact), a half for the separation (back to h0), or the time
     const double done = std::max(bounded() ? solver.time() / run.end_time : 0.0,
                                  separating ? 0.5 + 0.5 * std::clamp(h / h0, 0.0, 1.0) : 0.5 * (1.0 - h / h0));
@@ -507,19 +474,19 @@ CollisionRunResult run_in(const SphRun& run, const std::filesystem::path& folder
   io::make_output_folder(folder);
   CollisionRunResult r;
   std::vector<std::pair<double, std::string>> snapshots;
-  std::size_t next_frame = 0;
+  FieldFrames<D> frames(run, folder, pair_motion(run, solver.system().bodies).gap);
   r.rows.push_back(body_row(run, solver));
   snapshot(folder, solver, snapshots);
   if (collision_stage(run)) {
     CollisionReadout o;
-    r.stopped_by = advance_collision(run, folder, solver, r.rows, snapshots, next_frame, progress, o);
+    r.stopped_by = advance_collision(run, folder, solver, r.rows, snapshots, frames, progress, o);
     o.removed_thin_film = static_cast<double>(*thin_removed);
     r.collision = o;
   }
-  if (!r.collision) r.stopped_by = advance(run, folder, solver, r.rows, snapshots, next_frame, progress);
+  if (!r.collision) r.stopped_by = advance(run, folder, solver, r.rows, snapshots, frames, progress);
   r.rows.push_back(body_row(run, solver));
   snapshot(folder, solver, snapshots);
-  write_due_frames(run, folder, solver, next_frame, true);  // frames the run stopped before: its final state
+  frames.finish(solver);
   fill_reference(x, r.rows);
   write_pvd(folder / "particles.pvd", snapshots);
   r.summary = summary_json(run, solver, r.stopped_by);

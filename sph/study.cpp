@@ -12,7 +12,6 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "reference/reference_solver.hpp"
 #include "src/case_io.hpp"
 #include "pendular/errors.hpp"
 #include "src/io/atomic_file.hpp"
@@ -97,40 +96,6 @@ double estimated_work(const SphRun& r) {
                              r.spec.numerics.viscous_step(r.spatial ? 3 : 2, h, nu));
   const double crossing = r.spec.gap / r.spec.speed;
   return r.particles * std::min(4.0 * crossing, r.end_time) / dt;
-}
-
-/// Five moments of the collision for the pressure-field pictures, from the reference solver on
-/// the matched model with h_min at the thin-film gap of the finest run and its cavitation floor
-/// (what the SPH does most nearly): halfway to contact, just before it, in contact, and two on the way out. Fractions
-/// of the end time when that reference does not rebound.
-std::vector<double> frame_times(const SphRun& finest_run) {
-  Case c = finest_run.c;
-  c.model.lubrication = Lubrication::truncated;
-  c.model.domain_radius = finest_run.spec.domain_radius;
-  c.model.min_separation = MinSeparation::constant;
-  c.model.roughness =
-      (finest_run.sphere_sphere ? 2.0 : 1.0) * finest_run.settings.thin_film_gap * finest_run.spec.numerics.spacing;
-  if (finest_run.settings.cavitation_pressure < 0.0)
-    c.model.effects.cavitation = -1.0 / finest_run.settings.cavitation_pressure;
-  try {
-    validate(c);
-    const Outcome o = solve_reference(c, finest_run.v0);
-    double contact = std::numeric_limits<double>::quiet_NaN(), end = std::numeric_limits<double>::quiet_NaN();
-    for (const EventRecord& ev : o.events) {
-      if ((ev.kind == EventKind::solid_contact || ev.kind == EventKind::switch_off) && std::isnan(contact)) {
-        contact = ev.t;
-      }
-      if (ev.kind == EventKind::contact_end) end = ev.t;
-    }
-    if (o.rebound && std::isfinite(contact) && std::isfinite(end)) {
-      const double out = o.t_final - end;
-      return {0.5 * contact, 0.9 * contact, 0.5 * (contact + end), end + 0.2 * out, end + 0.6 * out};
-    }
-  } catch (const std::exception&) {
-    // the fallback below
-  }
-  const double T = finest_run.end_time;
-  return {0.05 * T, 0.1 * T, 0.15 * T, 0.25 * T, 0.4 * T};
 }
 
 /// The extrapolation of each (C0, k) series with two or more rebounds.
@@ -280,19 +245,29 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
             1e6 * zoom, -0.6e6 * film, 0.6e6 * film)
      << fmt::format("set cbrange [0:{}]\n", 1e-6 * frames_peak_pressure(folder, frame_folders));
   for (const std::string& f : frame_folders) {
+    // the run's five moments in the order they came (a coarse film's peak can precede its contact)
+    struct Panel {
+      std::string file, title;
+      double t;
+    };
+    std::vector<Panel> panels;
     for (int k = 0; k < 5; ++k) {
       const std::string file = f + fmt::format("/frame_{}.csv", k);
-      std::string title = file;
-      if (std::filesystem::exists(folder / file)) {
-        const io::Table t = io::read_table((folder / file).string());
-        title = fmt::format("dx = {:.3g} um, t = {:.3f} ms, gap = {:.3g} um", 1e6 * t.metadata.value("spacing", 0.0),
-                            1e3 * t.metadata.value("t", 0.0), 1e6 * t.metadata.value("gap", 0.0));
-      }
-      gp << fmt::format("set title '{}'\n", title)
+      const io::Table t = io::read_table((folder / file).string());
+      panels.push_back(
+          {file,
+           fmt::format("dx = {:.3g} um, {}\\nt = {:.3f} ms, gap = {:.3g} um", 1e6 * t.metadata.value("spacing", 0.0),
+                       t.metadata.value("moment", std::string("frame ") + std::to_string(k)),
+                       1e3 * t.metadata.value("t", 0.0), 1e6 * t.metadata.value("gap", 0.0)),
+           t.metadata.value("t", 0.0)});
+    }
+    std::stable_sort(panels.begin(), panels.end(), [](const Panel& a, const Panel& b) { return a.t < b.t; });
+    for (const Panel& panel : panels) {
+      gp << fmt::format("set title \"{}\"\n", panel.title)  // two lines: gnuplot reads \n within double quotes
          << fmt::format(
                 "plot '{}' using ($4 < 0 ? $1*1e6 : 1/0):($2*1e6):($3*1e-6) with points pt 7 ps 0.4 palette, "
                 "'' using ($4 >= 0 ? $1*1e6 : 1/0):($2*1e6) with points pt 7 ps 0.3 lc rgb 'gray'",
-                file);
+                panel.file);
       if (mirrored) {
         gp << ", '' using ($4 < 0 ? $1*1e6 : 1/0):(-$2*1e6):($3*1e-6) with points pt 7 ps 0.4 palette, "
               "'' using ($4 >= 0 ? $1*1e6 : 1/0):(-$2*1e6) with points pt 7 ps 0.3 lc rgb 'gray'";
@@ -562,13 +537,6 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
   double finest_dx = coarsest;
   for (const SphRun& p : plans) finest_dx = std::min(finest_dx, p.spec.numerics.spacing);
   std::vector<std::string> frame_folders;
-  std::vector<double> times;
-  for (SphRun& p : plans) {
-    if (p.settings.c0_factor == plans.front().settings.c0_factor &&
-        p.settings.density_scale == plans.front().settings.density_scale && p.spec.numerics.spacing == finest_dx) {
-      times = frame_times(p);
-    }
-  }
   double total = 0.0;  // this rank's
   for (std::size_t i = 0; i < plans.size(); ++i) {
     if (owner[i] == share.rank) total += estimated_work(plans[i]);
@@ -582,7 +550,7 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
     const bool first_series = p.settings.c0_factor == plans.front().settings.c0_factor &&
                               p.settings.density_scale == plans.front().settings.density_scale;
     if (first_series && (p.spec.numerics.spacing == coarsest || p.spec.numerics.spacing == finest_dx)) {
-      p.frame_times = times;
+      p.field_frames = true;
       if (std::find(frame_folders.begin(), frame_folders.end(), "runs/" + name) == frame_folders.end()) {
         frame_folders.push_back("runs/" + name);
       }

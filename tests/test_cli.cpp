@@ -1,5 +1,6 @@
 // The command-line contract (docs/commands.md), run against the built `pendular`:
 // JSON keys, exit status 0/2, messages that name the field, and no output file on bad input.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -587,6 +588,34 @@ TEST(Cli, SphRoughPairCollision) {
   }
 }
 
+/// A pressure-field frame: its metadata (the "# metadata: {...}" line) and its largest fluid
+/// pressure [Pa].
+struct Frame {
+  nlohmann::json meta;
+  double max_fluid_pressure = -1e300;
+};
+Frame read_frame(const std::filesystem::path& file) {
+  Frame f;
+  std::ifstream in(file);
+  bool header_seen = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("# metadata: ", 0) == 0) f.meta = nlohmann::json::parse(line.substr(12));
+    if (line.empty() || line[0] == '#') continue;
+    if (!header_seen) {  // r,z,pressure,owner
+      header_seen = true;
+      continue;
+    }
+    std::array<double, 4> v{};
+    std::istringstream row(line);
+    for (double& x : v) {
+      row >> x;
+      row.ignore(1);
+    }
+    if (v[3] < 0.0) f.max_fluid_pressure = std::max(f.max_fluid_pressure, v[2]);
+  }
+  return f;
+}
+
 // `pendular sph-study`: two spacings, the table, the extrapolation and the plots.
 TEST(Cli, SphStudy) {
   const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_study").string();
@@ -611,6 +640,23 @@ TEST(Cli, SphStudy) {
                         "runs/sph_dx28um_c600_k10/frame_4.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(folder) / f)) << f;
   }
+  // the field frames are the run's own moments (h0 = 168 um): half the gap on the approach, the
+  // first solid contact, the squeezed film's peak (the run's peak_pressure, the same particle),
+  // and the separation past 0.2 and 0.6 h0 (within the step's travel, under 1 um at 0.1 m/s)
+  const double h0 = 168e-6;
+  const std::filesystem::path frames = std::filesystem::path(folder) / "runs/sph_dx28um_c600_k10";
+  const Frame half = read_frame(frames / "frame_0.csv"), contact = read_frame(frames / "frame_1.csv"),
+              peak = read_frame(frames / "frame_2.csv"), parting = read_frame(frames / "frame_3.csv"),
+              leaving = read_frame(frames / "frame_4.csv");
+  EXPECT_EQ(half.meta["moment"], "half gap");
+  EXPECT_NEAR(half.meta["gap"].get<double>(), 0.5 * h0, 1e-6);
+  EXPECT_EQ(contact.meta["moment"], "contact");
+  EXPECT_LE(contact.meta["gap"].get<double>(), 0.0);
+  EXPECT_EQ(peak.meta["moment"], "peak pressure");
+  EXPECT_EQ(peak.max_fluid_pressure, j["runs"][0]["peak_pressure"].get<double>());
+  EXPECT_NEAR(parting.meta["gap"].get<double>(), 0.2 * h0 + 0.5e-6, 0.5e-6);
+  EXPECT_NEAR(leaving.meta["gap"].get<double>(), 0.6 * h0 + 0.5e-6, 0.5e-6);
+  EXPECT_LT(contact.meta["t"].get<double>(), parting.meta["t"].get<double>());
   // the analysis again from the folder alone gives the same figures
   const Result again = run("sph-study --reanalyse " + folder + " --json", false);
   ASSERT_EQ(again.status, 0) << again.out;
