@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -56,6 +58,30 @@ sph::SphRun plan_from(const SphOptions& o) {
   return sph::plan(p.c, p.v0, p.settings);
 }
 
+/// Per (C0, k) of the study, once: the compressible Reynolds film of that fluid (its dx -> 0 limit).
+void print_film_limits(const sph::StudyResult& r) {
+  std::set<std::pair<double, double>> shown;
+  const nlohmann::json& by_run = r.summary.value("reference_by_run", nlohmann::json::object());
+  for (const sph::StudyRow& row : r.rows) {
+    const std::string name = std::filesystem::path(row.folder).filename().string();
+    if (!by_run.contains(name) || !by_run[name].contains("compressible_film")) continue;
+    if (!shown.insert({row.c0_factor, row.density_scale}).second) continue;
+    const nlohmann::json& f = by_run[name]["compressible_film"];
+    if (f.contains("error")) {
+      fmt::print("C0 = {} v0, k = {}: compressible film: {}\n", row.c0_factor, row.density_scale,
+                 f["error"].get<std::string>());
+      continue;
+    }
+    const std::string e = f["e"].is_number() ? fmt::format(", e = {:.4f}", f["e"].get<double>()) : "";
+    fmt::print(
+        "C0 = {} v0, k = {}: compressible film (dx -> 0): {}{}, closest gap {:.3g} um, peak {:.3g} MPa "
+        "(rho {:.3f} rho0), recoil up to {:.3g} v0\n",
+        row.c0_factor, row.density_scale, f["outcome"].get<std::string>(), e, 1e6 * f["closest_gap"].get<double>(),
+        1e-6 * f["peak_pressure"].get<double>(), f["peak_density_ratio"].get<double>(),
+        f["peak_recoil_speed"].get<double>() / r.summary.value("v0", 1.0));
+  }
+}
+
 void print_study(const sph::StudyResult& r, const std::string& folder, bool json) {
   if (json) {
     fmt::print("{}\n", r.summary.dump());
@@ -74,6 +100,7 @@ void print_study(const sph::StudyResult& r, const std::string& folder, bool json
     if (std::isfinite(x.spacing_at_zero)) fmt::print("; e vanishes below dx = {:.3g} um", 1e6 * x.spacing_at_zero);
     fmt::print("\n");
   }
+  print_film_limits(r);
   fmt::print("results in {}/ (study.csv, study.h5, study.json, sph_e.png, sph_pressure.png, sph_fields.png, runs/)\n",
              folder);
 }

@@ -5,6 +5,8 @@
 
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "reference/cvode_counters.hpp"
+
 namespace pendular {
 namespace {
 
@@ -250,22 +252,7 @@ void CvodeIntegrator::to_time_coordinates() {
 }
 
 /// Adds the counters of the running phase (CVODE counts from the last CVodeReInit).
-void CvodeIntegrator::add_phase_counters(SolverStats& s) const {
-  void* mem = mem_.get();
-  long n = 0;
-  sundials::check(CVodeGetNumSteps(mem, &n), "CVodeGetNumSteps");
-  s.steps += n;
-  sundials::check(CVodeGetNumRhsEvals(mem, &n), "CVodeGetNumRhsEvals");
-  s.rhs_evals += n;
-  sundials::check(CVodeGetNumGEvals(mem, &n), "CVodeGetNumGEvals");
-  s.root_evals += n;
-  sundials::check(CVodeGetNumErrTestFails(mem, &n), "CVodeGetNumErrTestFails");
-  s.error_test_failures += n;
-  sundials::check(CVodeGetNumNonlinSolvIters(mem, &n), "CVodeGetNumNonlinSolvIters");
-  s.nonlinear_iterations += n;
-  sundials::check(CVodeGetNumNonlinSolvConvFails(mem, &n), "CVodeGetNumNonlinSolvConvFails");
-  s.nonlinear_convergence_failures += n;
-}
+void CvodeIntegrator::add_phase_counters(SolverStats& s) const { sundials::add_counters(mem_.get(), s); }
 
 SolverStats CvodeIntegrator::stats() const {
   SolverStats s = finished_phases_;

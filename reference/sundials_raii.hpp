@@ -8,6 +8,8 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
 #include <sundials/sundials_nonlinearsolver.h>
 
 #include "pendular/errors.hpp"
@@ -20,11 +22,19 @@ struct NVectorDeleter {
 struct NonlinearSolverDeleter {
   void operator()(SUNNonlinearSolver s) const noexcept { SUNNonlinSolFree(s); }
 };
+struct MatrixDeleter {
+  void operator()(SUNMatrix m) const noexcept { SUNMatDestroy(m); }
+};
+struct LinearSolverDeleter {
+  void operator()(SUNLinearSolver s) const noexcept { SUNLinSolFree(s); }
+};
 struct CvodeMemDeleter {
   void operator()(void* mem) const noexcept { CVodeFree(&mem); }
 };
 using NVectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDeleter>;
 using NonlinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
 using CvodeMem = std::unique_ptr<void, CvodeMemDeleter>;
 
 /// Throws NumericalError naming the function and its flag (and CVODE's own message) if flag < 0.

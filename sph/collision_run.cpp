@@ -15,6 +15,7 @@
 
 #include <omp.h>
 
+#include "reference/compressible_film.hpp"
 #include "reference/reference_solver.hpp"
 #include "sph/collision_walls.hpp"
 #include "sph/crosscheck.hpp"
@@ -372,10 +373,38 @@ double force_departure_gap(const std::vector<BodyRow>& rows, double h0) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+/// The compressible Reynolds film of the run's fluid (its Tait stiffness, cavitation floor and
+/// start, the run's domain radius): what the SPH film tends to as its spacing goes to zero at this
+/// sound speed. Smooth spheres only (no film solution over rings).
+nlohmann::json compressible_film_reference(const SphRun& run) {
+  const std::string what =
+      "compressible Reynolds film at the SPH fluid's Tait stiffness and cavitation floor (its limit as dx -> 0)";
+  try {
+    const double B = run.spec.fluid.density * run.spec.fluid.sound_speed * run.spec.fluid.sound_speed / 7.0;
+    CompressibleFilmSpec s = compressible_film_of(matched_case(run), B);
+    if (run.settings.cavitation_pressure < 0.0) s.cavitation_pressure = run.settings.cavitation_pressure;
+    s.lubrication_start = run.spec.lubrication_start;
+    const CompressibleFilmResult r = solve_compressible_film(s, run.v0);
+    return {{"model", what},
+            {"e", r.outcome == "contact" ? nlohmann::json() : nlohmann::json(r.e)},
+            {"outcome", r.outcome},
+            {"closest_gap", r.closest_gap},
+            {"contact_speed", number_or_null(r.contact_speed)},
+            {"peak_pressure", r.peak_pressure},
+            {"peak_density_ratio", r.peak_density_ratio},
+            {"peak_recoil_speed", r.peak_recoil_speed},
+            {"stiffness", B},
+            {"cells", s.cells},
+            {"steps", r.stats.steps}};
+  } catch (const std::exception& e) {
+    return {{"model", what}, {"error", e.what()}};
+  }
+}
+
 /// The reference solver on the matched models: the case's own minimum separation; the glass
 /// transition at the SPH's peak pressure, and at its peak central pressure; a constant h_min where the SPH force left
-/// the law; none (h_min 1 nm, the rigid incompressible film); and the case's with the cavitation effect at the SPH's
-/// floor.
+/// the law; none (h_min 1 nm, the rigid incompressible film); the case's with the cavitation effect at the SPH's
+/// floor; and, for smooth spheres, the compressible film of the SPH's own fluid.
 nlohmann::json matched_references(const SphRun& run, const CollisionReadout& o) {
   nlohmann::json out = nlohmann::json::object();
   const Case base = matched_case(run);
@@ -432,6 +461,7 @@ nlohmann::json matched_references(const SphRun& run, const CollisionReadout& o) 
     solve("constant_at_tip_contact", "constant h_min = the surface gap at which the rings' or asperities' tips touch",
           tips);
   }
+  if (tip_reach(run) == 0.0) out["compressible_film"] = compressible_film_reference(run);
   Case none = base;
   none.model.min_separation = MinSeparation::constant;
   none.model.roughness = 1e-9;

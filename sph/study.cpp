@@ -161,6 +161,32 @@ struct StudyContext {
   std::vector<std::string> frame_folders;  ///< runs with pressure-field frames, coarse first
 };
 
+/// A series' compressible film (the runs' matched reference "compressible_film", the same for
+/// every spacing of the series): its e (0 unless it rebounds) and what it did.
+struct FilmLimit {
+  double c0_factor, density_scale, e;
+  std::string label;
+};
+std::vector<FilmLimit> film_limits(const std::vector<StudyRow>& rows, const nlohmann::json& reference_by_run) {
+  std::vector<FilmLimit> out;
+  for (const StudyRow& row : rows) {
+    const std::string name = std::filesystem::path(row.folder).filename().string();
+    if (!reference_by_run.contains(name) || !reference_by_run[name].contains("compressible_film")) continue;
+    const nlohmann::json& f = reference_by_run[name]["compressible_film"];
+    if (!f.contains("outcome")) continue;
+    const bool seen = std::any_of(out.begin(), out.end(), [&](const FilmLimit& l) {
+      return l.c0_factor == row.c0_factor && l.density_scale == row.density_scale;
+    });
+    if (seen) continue;
+    const double e = f["e"].is_number() ? f["e"].get<double>() : 0.0;
+    std::string label = f["outcome"].get<std::string>();
+    if (label == "rebound") label += fmt::format(", e = {:.3f}", e);
+    label += fmt::format(", closest gap {:.2g} um", 1e6 * f["closest_gap"].get<double>());
+    out.push_back({row.c0_factor, row.density_scale, e, label});
+  }
+  return out;
+}
+
 void write_plots(const std::filesystem::path& folder, const StudyResult& r, const StudyContext& ctx) {
   // the runs that wrote all five frames (a failed run wrote fewer)
   std::vector<std::string> frame_folders;
@@ -176,7 +202,7 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
           "set datafile separator ','\nset datafile commentschars '#'\n"
           "set terminal pngcairo size 900,600\nset encoding utf8\nset output 'sph_e.png'\n"
           "set xlabel 'SPH particle spacing [µm]'\nset ylabel 'coefficient of restitution e'\nset key top left\n"
-          "set xrange [-1:*]\nset yrange [0:*]\n";
+          "set xrange [-1:*]\nset yrange [-0.02:*]\n";
     std::string plot = "plot ";
     // what k > 1 kept (runs made before the key kept C0)
     const std::string kept =
@@ -202,9 +228,16 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
     if (r.extrapolations.empty()) {
       plot += "'study.csv' using ($1*1e6):4 with points pt 7 title 'SPH', ";
     }
+    // each series' compressible film, the limit dx -> 0 of its fluid, at dx = 0
+    const std::vector<FilmLimit> limits = film_limits(r.rows, ctx.reference_by_run);
+    for (const FilmLimit& f : limits) {
+      plot += fmt::format("'-' using 1:2 with points pt 9 ps 2 title 'compressible film, C0 = {} v0, k = {}: {}', ",
+                          f.c0_factor, f.density_scale, f.label);
+    }
     plot.resize(plot.size() - 2);
     gp << plot << "\n";
     for (const Extrapolation& x : r.extrapolations) gp << fmt::format("0,{},{}\ne\n", std::max(0.0, x.e0), x.sigma);
+    for (const FilmLimit& f : limits) gp << fmt::format("0,{}\ne\n", f.e);
     gp.close();
     io::run_gnuplot(folder, "sph_e.gp");
   }

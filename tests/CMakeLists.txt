@@ -18,8 +18,10 @@ add_executable(reference_tests
   test_effects.cpp
   test_closed_form.cpp
   test_critical.cpp
+  test_compressible_film.cpp
 )
 target_link_libraries(reference_tests PRIVATE pendular_sweep GTest::gtest_main pendular_warnings)
+target_compile_definitions(reference_tests PRIVATE PENDULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One label per discovered suite: gtest_discover_tests passes a list-valued property on as
 # separate words, so a second label would be lost.
 gtest_discover_tests(reference_tests PROPERTIES LABELS regression)

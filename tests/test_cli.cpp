@@ -480,29 +480,36 @@ TEST(Cli, SphCollisionGivesE) {
 
 // A film that stops the pair before contact (v0 = 0.02 m/s, St = 0.3: the rigid film stops it at a
 // gap of 93.5 um, 3.3 spacings): the approach creeps on ever slower, and the run ends in arrest
-// (below 1e-3 v0 for a tenth of a film crossing), agglomerated, at 19 ms instead of the default
-// end time of 168 ms; the SPH's closest gap, 94.9 um, is the rigid film's. C0 = 1900 v0 = 38 m/s:
-// at the seed's 600 v0 (12 m/s, rho0 C0^2 = 0.14 MPa) the film's 38 kPa would compress the liquid
-// by a quarter, and it stops the pair at 104 um (k = 1 and k = 10 alike), no longer the rigid law.
+// (below 1e-3 v0 for a tenth of a film crossing), agglomerated, long before the default end time
+// of 168 ms. Where the SPH resolves the film it is the compressible Reynolds film of its own fluid:
+// at C0 = 1900 v0 = 38 m/s the pair stops at 94.9 um against that film's 95.1 um (the rigid one's
+// 93.5); at the seed's 600 v0 (rho0 C0^2 = 0.14 MPa, the film's 38 kPa compress the liquid by
+// 17 %) at 103.9 um against 103.9 um, the rigid film 10 % off. Within 1 % (0.3 % measured).
 TEST(Cli, SphFilmThatStopsThePairEndsInArrest) {
-  const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_arrest").string();
-  std::filesystem::remove_all(folder);
-  const Result r = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
-                           "/cases/sph-seed.toml --v0 0.02 --quiet --json --set sph.spacing=28e-6 --set sph.threads=1 "
-                           "--set sph.c0_factor=1900 --out " +
-                           folder,
-                       false);
-  ASSERT_EQ(r.status, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["outcome"], "agglomerated");
-  EXPECT_EQ(j["stopped_by"], "arrest");
-  EXPECT_EQ(j["e"].get<double>(), 0.0);
-  EXPECT_LT(j["final"]["t"].get<double>(), 0.2 * j["sph"]["end_time"].get<double>());
-  EXPECT_LT(std::abs(j["final"]["approach_speed"].get<double>()), 1e-3 * 0.02);
-  EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated");
-  // resolved by more than three spacings the SPH film carries the law's force (within 2 %)
-  EXPECT_NEAR(j["closest_gap"].get<double>(), j["reference"]["rigid_film"]["closest_gap"].get<double>(),
-              0.03 * j["reference"]["rigid_film"]["closest_gap"].get<double>());
+  for (const char* c0 : {"1900", "600"}) {
+    const std::string folder =
+        (std::filesystem::temp_directory_path() / (std::string("pendular_cli_sph_arrest_") + c0)).string();
+    std::filesystem::remove_all(folder);
+    const Result r = run(std::string("sph ") + PENDULAR_SOURCE_DIR +
+                             "/cases/sph-seed.toml --v0 0.02 --quiet --json --set sph.spacing=28e-6 --set "
+                             "sph.threads=1 --set sph.c0_factor=" +
+                             c0 + " --out " + folder,
+                         false);
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["outcome"], "agglomerated") << c0;
+    EXPECT_EQ(j["stopped_by"], "arrest") << c0;
+    EXPECT_EQ(j["e"].get<double>(), 0.0) << c0;
+    EXPECT_LT(j["final"]["t"].get<double>(), 0.2 * j["sph"]["end_time"].get<double>()) << c0;
+    EXPECT_LT(std::abs(j["final"]["approach_speed"].get<double>()), 1e-3 * 0.02) << c0;
+    EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated") << c0;
+    const auto& film = j["reference"]["compressible_film"];
+    EXPECT_EQ(film["outcome"], "agglomerated") << c0;
+    const double gap = j["closest_gap"], film_gap = film["closest_gap"],
+                 rigid_gap = j["reference"]["rigid_film"]["closest_gap"];
+    EXPECT_NEAR(gap, film_gap, 0.01 * film_gap) << c0;
+    EXPECT_LT(std::abs(gap - film_gap), std::abs(gap - rigid_gap)) << c0;
+  }
 }
 
 // The time step and the mass scaling do not set e. The seed pair at 28 um with the real liquid
