@@ -14,3 +14,7 @@ target_link_libraries(bench_sph PRIVATE pendular_sph benchmark::benchmark)
 # Not a timing: the SPH resolution studies of the verification ladder quoted in the README.
 add_executable(sph_study sph_study.cpp)
 target_link_libraries(sph_study PRIVATE pendular_sph_crosscheck)
+
+# Not a timing: the compressible Reynolds film against the liquid's stiffness (docs/sph.md).
+add_executable(compressible_film_study compressible_film_study.cpp)
+target_link_libraries(compressible_film_study PRIVATE pendular_sweep)
