@@ -114,6 +114,8 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
     s.thin_film_gap = number("0 < thin_film_gap <= 2 [spacings]");
   else if (key == "cavitation_pressure")
     s.cavitation_pressure = number("-1e9 <= cavitation_pressure <= 0 [Pa gauge]");
+  else if (key == "parting_floor")
+    s.parting_floor = number("0.001 <= parting_floor <= 0.1 [v0]");
   else if (key == "threads") {
     const double n = number("an integer, 0 (automatic) to 1024");
     require(n >= 0.0 && n <= 1024.0 && n == std::floor(n), field, n, "an integer, 0 (automatic) to 1024");
@@ -160,7 +162,7 @@ void apply_sph_key(SphSettings& s, const std::string& key, const toml::node& nod
         "delta, cfl, viscous_factor, density_scale, mass_scaling, domain_radius, end_time, stop_gap, output_interval, "
         "asperity_radius, asperity_pitch, alignment, ring_radius, ring_pitch, start, thin_film, "
         "thin_film_gap, "
-        "cavitation_pressure, threads, max_particles",
+        "cavitation_pressure, parting_floor, threads, max_particles",
         field));
   }
 }
@@ -275,6 +277,8 @@ SphRun plan(const Case& c, double v0, const SphSettings& s) {
   require(std::isfinite(s.cavitation_pressure) && s.cavitation_pressure >= -1e9 && s.cavitation_pressure <= 0.0,
           "sph.cavitation_pressure", s.cavitation_pressure,
           "-1e9 <= cavitation_pressure <= 0 [Pa gauge] (-101325: the vapour pressure ~ vacuum)");
+  require(std::isfinite(s.parting_floor) && s.parting_floor >= 1e-3 && s.parting_floor <= 0.1, "sph.parting_floor",
+          s.parting_floor, "0.001 <= parting_floor <= 0.1 [v0] (0.001: the arrest speed)");
   require(std::isfinite(s.max_particles) && s.max_particles >= 1e3 && s.max_particles <= 1e9, "sph.max_particles",
           s.max_particles, "1e3 <= max_particles <= 1e9");
   if (collision && s.motion == SphereMotion::prescribed) {
@@ -454,6 +458,7 @@ nlohmann::json settings_json(const SphRun& r) {
           {"thin_film", std::string(to_string(r.settings.thin_film))},
           {"thin_film_gap", r.settings.thin_film_gap},
           {"cavitation_pressure", r.settings.cavitation_pressure},
+          {"parting_floor", r.settings.parting_floor},
           {"threads", r.threads},
           {"openmp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset (spinning)"},
           {"estimated_particles", r.particles},

@@ -195,7 +195,9 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
 /// around it), the pair arrests (agglomerated: the relative speed below 1e-3 v0 after a
 /// separation exceeded it, or, before any separation, below it for a tenth of a film crossing
 /// h0/v0: a film that has stopped the pair lets it creep on ever slower, and any rebound from
-/// there would be below 1e-3) or end_time. The default end time bounds only the approach and
+/// there would be below 1e-3), it parts too slowly (agglomerated, e below sph.parting_floor: out
+/// of contact, below the floor, and no faster after a tenth of a crossing; its speed then is
+/// e_bound) or end_time. The default end time bounds only the approach and
 /// contact (a pair not parting by then is agglomerated); a parting pair runs on to its exit or
 /// arrest, which comes within h0 / (1e-3 v0) = 1000 crossings. A given end_time reached while the pair parts leaves
 /// the outcome open ("separating", no e). Records rows and snapshots (at most 1000, and the last)
@@ -216,6 +218,8 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
   // (a Hertz turnaround passes below that speed in about a microsecond)
   const double arrest_time = 0.1 * h0 / v0;
   double slow_since = std::numeric_limits<double>::quiet_NaN();
+  const double parting_floor = run.settings.parting_floor * v0;
+  double slow_parting_since = std::numeric_limits<double>::quiet_NaN(), slow_parting_speed = 0.0;
   const bool end_time_given = run.settings.end_time.has_value();
   auto bounded = [&] { return end_time_given || !separating; };
   out.closest_gap = motion().gap;
@@ -280,6 +284,20 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
     if ((separating && v_sep <= arrest) || solver.time() - slow_since >= arrest_time) {  // NaN: false
       flow.plot();
       return "arrest";
+    }
+    // a slow parting: out of contact, slower than the floor, and no faster after a tenth of a
+    // film crossing than when it went below it (the window restarts if it speeds up): the
+    // compressed film has given back what it held, and what is left only holds the pair back
+    const bool slow = separating && contact > 0.0 && v_sep < parting_floor;
+    if (!slow) {
+      slow_parting_since = std::numeric_limits<double>::quiet_NaN();
+    } else if (std::isnan(slow_parting_since) || v_sep > slow_parting_speed) {
+      slow_parting_since = solver.time();
+      slow_parting_speed = v_sep;
+    } else if (solver.time() - slow_parting_since >= arrest_time) {
+      out.e_bound = v_sep / v0;
+      flow.plot();
+      return "slow parting";
     }
   }
   flow.plot();
@@ -483,6 +501,7 @@ void add_collision_summary(const SphRun& run, const CollisionReadout& o, nlohman
   summary["peak_pressure_time"] = o.peak_pressure_time;
   summary["peak_centre_pressure"] = o.peak_centre_pressure;
   summary["peak_exit_pressure"] = number_or_null(o.peak_exit_pressure);
+  summary["e_bound"] = number_or_null(o.e_bound);
   summary["closest_gap"] = o.closest_gap;
   summary["max_overlap"] = o.max_overlap;
   summary["contact_duration"] = o.contact_duration;

@@ -40,6 +40,9 @@ struct CollisionReadout {
   bool rebound = false;
   /// The run reached a given sph.end_time while the spheres still parted: no e to report.
   bool separating_at_end = false;
+  /// Stopped as a slow parting (sph.parting_floor): the separation speed then over v0, a bound
+  /// on the e it would have left with; NaN otherwise.
+  double e_bound = std::numeric_limits<double>::quiet_NaN();
   /// [Pa] the largest fluid pressure until the pair starts to separate (faster than 1e-3 v0:
   /// about the maximum overlap): the squeezed film's. In the separation the Reynolds film is in
   /// tension; what positive pressure a particle carries there comes from the parting film's
@@ -68,7 +71,7 @@ std::string collision_outcome(const CollisionReadout& o);
 
 struct CollisionRunResult {
   std::vector<BodyRow> rows;
-  /// approach: end_time | stop_gap | sphere stopped; collision: film exit | arrest | end_time
+  /// approach: end_time | stop_gap | sphere stopped; collision: film exit | arrest | slow parting | end_time
   std::string stopped_by;
   std::optional<CollisionReadout> collision;  ///< the collision stage's read-out
   /// The run's summary: build, case, settings, solver statistics, stopped_by and the final row

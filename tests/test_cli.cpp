@@ -408,6 +408,7 @@ TEST(Cli, SphRunAndBadInput) {
         Bad{"sph.cfl=0.4", "sph.cfl = 0.4"}, Bad{"sph.cfl=0", "sph.cfl = 0"},
         Bad{"sph.viscous_factor=0.1", "sph.viscous_factor = 0.1"},
         Bad{"sph.viscous_factor=0", "sph.viscous_factor = 0"}, Bad{"sph.mass_scaling=volume", "sph.mass_scaling"},
+        Bad{"sph.parting_floor=0.5", "sph.parting_floor = 0.5"}, Bad{"sph.parting_floor=0", "sph.parting_floor = 0"},
         // stiffness kept: C0 / sqrt(k) = 600 / 10 v0 would be below the film's flow speed
         Bad{"sph.density_scale=100", "sph.density_scale = 100"},
         Bad{"sph.geometry=rough-plane-3d", "approach stage only"},
@@ -484,9 +485,12 @@ TEST(Cli, SphCollisionGivesE) {
 // of 168 ms. Where the SPH resolves the film it is the compressible Reynolds film of its own fluid:
 // at C0 = 1900 v0 = 38 m/s the pair stops at 94.9 um against that film's 95.1 um (the rigid one's
 // 93.5); at the seed's 600 v0 (rho0 C0^2 = 0.14 MPa, the film's 38 kPa compress the liquid by
-// 17 %) at 103.9 um against 103.9 um, the rigid film 10 % off. Within 1 % (0.3 % measured).
+// 17 %) at 103.9 um against 103.9 um, the rigid film 10 % off. Within 1 % (0.3 % measured). The
+// compressed liquid then sends the pair back (the film: at up to 0.04 v0) and holds it: at 600 v0
+// the run ends as a slow parting (0.006 v0), at 1900 v0 it barely parts and arrests.
 TEST(Cli, SphFilmThatStopsThePairEndsInArrest) {
   for (const char* c0 : {"1900", "600"}) {
+    const bool soft = std::string(c0) == "600";
     const std::string folder =
         (std::filesystem::temp_directory_path() / (std::string("pendular_cli_sph_arrest_") + c0)).string();
     std::filesystem::remove_all(folder);
@@ -498,10 +502,10 @@ TEST(Cli, SphFilmThatStopsThePairEndsInArrest) {
     ASSERT_EQ(r.status, 0) << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["outcome"], "agglomerated") << c0;
-    EXPECT_EQ(j["stopped_by"], "arrest") << c0;
+    EXPECT_EQ(j["stopped_by"], soft ? "slow parting" : "arrest") << c0;
     EXPECT_EQ(j["e"].get<double>(), 0.0) << c0;
     EXPECT_LT(j["final"]["t"].get<double>(), 0.2 * j["sph"]["end_time"].get<double>()) << c0;
-    EXPECT_LT(std::abs(j["final"]["approach_speed"].get<double>()), 1e-3 * 0.02) << c0;
+    EXPECT_LT(std::abs(j["final"]["approach_speed"].get<double>()), (soft ? 1e-2 : 1e-3) * 0.02) << c0;
     EXPECT_EQ(j["reference"]["rigid_film"]["outcome"], "agglomerated") << c0;
     const auto& film = j["reference"]["compressible_film"];
     EXPECT_EQ(film["outcome"], "agglomerated") << c0;
@@ -510,6 +514,37 @@ TEST(Cli, SphFilmThatStopsThePairEndsInArrest) {
     EXPECT_NEAR(gap, film_gap, 0.01 * film_gap) << c0;
     EXPECT_LT(std::abs(gap - film_gap), std::abs(gap - rigid_gap)) << c0;
   }
+}
+
+// A pair that leaves contact too slowly to leave the film: at 28 um the film slows the pair to
+// about 0.53 v0, and an instantaneous contact with e_dry = 0.015 sends it back at 0.008 v0. Slower
+// than the parting floor (0.01 v0), out of contact and slowing for a tenth of a crossing, it is
+// agglomerated with e below the floor (at 1.5 ms, e_bound 0.0094); with the floor at the arrest
+// speed the film arrests it all the same, at 5.1 ms and a gap of 3.7 um.
+TEST(Cli, SphSlowPartingIsAgglomerated) {
+  const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_slow").string();
+  const std::string base = std::string("sph ") + PENDULAR_SOURCE_DIR +
+                           "/cases/sph-seed.toml --v0 0.205 --quiet --json --set sph.spacing=28e-6 --set "
+                           "sph.threads=1 --set model.contact=instantaneous --set sphere.restitution_dry=0.015 --out " +
+                           folder;
+  std::filesystem::remove_all(folder);
+  const Result r = run(base, false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "agglomerated");
+  EXPECT_EQ(j["stopped_by"], "slow parting");
+  EXPECT_EQ(j["e"].get<double>(), 0.0);
+  EXPECT_GT(j["e_bound"].get<double>(), 1e-3);
+  EXPECT_LT(j["e_bound"].get<double>(), 0.01);
+  EXPECT_GT(j["final"]["gap"].get<double>(), 0.0);  // out of contact
+  std::filesystem::remove_all(folder);
+  const Result plain = run(base + " --set sph.parting_floor=0.001", false);
+  ASSERT_EQ(plain.status, 0) << plain.out;
+  const auto k = nlohmann::json::parse(plain.out);
+  EXPECT_EQ(k["outcome"], "agglomerated");
+  EXPECT_EQ(k["stopped_by"], "arrest");
+  EXPECT_TRUE(k["e_bound"].is_null());
+  EXPECT_GT(k["final"]["t"].get<double>(), j["final"]["t"].get<double>());
 }
 
 // The time step and the mass scaling do not set e. The seed pair at 28 um with the real liquid
