@@ -173,12 +173,16 @@ void WallCheck<D>::operator()(const Solver<D>& s) const {
     const std::string at =
         D == 2 ? fmt::format("(r, z) = ({:.4g}, {:.4g})", 1e6 * x[0], 1e6 * x[1])
                : fmt::format("(x, y, z) = ({:.4g}, {:.4g}, {:.4g})", 1e6 * x[0], 1e6 * x[1], 1e6 * x[D - 1]);
+    // the particle's own state tells a fluid too soft to hold it out (its density near rho0) from
+    // one whose density ran away and threw it (tens of rho0, km/s)
     throw NumericalError(fmt::format(
-        "SPH: fluid particle {} at {} um is {:.3g} um inside the {} at t = {:.6g} s (gap {:.4g} um, step {}): the "
-        "fluid's pressure did not keep it out of the wall, so the run has no e; stiffen the fluid (raise "
-        "sph.c0_factor, now {}: its sound speed is {:.4g} v0) or use a finer sph.spacing (now {} m)",
+        "SPH: fluid particle {} at {} um is {:.3g} um inside the {} at t = {:.6g} s (gap {:.4g} um, step {}; the "
+        "particle at {:.3g} rho0, {:.3g} Pa, {:.3g} m/s): the fluid's pressure did not keep it out of the wall, so "
+        "the run has no e; stiffen the fluid (raise sph.c0_factor, now {}: its sound speed is {:.4g} v0) or use a "
+        "finer sph.spacing (now {} m)",
         i, at, 1e6 * depth, wall, s.time(), 1e6 * pair_motion(run_, s.system().bodies).gap, s.statistics().steps,
-        run_.settings.c0_factor, run_.spec.fluid.sound_speed / run_.v0, run_.spec.numerics.spacing));
+        s.density(i) / run_.spec.fluid.density, s.pressure(i), s.velocity(i).norm(), run_.settings.c0_factor,
+        run_.spec.fluid.sound_speed / run_.v0, run_.spec.numerics.spacing));
   }
 }
 

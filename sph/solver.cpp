@@ -457,8 +457,12 @@ void Solver<D>::first_pass() {
     grad_rho_[a] = L * g_rho;
     div_[a] = (L * G).trace() + (rz ? u_[a][0] / x_[a][0] : 0.0);
     correction_[a] = L;
-    // a particle with no neighbour in its support (one left alone in an opening void) has no Laplacian to scale
-    laplacian_scale_[a] = normalise && second_moment > 0.0 ? D / second_moment : 1.0;
+    // the response K = second_moment / D is taken no smaller than a flat free surface's, 1/2: a
+    // particle with less support (one left alone in an opening void, whose only neighbour may be
+    // its own mirror image a vanishing distance away) would otherwise get a damping of rate
+    // ~ nu D / r^2 from that one pair, beyond any explicit step (a lone particle on the mid-plane
+    // ran away so: 1.8 km/s, 35 rho0, in 30 steps)
+    laplacian_scale_[a] = normalise ? D / std::max(second_moment, 0.5 * D) : 1.0;
   }
 }
 

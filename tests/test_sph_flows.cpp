@@ -319,3 +319,27 @@ TEST(SphCrossCheck, OneObservedReferenceSolveMatchesASolvePerInstant) {
     EXPECT_NEAR(all[k].approach_speed, one.approach_speed, 1e-10 * c.approach_speed) << "t = " << times[k];
   }
 }
+
+// A lone fluid particle next to its own mirror image (left alone on the mid-plane as a film parts):
+// the normalised viscous term of that single pair, a vanishing distance apart, must not be stiffer
+// than the step. Moving at 0.01 m/s along and across the plane, 0.05 spacings from it, it keeps a
+// speed no larger than it started with at every step (without the floor on K its first step threw
+// it off the plane at 77 m/s).
+TEST(SphFlows, LoneParticleAtAMirrorStaysStable) {
+  const ChannelUnits f{10};
+  System<2> sys;
+  sys.fluid = f.fluid();
+  sys.numerics.spacing = f.dx();
+  sys.mirrors.push_back({1, 0.0, +1});
+  sys.add_fluid(Vec<2>(0.0, 0.05 * f.dx()), f.dx() * f.dx());
+  sys.v[0] = Vec<2>(0.01, -0.01);
+  Solver<2> s(std::move(sys));
+  const double start = s.velocity(0).norm();
+  double fastest = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    s.step();
+    fastest = std::max(fastest, s.velocity(0).norm());
+  }
+  EXPECT_TRUE(s.velocity(0).allFinite());
+  EXPECT_LE(fastest, start * (1.0 + 1e-9));
+}
