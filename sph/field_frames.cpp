@@ -125,7 +125,7 @@ void FieldFrames<D>::finish(const Solver<D>& s) {
   const std::vector<FrameRow> last = particles(s);
   for (std::size_t k = 0; k < field_moment_count; ++k) {
     const auto m = static_cast<FieldMoment>(k);
-    if (due(m)) write(m, last, s.time(), last_gap_, "end of run (" + field_moment_name(m) + " not reached)");
+    if (due(m)) write(m, last, s.time(), last_gap_, "last state (no " + field_moment_name(m) + ")");
   }
 }
 

@@ -24,7 +24,7 @@ struct FrameRow {
 /// without one; 2 the squeezed film's peak (the largest fluid pressure before the pair separates,
 /// as the run's peak_pressure); 3 and 4 the separation at 0.2 and 0.6 of the starting gap.
 /// A moment the run never reached (it arrested, or stopped on the approach) is drawn from the
-/// run's last state, and its frame says so.
+/// run's last state, and its frame says so ("last state (no ...)").
 enum class FieldMoment { half_gap, contact, peak, parting, leaving };
 inline constexpr std::size_t field_moment_count = 5;
 /// The moment's name in a frame's metadata and a picture's title.
