@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <functional>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -60,15 +58,11 @@ sph::SphRun plan_from(const SphOptions& o) {
 
 /// Per (C0, k) of the study, once: the compressible Reynolds film of that fluid (its dx -> 0 limit).
 void print_film_limits(const sph::StudyResult& r) {
-  std::set<std::pair<double, double>> shown;
-  const nlohmann::json& by_run = r.summary.value("reference_by_run", nlohmann::json::object());
-  for (const sph::StudyRow& row : r.rows) {
-    const std::string name = std::filesystem::path(row.folder).filename().string();
-    if (!by_run.contains(name) || !by_run[name].contains("compressible_film")) continue;
-    if (!shown.insert({row.c0_factor, row.density_scale}).second) continue;
-    const nlohmann::json& f = by_run[name]["compressible_film"];
+  for (const sph::FilmLimit& l :
+       sph::film_limits(r.rows, r.summary.value("reference_by_run", nlohmann::json::object()))) {
+    const nlohmann::json& f = l.film;
     if (f.contains("error")) {
-      fmt::print("C0 = {} v0, k = {}: compressible film: {}\n", row.c0_factor, row.density_scale,
+      fmt::print("C0 = {} v0, k = {}: compressible film: {}\n", l.c0_factor, l.density_scale,
                  f["error"].get<std::string>());
       continue;
     }
@@ -76,7 +70,7 @@ void print_film_limits(const sph::StudyResult& r) {
     fmt::print(
         "C0 = {} v0, k = {}: compressible film (dx -> 0): {}{}, closest gap {:.3g} um, peak {:.3g} MPa "
         "(rho {:.3f} rho0), recoil up to {:.3g} v0\n",
-        row.c0_factor, row.density_scale, f["outcome"].get<std::string>(), e, 1e6 * f["closest_gap"].get<double>(),
+        l.c0_factor, l.density_scale, f["outcome"].get<std::string>(), e, 1e6 * f["closest_gap"].get<double>(),
         1e-6 * f["peak_pressure"].get<double>(), f["peak_density_ratio"].get<double>(),
         f["peak_recoil_speed"].get<double>() / r.summary.value("v0", 1.0));
   }

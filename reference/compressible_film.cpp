@@ -36,6 +36,8 @@ class FilmEquations {
       face_.push_back(k * dr);
       profile_face_.push_back(gap_profile(face_.back()));
     }
+    ratio_.resize(n_);  // sized here: the right-hand side, called from CVODE, must not allocate
+    p_.resize(n_);
   }
   [[nodiscard]] int size() const { return n_ + 2; }
 
@@ -104,8 +106,6 @@ class FilmEquations {
 
   /// The cells' density ratios and pressures of state y (kept for the caller).
   void pressures(const double* y) const {
-    ratio_.resize(n_);
-    p_.resize(n_);
     for (int i = 0; i < n_; ++i) {
       ratio_[i] = y[i] / (y[n_] + profile_centre_[i]);
       p_[i] = pressure(ratio_[i]);
@@ -189,13 +189,13 @@ void validate(const CompressibleFilmSpec& s, double v0) {
         fmt::format("compressible film: contact_gap = {} is out of range; allowed: below the film thickness {}",
                     s.contact_gap, s.film_thickness));
   }
-  if (s.cells < 10 || s.cells > 5000) {
-    throw InputError(fmt::format("compressible film: cells = {} is out of range; allowed: 10 to 5000", s.cells));
+  if (s.cells < 10 || s.cells > 2000) {
+    throw InputError(fmt::format("compressible film: cells = {} is out of range; allowed: 10 to 2000", s.cells));
   }
-  if (!(s.cavitation_pressure < 0.0)) {
-    throw InputError(
-        fmt::format("compressible film: cavitation_pressure = {} is out of range; allowed: below 0 (gauge; -inf: none)",
-                    s.cavitation_pressure));
+  if (!(s.cavitation_pressure <= 0.0)) {
+    throw InputError(fmt::format(
+        "compressible film: cavitation_pressure = {} is out of range; allowed: at most 0 (gauge; -inf: none)",
+        s.cavitation_pressure));
   }
   if (!(s.end_time > 0.0)) {
     throw InputError(fmt::format("compressible film: end_time = {} is out of range; allowed: > 0", s.end_time));
@@ -287,6 +287,7 @@ CompressibleFilmResult solve_compressible_film(const CompressibleFilmSpec& spec,
       out.closest_time = t;
     }
     out.peak_recoil_speed = std::max(out.peak_recoil_speed, -V);
+    if (-V > arrest) separating = true;  // before the roots: the exit may come in the step it parts
     if (flag == CV_ROOT_RETURN) {
       int found[3] = {0, 0, 0};
       sundials::check(CVodeGetRootInfo(m, found), "CVodeGetRootInfo");
@@ -299,7 +300,6 @@ CompressibleFilmResult solve_compressible_film(const CompressibleFilmSpec& spec,
         return finish("rebound");
       }
     }
-    if (-V > arrest) separating = true;
     if (std::abs(V) > arrest) {
       slow_since = std::numeric_limits<double>::quiet_NaN();
     } else if (std::isnan(slow_since)) {

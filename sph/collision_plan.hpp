@@ -71,7 +71,8 @@ struct SphSettings {
   ThinFilm thin_film = ThinFilm::remove;
   double thin_film_gap = 0.5;  ///< [spacings] local gap (sphere to mid-plane or plane) below which the film is thin
   double cavitation_pressure = -101325.0;  ///< [Pa] gauge: the fluid's pressure floor (-1 atm: vacuum)
-  /// [v0] a pair parting slower than this, out of contact and slowing, sticks: e below it
+  /// [v0] a pair parting slower than this, out of contact and no faster after a tenth of a film
+  /// crossing than when it fell below, sticks: e below it
   double parting_floor = 0.01;
   int threads = 0;             ///< OpenMP threads; 0: chosen from the cores and the load
   double max_particles = 3e6;  ///< refuse a run of more particles (override: raise it)

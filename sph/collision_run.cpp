@@ -20,6 +20,7 @@
 #include "sph/collision_walls.hpp"
 #include "sph/crosscheck.hpp"
 #include "sph/field_frames.hpp"
+#include "sph/tait.hpp"
 #include "sph/flow_sections.hpp"
 #include "src/collision_model.hpp"
 #include "src/outcome.hpp"
@@ -262,8 +263,8 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
       snapshot(folder, solver, snapshots);
       next_snapshot += run.output_interval;
     }
+    frames.observe(solver, h, contact, separating, p_max);  // the flag the peak above was kept by
     if (v_sep > arrest) separating = true;
-    frames.observe(solver, h, contact, separating, p_max);
     // a half for the approach (to contact), a half for the separation (back to h0), or the time
     const double done = std::max(bounded() ? solver.time() / run.end_time : 0.0,
                                  separating ? 0.5 + 0.5 * std::clamp(h / h0, 0.0, 1.0) : 0.5 * (1.0 - h / h0));
@@ -398,13 +399,13 @@ nlohmann::json compressible_film_reference(const SphRun& run) {
   const std::string what =
       "compressible Reynolds film at the SPH fluid's Tait stiffness and cavitation floor (its limit as dx -> 0)";
   try {
-    const double B = run.spec.fluid.density * run.spec.fluid.sound_speed * run.spec.fluid.sound_speed / 7.0;
+    const double B = TaitEquation{run.spec.fluid.density, run.spec.fluid.sound_speed}.stiffness();
     CompressibleFilmSpec s = compressible_film_of(matched_case(run), B);
-    if (run.settings.cavitation_pressure < 0.0) s.cavitation_pressure = run.settings.cavitation_pressure;
+    s.cavitation_pressure = run.settings.cavitation_pressure;
     s.lubrication_start = run.spec.lubrication_start;
     const CompressibleFilmResult r = solve_compressible_film(s, run.v0);
     return {{"model", what},
-            {"e", r.outcome == "contact" ? nlohmann::json() : nlohmann::json(r.e)},
+            {"e", r.outcome == "rebound" || r.outcome == "agglomerated" ? nlohmann::json(r.e) : nlohmann::json()},
             {"outcome", r.outcome},
             {"closest_gap", r.closest_gap},
             {"contact_speed", number_or_null(r.contact_speed)},

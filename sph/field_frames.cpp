@@ -29,14 +29,14 @@ FieldFrames<D>::FieldFrames(const SphRun& run, std::filesystem::path folder, dou
       folder_(std::move(folder)),
       start_gap_(start_gap),
       last_gap_(start_gap),
+      parting_gap_(std::numeric_limits<double>::quiet_NaN()),
       enabled_(run.field_frames),
       closest_gap_(std::numeric_limits<double>::infinity()),
       peak_pressure_(-std::numeric_limits<double>::infinity()) {}
 
 template <int D>
-std::vector<FrameRow> FieldFrames<D>::particles(const Solver<D>& s) const {
-  std::vector<FrameRow> rows;
-  rows.reserve(s.particle_count());
+void FieldFrames<D>::fill(const Solver<D>& s, std::vector<FrameRow>& rows) const {
+  rows.clear();
   for (std::size_t i = 0; i < s.particle_count(); ++i) {
     const Vec<D>& x = s.position(i);
     double r = x[0];
@@ -46,12 +46,18 @@ std::vector<FrameRow> FieldFrames<D>::particles(const Solver<D>& s) const {
     }
     rows.push_back({r, x[D - 1], s.pressure(i), static_cast<double>(s.owner(i))});
   }
+}
+
+template <int D>
+std::vector<FrameRow> FieldFrames<D>::particles(const Solver<D>& s) const {
+  std::vector<FrameRow> rows;
+  fill(s, rows);
   return rows;
 }
 
 template <int D>
 void FieldFrames<D>::keep(const Solver<D>& s, double gap, Kept& k) const {
-  k.rows = particles(s);
+  fill(s, k.rows);  // the kept buffer refilled in place: no allocation a step
   k.t = s.time();
   k.gap = gap;
   k.valid = true;
@@ -112,10 +118,17 @@ void FieldFrames<D>::observe(const Solver<D>& s, double gap, double solid_gap, b
     return;
   }
   write_kept();  // separating: the approach's moments are over
+  if (std::isnan(parting_gap_)) parting_gap_ = gap;
+  // a pair that starts to part beyond the mark (a film that stopped it far out) is past it already
+  auto label = [&](FieldMoment m, double mark) {
+    return parting_gap_ >= mark
+               ? fmt::format("parting from {:.3g} um (past {})", 1e6 * parting_gap_, field_moment_name(m))
+               : field_moment_name(m);
+  };
   if (due(FieldMoment::parting) && gap >= 0.2 * start_gap_)
-    write(FieldMoment::parting, particles(s), s.time(), gap, field_moment_name(FieldMoment::parting));
+    write(FieldMoment::parting, particles(s), s.time(), gap, label(FieldMoment::parting, 0.2 * start_gap_));
   if (due(FieldMoment::leaving) && gap >= 0.6 * start_gap_)
-    write(FieldMoment::leaving, particles(s), s.time(), gap, field_moment_name(FieldMoment::leaving));
+    write(FieldMoment::leaving, particles(s), s.time(), gap, label(FieldMoment::leaving, 0.6 * start_gap_));
 }
 
 template <int D>

@@ -48,7 +48,8 @@ class FieldFrames {
     double t = 0.0, gap = 0.0;
     bool valid = false;
   };
-  std::vector<FrameRow> particles(const Solver<D>& s) const;
+  void fill(const Solver<D>& s, std::vector<FrameRow>& rows) const;
+  [[nodiscard]] std::vector<FrameRow> particles(const Solver<D>& s) const;
   void keep(const Solver<D>& s, double gap, Kept& k) const;
   [[nodiscard]] bool due(FieldMoment m) const;
   /// the closest approach (if no contact was written) and the peak, kept until the approach ended
@@ -58,7 +59,7 @@ class FieldFrames {
 
   const SphRun& run_;
   std::filesystem::path folder_;
-  double start_gap_, last_gap_;
+  double start_gap_, last_gap_, parting_gap_;  ///< parting_gap_: the gap when the pair began to part
   bool enabled_;
   bool written_[field_moment_count] = {};
   Kept closest_, peak_;

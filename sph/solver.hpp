@@ -23,10 +23,11 @@
 ///    pairs across the axis negative weights, which was unstable. Optionally (Numerics::normalise_laplacian) each pair
 ///    is scaled by 2 / (K_a + K_b), K_a = -(1/D) sum_b V_b r^4 F / (r^2 + 0.01 h^2), the operator's own response to a
 ///    quadratic (K = 1 for the exact Laplacian; taken at least 1/2, a free surface's, so that a lone particle's
-///    single close pair cannot make the term stiffer than the step): this removes the few-percent bias the Morris operator has at a fixed h
-///    / dx (3.7 % at 1.3, rung 0), keeping the pairs antisymmetric; the r-z hoop terms p_a / (rho_a r_a) - nu u_r,a /
-///    r_a^2 (the latter Crank-Nicolson in the step: near the axis it is stiffer than the viscous time step allows)
-///    complete the radial equation (Du_r/Dt = -dp/dr / rho + nu [lap u_r + (1/r) du_r/dr - u_r / r^2]);
+///    single close pair cannot make the term stiffer than the step): this removes the few-percent bias the Morris
+///    operator has at a fixed h / dx (3.7 % at 1.3, rung 0), keeping the pairs antisymmetric; the r-z hoop terms p_a /
+///    (rho_a r_a) - nu u_r,a / r_a^2 (the latter Crank-Nicolson in the step: near the axis it is stiffer than the
+///    viscous time step allows) complete the radial equation (Du_r/Dt = -dp/dr / rho + nu [lap u_r + (1/r) du_r/dr -
+///    u_r / r^2]);
 ///  - walls: boundary particles of rigid bodies, no slip by the per-pair mirror velocity
 ///    u_b = v_w - (d_b / d_a)(u_a - v_w), d the distances to the wall surface (Morris, Fox & Zhu
 ///    1997; d_b = d_a is the plain mirror 2 v_w - u_a of SPHinXsys), pressure extrapolated from the fluid (Adami, Hu &

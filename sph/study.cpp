@@ -161,37 +161,13 @@ struct StudyContext {
   std::vector<std::string> frame_folders;  ///< runs with pressure-field frames, coarse first
 };
 
-/// A series' compressible film (the runs' matched reference "compressible_film", the same for
-/// every spacing of the series): its e (0 unless it rebounds) and what it did.
-struct FilmLimit {
-  double c0_factor, density_scale, e;
-  std::string label;
-};
-std::vector<FilmLimit> film_limits(const std::vector<StudyRow>& rows, const nlohmann::json& reference_by_run) {
-  std::vector<FilmLimit> out;
-  for (const StudyRow& row : rows) {
-    const std::string name = std::filesystem::path(row.folder).filename().string();
-    if (!reference_by_run.contains(name) || !reference_by_run[name].contains("compressible_film")) continue;
-    const nlohmann::json& f = reference_by_run[name]["compressible_film"];
-    if (!f.contains("outcome")) continue;
-    const bool seen = std::any_of(out.begin(), out.end(), [&](const FilmLimit& l) {
-      return l.c0_factor == row.c0_factor && l.density_scale == row.density_scale;
-    });
-    if (seen) continue;
-    const double e = f["e"].is_number() ? f["e"].get<double>() : 0.0;
-    std::string label = f["outcome"].get<std::string>();
-    if (label == "rebound") label += fmt::format(", e = {:.3f}", e);
-    label += fmt::format(", closest gap {:.2g} um", 1e6 * f["closest_gap"].get<double>());
-    out.push_back({row.c0_factor, row.density_scale, e, label});
-  }
-  return out;
-}
-
 void write_plots(const std::filesystem::path& folder, const StudyResult& r, const StudyContext& ctx) {
-  // the runs that wrote all five frames (a failed run wrote fewer)
+  // the runs that wrote all five frames (a failed run may have written any few)
   std::vector<std::string> frame_folders;
   for (const std::string& f : ctx.frame_folders) {
-    if (std::filesystem::exists(folder / f / "frame_4.csv")) frame_folders.push_back(f);
+    bool all = true;
+    for (int k = 0; k < 5; ++k) all = all && std::filesystem::exists(folder / f / fmt::format("frame_{}.csv", k));
+    if (all) frame_folders.push_back(f);
   }
   // e against the spacing per series, with each series' first-order extrapolation (none without a finite e)
   const bool any_e =
@@ -229,15 +205,20 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
       plot += "'study.csv' using ($1*1e6):4 with points pt 7 title 'SPH', ";
     }
     // each series' compressible film, the limit dx -> 0 of its fluid, at dx = 0
-    const std::vector<FilmLimit> limits = film_limits(r.rows, ctx.reference_by_run);
+    // (drawn at e = 0 unless it rebounds; a film that reaches contact has no e and is not drawn)
+    std::vector<FilmLimit> limits = film_limits(r.rows, ctx.reference_by_run);
+    std::erase_if(limits, [](const FilmLimit& f) { return !f.film["e"].is_number(); });
     for (const FilmLimit& f : limits) {
+      std::string label = f.film["outcome"].get<std::string>();
+      if (label == "rebound") label += fmt::format(", e = {:.3f}", f.film["e"].get<double>());
+      label += fmt::format(", closest gap {:.2g} um", 1e6 * f.film["closest_gap"].get<double>());
       plot += fmt::format("'-' using 1:2 with points pt 9 ps 2 title 'compressible film, C0 = {} v0, k = {}: {}', ",
-                          f.c0_factor, f.density_scale, f.label);
+                          f.c0_factor, f.density_scale, label);
     }
     plot.resize(plot.size() - 2);
     gp << plot << "\n";
     for (const Extrapolation& x : r.extrapolations) gp << fmt::format("0,{},{}\ne\n", std::max(0.0, x.e0), x.sigma);
-    for (const FilmLimit& f : limits) gp << fmt::format("0,{}\ne\n", f.e);
+    for (const FilmLimit& f : limits) gp << fmt::format("0,{}\ne\n", f.film["e"].get<double>());
     gp.close();
     io::run_gnuplot(folder, "sph_e.gp");
   }
@@ -556,6 +537,20 @@ void read_rows_message(const std::string& message, std::vector<StudyRow>& rows, 
 }
 
 }  // namespace
+
+std::vector<FilmLimit> film_limits(const std::vector<StudyRow>& rows, const nlohmann::json& reference_by_run) {
+  std::vector<FilmLimit> out;
+  for (const StudyRow& row : rows) {
+    const std::string name = std::filesystem::path(row.folder).filename().string();
+    if (!reference_by_run.contains(name) || !reference_by_run[name].contains("compressible_film")) continue;
+    const nlohmann::json& f = reference_by_run[name]["compressible_film"];
+    const bool seen = std::any_of(out.begin(), out.end(), [&](const FilmLimit& l) {
+      return l.c0_factor == row.c0_factor && l.density_scale == row.density_scale;
+    });
+    if (!seen) out.push_back({row.c0_factor, row.density_scale, f});
+  }
+  return out;
+}
 
 StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& folder, const StudyProgress& progress,
                       const StudyShare& share) {

@@ -98,6 +98,14 @@ struct StudyShare {
 /// (ties to the lowest), the same on every rank. owner[i] is plan i's rank.
 std::vector<int> share_runs(const std::vector<SphRun>& plans, int ranks);
 
+/// A series' compressible film: the matched reference "compressible_film" of its runs (the same
+/// at every spacing of the series; its "error" if it failed), once per (C0, k) in the rows' order.
+struct FilmLimit {
+  double c0_factor, density_scale;
+  nlohmann::json film;
+};
+std::vector<FilmLimit> film_limits(const std::vector<StudyRow>& rows, const nlohmann::json& reference_by_run);
+
 /// Runs the plans coarse to fine into `folder`/runs/, writes study.csv, study.h5, study.json and the
 /// plots (sph_e.png, sph_pressure.png, sph_fields.png with their gnuplot scripts). A run that fails
 /// (the fluid entering a wall, a state that is not finite, memory or disk running out) is a row with outcome "failed"

@@ -123,6 +123,9 @@ TEST(CompressibleFilm, BadInputNamesTheField) {
   s = good;
   s.cavitation_pressure = 1e5;
   refused(s, "cavitation_pressure = 100000");
+  s = good;
+  s.cells = 5000;
+  refused(s, "cells = 5000");
   refused(good, "v0 = -1", -1.0);
   Case no_domain = c;
   no_domain.model.domain_radius.reset();
