@@ -181,8 +181,10 @@ std::string advance(const SphRun& run, const std::filesystem::path& folder, Solv
       snapshot(folder, solver, snapshots);
       next_snapshot += run.output_interval;
     }
-    const double surface_gap = pair_motion(run, solver.system().bodies).gap;
-    frames.observe(solver, surface_gap, surface_gap - tip_reach(run), false, max_fluid_pressure(solver));
+    if (frames.enabled()) {  // a pass over the fluid a step only for a run that writes frames
+      const double surface_gap = pair_motion(run, solver.system().bodies).gap;
+      frames.observe(solver, surface_gap, surface_gap - tip_reach(run), false, max_fluid_pressure(solver));
+    }
     const double done = std::max(solver.time() / run.end_time, (start_gap - g) / (start_gap - run.stop_gap));
     if (progress) progress(static_cast<std::size_t>(1000.0 * std::min(done, 1.0)), 1000);
     if (g <= run.stop_gap) return "stop_gap";

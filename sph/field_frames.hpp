@@ -39,6 +39,8 @@ class FieldFrames {
   /// After each step: the surface gap [m], the solids' gap (negative in contact) [m], whether the
   /// pair is separating, and the largest fluid pressure now [Pa].
   void observe(const Solver<D>& s, double gap, double solid_gap, bool separating, double p_max);
+  /// Whether this run writes frames (observe does nothing otherwise).
+  [[nodiscard]] bool enabled() const { return enabled_; }
   /// At the end of the run: the moments not yet written, from what was kept or the final state.
   void finish(const Solver<D>& s);
 

@@ -108,24 +108,21 @@ TEST(CompressibleFilm, BadInputNamesTheField) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  CompressibleFilmSpec s = good;
-  s.stiffness = 0.0;
-  refused(s, "stiffness = 0");
-  s = good;
-  s.cells = 5;
-  refused(s, "cells = 5");
-  s = good;
-  s.contact_gap = 1e-3;
-  refused(s, "contact_gap = 0.001");
-  s = good;
-  s.domain_radius = 0.02;
-  refused(s, "domain_radius = 0.02");
-  s = good;
-  s.cavitation_pressure = 1e5;
-  refused(s, "cavitation_pressure = 100000");
-  s = good;
-  s.cells = 5000;
-  refused(s, "cells = 5000");
+  struct Bad {
+    void (*spoil)(CompressibleFilmSpec&);
+    const char* needle;
+  };
+  for (const Bad& b :
+       {Bad{[](CompressibleFilmSpec& s) { s.stiffness = 0.0; }, "stiffness = 0"},
+        Bad{[](CompressibleFilmSpec& s) { s.cells = 5; }, "cells = 5"},
+        Bad{[](CompressibleFilmSpec& s) { s.contact_gap = 1e-3; }, "contact_gap = 0.001"},
+        Bad{[](CompressibleFilmSpec& s) { s.domain_radius = 0.02; }, "domain_radius = 0.02"},
+        Bad{[](CompressibleFilmSpec& s) { s.cavitation_pressure = 1e5; }, "cavitation_pressure = 100000"},
+        Bad{[](CompressibleFilmSpec& s) { s.cells = 5000; }, "cells = 5000"}}) {
+    CompressibleFilmSpec s = good;
+    b.spoil(s);
+    refused(s, b.needle);
+  }
   refused(good, "v0 = -1", -1.0);
   Case no_domain = c;
   no_domain.model.domain_radius.reset();
