@@ -75,7 +75,9 @@ TEST(CompressibleFilm, SofterLiquidStopsFartherAndRecoilsFaster) {
     const CompressibleFilmResult r = solve_compressible_film(s, v0);
     EXPECT_EQ(r.outcome, "agglomerated") << factor;
     EXPECT_GT(r.closest_gap, 1e-6) << factor;
-    if (last_gap > 0.0) EXPECT_LT(r.closest_gap, last_gap) << factor;
+    if (last_gap > 0.0) {
+      EXPECT_LT(r.closest_gap, last_gap) << factor;
+    }
     EXPECT_LT(r.peak_recoil_speed, last_recoil) << factor;
     last_gap = r.closest_gap;
     last_recoil = r.peak_recoil_speed;
@@ -95,6 +97,38 @@ TEST(CompressibleFilm, ContactIsReportedNotModelled) {
   EXPECT_EQ(fast.outcome, "contact");
   EXPECT_GT(fast.contact_speed, 0.0);
   EXPECT_NEAR(fast.closest_gap, 2e-6, 1e-12);
+}
+
+// A liquid soft enough (C0 = 10 and 30 v0, the density up to 6 times rho0 at the peak) at
+// St = 3.7 gives back enough of the impact that the pair leaves the film: the rebound outcome, its
+// e read at h0 below the largest recoil speed (the film still drags on the way out), the softer
+// liquid faster; e converged in the grid to 1e-3. Started at rest (p = 0) instead of in the
+// incompressible film of v0, the liquid is first compressed before it flows out, storing rather
+// than dissipating: e is higher (0.233 against 0.184: with a liquid this soft the start matters).
+// At 100 v0 the film arrests the pair.
+TEST(CompressibleFilm, VerySoftLiquidSendsThePairBack) {
+  const Case c = seed_pair();
+  const double speed = 0.25;
+  auto film = [&](double factor, int cells, bool lubrication_start) {
+    CompressibleFilmSpec s = compressible_film_of(c, c.liquid.density * std::pow(factor * speed, 2) / 7.0);
+    s.cavitation_pressure = -101325.0;
+    s.cells = cells;
+    s.lubrication_start = lubrication_start;
+    return solve_compressible_film(s, speed);
+  };
+  const CompressibleFilmResult softest = film(10.0, 200, true), soft = film(30.0, 200, true);
+  for (const CompressibleFilmResult* r : {&softest, &soft}) {
+    EXPECT_EQ(r->outcome, "rebound");
+    EXPECT_GT(r->e, 0.0);
+    EXPECT_LE(r->e, r->peak_recoil_speed / speed);
+    EXPECT_GT(r->closest_gap, 1e-6);
+  }
+  EXPECT_GT(softest.e, soft.e);
+  EXPECT_NEAR(film(10.0, 100, true).e, softest.e, 1e-3);
+  const CompressibleFilmResult at_rest = film(10.0, 200, false);
+  EXPECT_EQ(at_rest.outcome, "rebound");
+  EXPECT_GT(at_rest.e, softest.e + 0.02) << at_rest.e << " " << softest.e;
+  EXPECT_EQ(film(100.0, 200, true).outcome, "agglomerated");
 }
 
 TEST(CompressibleFilm, BadInputNamesTheField) {
