@@ -176,8 +176,9 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
     std::ofstream gp(folder / "sph_e.gp");
     gp << "# e against the SPH spacing per (C0, k) with the extrapolation to dx -> 0; written by pendular sph-study\n"
           "set datafile separator ','\nset datafile commentschars '#'\n"
-          "set terminal pngcairo size 900,600\nset encoding utf8\nset output 'sph_e.png'\n"
-          "set xlabel 'SPH particle spacing [µm]'\nset ylabel 'coefficient of restitution e'\nset key top left\n"
+          "set terminal pngcairo size 900,720\nset encoding utf8\nset output 'sph_e.png'\n"
+          "set xlabel 'SPH particle spacing [µm]'\nset ylabel 'coefficient of restitution e'\nset key below left Left "
+          "reverse height 1.5\n"
           "set xrange [-1:*]\nset yrange [-0.02:*]\n";
     std::string plot = "plot ";
     // what k > 1 kept (runs made before the key kept C0)
