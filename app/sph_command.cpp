@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sweep/request.hpp"
 #include "app/progress.hpp"
@@ -92,6 +93,15 @@ void print_study(const sph::StudyResult& r, const std::string& folder, bool json
     fmt::print("C0 = {} v0, k = {}: e extrapolated to dx -> 0: {:.4f} +- {:.4f} (from {}, {} fits)", x.c0_factor,
                x.density_scale, x.e0, x.sigma, x.headline, x.fits.size());
     if (std::isfinite(x.spacing_at_zero)) fmt::print("; e vanishes below dx = {:.3g} um", 1e6 * x.spacing_at_zero);
+    fmt::print("\n");
+  }
+  for (const sph::DensityScaleFit& f : r.density_scale_fits) {
+    const std::string sigma = fmt::format(" +- {:.4f}{}", f.sigma, f.e.size() < 3 ? " (two k: linearity assumed)" : "");
+    fmt::print("dx = {:.4g} um, C0 = {} v0: e at k = 1 (linear in k over k = {}): {:.4f}{}; de/dk = {:+.2e}",
+               1e6 * f.spacing, f.c0_factor, fmt::join(f.density_scales, ", "), f.e_at_real_density, sigma, f.slope);
+    for (std::size_t i = 0; i < f.density_scales.size(); ++i) {
+      fmt::print("{} k = {:g} {:+.4f}", i ? "," : ";", f.density_scales[i], f.e[i] - f.e_at_real_density);
+    }
     fmt::print("\n");
   }
   print_film_limits(r);

@@ -16,5 +16,5 @@ target_link_libraries(pendular_sph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVA
 # The rung-7 cross-check against the reference solver, and the collision runs of `pendular sph`
 # that use it (kept apart: the SPH module itself does not depend on the ODE side).
 add_library(pendular_sph_crosscheck crosscheck.cpp collision_plan.cpp collision_run.cpp collision_walls.cpp
-  field_frames.cpp flow_sections.cpp study.cpp)
+  field_frames.cpp flow_sections.cpp power_fit.cpp density_scale_fit.cpp study.cpp)
 target_link_libraries(pendular_sph_crosscheck PUBLIC pendular_sph pendular_sweep PRIVATE pendular_warnings)

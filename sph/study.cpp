@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <tuple>
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
 
 #include "src/case_io.hpp"
@@ -18,6 +17,7 @@
 #include "src/io/gnuplot.hpp"
 #include "src/io/metadata.hpp"
 #include "src/io/row_table.hpp"
+#include "sph/power_fit.hpp"
 
 namespace pendular::sph {
 namespace {
@@ -26,39 +26,23 @@ constexpr std::size_t max_runs = 200;
 
 }  // namespace
 
-double ExtrapolationFit::value_at(double dx) const {
-  double sum = 0.0;
-  for (std::size_t j = 0; j < coefficients.size(); ++j) sum += coefficients[j] * std::pow(dx, powers.at(j));
-  return sum;
-}
+double ExtrapolationFit::value_at(double dx) const { return PowerFit{coefficients, powers}.value_at(dx); }
 
 namespace {
 
-/// Least squares of e on the columns of A (rows: points); e0 is the first coefficient. Its
-/// standard error from the residuals when there are more points than coefficients, else 0.
+/// A fit of e against the spacing (power_fit) under its name and assumption; e0 its first coefficient.
 ExtrapolationFit least_squares(std::string name, std::string assumption, const std::vector<double>& dx,
                                const std::vector<double>& e, const std::vector<double>& powers) {
-  const auto n = static_cast<Eigen::Index>(dx.size()), m = static_cast<Eigen::Index>(powers.size());
-  Eigen::MatrixXd A(n, m);
-  Eigen::VectorXd y(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < m; ++j) A(i, j) = std::pow(dx[i], powers[j]);
-    y(i) = e[i];
-  }
-  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
+  const PowerFit p = fit_powers(dx, e, powers);
   ExtrapolationFit fit;
   fit.name = std::move(name);
   fit.assumption = std::move(assumption);
   fit.spacings = dx;
-  fit.e0 = c(0);
-  fit.rms_residual = std::sqrt((A * c - y).squaredNorm() / static_cast<double>(n));
-  for (Eigen::Index j = 0; j < m; ++j) fit.coefficients.push_back(c(j));
-  fit.powers = powers;
-  if (n > m) {
-    const double s2 = (A * c - y).squaredNorm() / static_cast<double>(n - m);
-    const Eigen::MatrixXd cov = s2 * (A.transpose() * A).inverse();
-    fit.standard_error = std::sqrt(std::max(cov(0, 0), 0.0));
-  }
+  fit.e0 = p.coefficients.front();
+  fit.standard_error = p.standard_error;
+  fit.rms_residual = p.rms_residual;
+  fit.coefficients = p.coefficients;
+  fit.powers = p.powers;
   return fit;
 }
 
@@ -96,6 +80,42 @@ double estimated_work(const SphRun& r) {
                              r.spec.numerics.viscous_step(r.spatial ? 3 : 2, h, nu));
   const double crossing = r.spec.gap / r.spec.speed;
   return r.particles * std::min(4.0 * crossing, r.end_time) / dt;
+}
+
+/// The fit of e against k (density_scale_fit.hpp) at each (spacing, C0) with rebounds at two k or more.
+std::vector<DensityScaleFit> fit_density_scales(const std::vector<StudyRow>& rows) {
+  std::map<std::pair<double, double>, std::map<double, double>> by_k;  // (spacing, C0) -> k -> e
+  for (const StudyRow& r : rows) {
+    if (r.outcome == "rebound") by_k[{r.spacing, r.c0_factor}].emplace(r.density_scale, r.e);
+  }
+  std::vector<DensityScaleFit> out;
+  for (const auto& [key, runs] : by_k) {
+    if (runs.size() < 2) continue;
+    std::vector<double> k, e;
+    for (const auto& [scale, value] : runs) {
+      k.push_back(scale);
+      e.push_back(value);
+    }
+    DensityScaleFit f = fit_density_scale(k, e);
+    f.spacing = key.first;
+    f.c0_factor = key.second;
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+nlohmann::json density_scale_fit_json(const DensityScaleFit& f) {
+  auto number_or_null = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+  return {{"spacing", f.spacing},
+          {"c0_factor", f.c0_factor},
+          {"density_scales", f.density_scales},
+          {"e", f.e},
+          {"e_at_real_density", f.e_at_real_density},
+          {"slope", f.slope},
+          {"rms_residual", f.rms_residual},
+          {"sigma", f.sigma},
+          {"linearity_checked", f.e.size() >= 3},
+          {"quadratic_e_at_real_density", number_or_null(f.quadratic_e_at_real_density)}};
 }
 
 /// The extrapolation of each (C0, k) series with two or more rebounds.
@@ -298,6 +318,7 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
 /// The summary, study.csv/h5/json and the plots of a study's rows.
 void finish_study(const std::filesystem::path& folder, StudyResult& result, const StudyContext& ctx) {
   result.extrapolations = extrapolate_series(result.rows);
+  result.density_scale_fits = fit_density_scales(result.rows);
   // the summary: runs, the headline extrapolation, every series' fits, the reference on the matched models
   nlohmann::json& s = result.summary;
   s = nlohmann::json::object();
@@ -349,6 +370,14 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
       "twice the best all-points fit's, or below 0.002), else of the defensible all-points fit with the smallest "
       "residual; sigma = max(its standard error, the largest distance of a defensible fit's e0 from it); the fits "
       "on the finest points are always defensible";
+  s["density_scale_fits"] = nlohmann::json::array();
+  for (const DensityScaleFit& f : result.density_scale_fits)
+    s["density_scale_fits"].push_back(density_scale_fit_json(f));
+  s["density_scale_rule"] =
+      "per (spacing, C0) with rebounds at two k or more: e linear in k (the fluid's inertia, first order in the film's "
+      "Reynolds number), e = e1 + slope (k - 1) by least squares, e1 the real liquid's; sigma = max(e1's standard "
+      "error, its distance from the quadratic fit's e1 (three k or more; with two, linearity is assumed), 0.002 (the "
+      "largest distance measured between this fit over k = 10, 20, 30 and runs at k = 1))";
   if (const Extrapolation* best = headline(result.extrapolations)) {
     const Extrapolation* h = best;
     // e >= 0: a fit that extrapolates below zero says the converged SPH agglomerates

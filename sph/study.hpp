@@ -15,6 +15,7 @@
 
 #include "sph/collision_plan.hpp"
 #include "sph/collision_run.hpp"
+#include "sph/density_scale_fit.hpp"
 
 namespace pendular::sph {
 
@@ -75,8 +76,9 @@ Extrapolation extrapolate(const std::vector<double>& spacings, const std::vector
 
 struct StudyResult {
   std::vector<StudyRow> rows;
-  std::vector<Extrapolation> extrapolations;  ///< per (C0, k) series with two or more rebounds
-  nlohmann::json summary;                     ///< what study.json holds and `sph-study --json` prints
+  std::vector<Extrapolation> extrapolations;        ///< per (C0, k) series with two or more rebounds
+  std::vector<DensityScaleFit> density_scale_fits;  ///< per (spacing, C0) with rebounds at two or more k
+  nlohmann::json summary;                           ///< what study.json holds and `sph-study --json` prints
 };
 
 /// The plans of every run, all checked before anything is written (InputError names the key).

@@ -552,6 +552,7 @@ TEST(Cli, SphSlowPartingIsAgglomerated) {
 // (0.43667 / 0.43647 at 0.08 / 0.05; 0.125, the plain Morris operator's limit, gave 0.4241, and 0.10
 // leaked at 20 um, so the key stops at 0.09); the fluid ten times denser at the film's stiffness
 // (k = 10, C0 / sqrt(10)) gives 0.43774; at C0 itself (the film ten times stiffer) 0.43409.
+// sph-study's fit of e against k carries denser runs to the real liquid.
 TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_k").string();
   auto run_with = [&](const std::string& set) {
@@ -580,6 +581,23 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   // the parting film's particle spikes (45.9 MPa at a 62 um gap in the stiffer film) are reported apart
   for (const auto* j : {&scaled, &stiffer}) EXPECT_LT((*j)["peak_pressure_gap"].get<double>(), 2.0 * 28e-6);
   EXPECT_GT(stiffer["peak_exit_pressure"].get<double>(), stiffer["peak_pressure"].get<double>());
+  // runs at k = 10, 20, 30 carried to the real liquid by e linear in k: its e within the fit's
+  // stated uncertainty (0.43551 +- 0.002 against 0.43655 here: the line overstates k's effect at
+  // this coarse spacing; at 10 and 15 um it is within 1.4e-4, docs/sph.md)
+  std::filesystem::remove_all(folder);
+  const Result study = run(std::string("sph-study ") + PENDULAR_SOURCE_DIR +
+                               "/cases/sph-seed.toml --v0 0.205 --quiet --json --spacings 28e-6 --density-scales "
+                               "10,20,30 --set sph.threads=1 --out " +
+                               folder,
+                           false);
+  ASSERT_EQ(study.status, 0) << study.out;
+  const auto fits = nlohmann::json::parse(study.out)["density_scale_fits"];
+  ASSERT_EQ(fits.size(), 1u);
+  EXPECT_EQ(fits[0]["density_scales"], nlohmann::json::array({10.0, 20.0, 30.0}));
+  EXPECT_NEAR(fits[0]["e"][0].get<double>(), scaled["e"].get<double>(), 1e-12);  // the same run as above
+  EXPECT_TRUE(fits[0]["linearity_checked"].get<bool>());
+  EXPECT_GT(fits[0]["slope"].get<double>(), 0.0);  // the denser fluid's inertia raises e
+  EXPECT_LE(std::abs(fits[0]["e_at_real_density"].get<double>() - real_liquid), fits[0]["sigma"].get<double>());
 }
 
 // The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse

@@ -99,6 +99,34 @@ TEST(SphStudy, ExtrapolationOfExactSeries) {
   EXPECT_THROW(extrapolate({1e-5, 1e-5}, {0.3, 0.4}), std::invalid_argument);
 }
 
+// e exactly linear in k is carried to k = 1 with its slope and the measured floor as uncertainty;
+// a curved e(k) gives the linear fit an error that the distance to the quadratic must cover; two
+// runs fit a line exactly; the runs' order does not matter.
+TEST(SphStudy, DensityScaleFitToTheRealLiquid) {
+  const std::vector<double> k = {30.0, 10.0, 20.0};
+  std::vector<double> linear, curved;
+  for (double s : k) {
+    linear.push_back(0.128 + 4.5e-4 * (s - 1.0));
+    curved.push_back(0.128 + 4.5e-4 * (s - 1.0) + 1e-5 * (s - 1.0) * (s - 1.0));
+  }
+  const DensityScaleFit a = fit_density_scale(k, linear);
+  EXPECT_NEAR(a.e_at_real_density, 0.128, 1e-12);
+  EXPECT_NEAR(a.slope, 4.5e-4, 1e-12);
+  EXPECT_EQ(a.sigma, density_scale_fit_floor);
+  EXPECT_EQ(a.density_scales, (std::vector<double>{10.0, 20.0, 30.0}));
+  EXPECT_NEAR(a.e.front(), linear[1], 0.0);
+  const DensityScaleFit b = fit_density_scale(k, curved);
+  EXPECT_GT(std::abs(b.e_at_real_density - 0.128), 1e-3);  // the line misses the curvature
+  EXPECT_NEAR(b.quadratic_e_at_real_density, 0.128, 1e-10);
+  EXPECT_GE(b.sigma, std::abs(b.e_at_real_density - 0.128) - 1e-12);  // and sigma says by how much
+  const DensityScaleFit two = fit_density_scale({10.0, 20.0}, {linear[1], linear[2]});
+  EXPECT_NEAR(two.e_at_real_density, 0.128, 1e-12);
+  EXPECT_EQ(two.sigma, density_scale_fit_floor);
+  EXPECT_TRUE(std::isnan(two.quadratic_e_at_real_density));
+  EXPECT_THROW(fit_density_scale({10.0}, {0.13}), std::invalid_argument);
+  EXPECT_THROW(fit_density_scale({10.0, 10.0}, {0.13, 0.14}), std::invalid_argument);
+}
+
 }  // namespace
 
 namespace {
