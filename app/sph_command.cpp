@@ -57,13 +57,13 @@ sph::SphRun plan_from(const SphOptions& o) {
   return sph::plan(p.c, p.v0, p.settings);
 }
 
-/// Per (C0, k) of the study, once: the compressible Reynolds film of that fluid (its dx -> 0 limit).
+/// Per C0 and film stiffness of the study, once: the compressible Reynolds film of that fluid (its dx -> 0 limit).
 void print_film_limits(const sph::StudyResult& r) {
   for (const sph::FilmLimit& l :
        sph::film_limits(r.rows, r.summary.value("reference_by_run", nlohmann::json::object()))) {
     const nlohmann::json& f = l.film;
     if (f.contains("error")) {
-      fmt::print("C0 = {} v0, k = {}: compressible film: {}\n", l.c0_factor, l.density_scale,
+      fmt::print("C0 = {} v0, k = {}: compressible film: {}\n", l.c0_factor, l.density_scale_list(),
                  f["error"].get<std::string>());
       continue;
     }
@@ -71,7 +71,7 @@ void print_film_limits(const sph::StudyResult& r) {
     fmt::print(
         "C0 = {} v0, k = {}: compressible film (dx -> 0): {}{}, closest gap {:.3g} um, peak {:.3g} MPa "
         "(rho {:.3f} rho0), recoil up to {:.3g} v0\n",
-        l.c0_factor, l.density_scale, f["outcome"].get<std::string>(), e, 1e6 * f["closest_gap"].get<double>(),
+        l.c0_factor, l.density_scale_list(), f["outcome"].get<std::string>(), e, 1e6 * f["closest_gap"].get<double>(),
         1e-6 * f["peak_pressure"].get<double>(), f["peak_density_ratio"].get<double>(),
         f["peak_recoil_speed"].get<double>() / r.summary.value("v0", 1.0));
   }

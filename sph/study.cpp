@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "src/case_io.hpp"
 #include "pendular/errors.hpp"
@@ -193,10 +194,21 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
   const bool any_e =
       std::any_of(r.rows.begin(), r.rows.end(), [](const StudyRow& row) { return std::isfinite(row.e); });
   if (any_e) {
+    // each series' compressible film, the limit dx -> 0 of its fluid, at dx = 0
+    // (drawn at e = 0 unless it rebounds; a film that reaches contact has no e and is not drawn)
+    std::vector<FilmLimit> limits = film_limits(r.rows, ctx.reference_by_run);
+    std::erase_if(limits, [](const FilmLimit& f) { return !f.film["e"].is_number(); });
+    // the real liquid's e at each spacing from the fits in k, one series per C0
+    std::map<double, std::vector<const DensityScaleFit*>> real_density;
+    for (const DensityScaleFit& f : r.density_scale_fits) real_density[f.c0_factor].push_back(&f);
+    // the key below the plot, a line an entry: the canvas grows with it
+    const std::size_t entries =
+        std::max<std::size_t>(1, 3 * r.extrapolations.size()) + limits.size() + real_density.size();
     std::ofstream gp(folder / "sph_e.gp");
     gp << "# e against the SPH spacing per (C0, k) with the extrapolation to dx -> 0; written by pendular sph-study\n"
           "set datafile separator ','\nset datafile commentschars '#'\n"
-          "set terminal pngcairo size 900,720\nset encoding utf8\nset output 'sph_e.png'\n"
+       << fmt::format("set terminal pngcairo size 900,{}\n", 600 + 24 * entries)
+       << "set encoding utf8\nset output 'sph_e.png'\n"
           "set xlabel 'SPH particle spacing [µm]'\nset ylabel 'coefficient of restitution e'\nset key below left Left "
           "reverse height 1.5\n"
           "set xrange [-1:*]\nset yrange [-0.02:*]\n";
@@ -225,21 +237,29 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
     if (r.extrapolations.empty()) {
       plot += "'study.csv' using ($1*1e6):4 with points pt 7 title 'SPH', ";
     }
-    // each series' compressible film, the limit dx -> 0 of its fluid, at dx = 0
-    // (drawn at e = 0 unless it rebounds; a film that reaches contact has no e and is not drawn)
-    std::vector<FilmLimit> limits = film_limits(r.rows, ctx.reference_by_run);
-    std::erase_if(limits, [](const FilmLimit& f) { return !f.film["e"].is_number(); });
     for (const FilmLimit& f : limits) {
       std::string label = f.film["outcome"].get<std::string>();
       if (label == "rebound") label += fmt::format(", e = {:.3f}", f.film["e"].get<double>());
       label += fmt::format(", closest gap {:.2g} um", 1e6 * f.film["closest_gap"].get<double>());
       plot += fmt::format("'-' using 1:2 with points pt 9 ps 2 title 'compressible film, C0 = {} v0, k = {}: {}', ",
-                          f.c0_factor, f.density_scale, label);
+                          f.c0_factor, f.density_scale_list(), label);
+    }
+    for (const auto& [c0, fits] : real_density) {
+      plot += fmt::format(
+          "'-' using 1:2:3 with yerrorbars pt 13 ps 1.5 title 'C0 = {} v0, k = 1 from the runs at "
+          "several k (e linear in k)', ",
+          c0);
     }
     plot.resize(plot.size() - 2);
     gp << plot << "\n";
     for (const Extrapolation& x : r.extrapolations) gp << fmt::format("0,{},{}\ne\n", std::max(0.0, x.e0), x.sigma);
     for (const FilmLimit& f : limits) gp << fmt::format("0,{}\ne\n", f.film["e"].get<double>());
+    for (const auto& [c0, fits] : real_density) {
+      for (const DensityScaleFit* f : fits) {
+        gp << fmt::format("{},{},{}\n", 1e6 * f->spacing, f->e_at_real_density, f->sigma);
+      }
+      gp << "e\n";
+    }
     gp.close();
     io::run_gnuplot(folder, "sph_e.gp");
   }
@@ -568,17 +588,29 @@ void read_rows_message(const std::string& message, std::vector<StudyRow>& rows, 
 
 }  // namespace
 
+std::string FilmLimit::density_scale_list() const { return fmt::format("{}", fmt::join(density_scales, ", ")); }
+
 std::vector<FilmLimit> film_limits(const std::vector<StudyRow>& rows, const nlohmann::json& reference_by_run) {
   std::vector<FilmLimit> out;
+  auto stiffness = [](const nlohmann::json& film) {
+    return film.value("stiffness", std::numeric_limits<double>::quiet_NaN());  // NaN: a failed film, alone
+  };
   for (const StudyRow& row : rows) {
     const std::string name = std::filesystem::path(row.folder).filename().string();
     if (!reference_by_run.contains(name) || !reference_by_run[name].contains("compressible_film")) continue;
     const nlohmann::json& f = reference_by_run[name]["compressible_film"];
-    const bool seen = std::any_of(out.begin(), out.end(), [&](const FilmLimit& l) {
-      return l.c0_factor == row.c0_factor && l.density_scale == row.density_scale;
+    // the same film to rounding (rho k (C0 / sqrt k)^2 at every k)
+    const auto same = std::find_if(out.begin(), out.end(), [&](const FilmLimit& l) {
+      return l.c0_factor == row.c0_factor && std::abs(stiffness(l.film) - stiffness(f)) <= 1e-9 * stiffness(f);
     });
-    if (!seen) out.push_back({row.c0_factor, row.density_scale, f});
+    if (same == out.end()) {
+      out.push_back({row.c0_factor, {row.density_scale}, f});
+    } else if (std::find(same->density_scales.begin(), same->density_scales.end(), row.density_scale) ==
+               same->density_scales.end()) {
+      same->density_scales.push_back(row.density_scale);
+    }
   }
+  for (FilmLimit& l : out) std::sort(l.density_scales.begin(), l.density_scales.end());
   return out;
 }
 

@@ -101,10 +101,14 @@ struct StudyShare {
 std::vector<int> share_runs(const std::vector<SphRun>& plans, int ranks);
 
 /// A series' compressible film: the matched reference "compressible_film" of its runs (the same
-/// at every spacing of the series; its "error" if it failed), once per (C0, k) in the rows' order.
+/// at every spacing of the series; its "error" if it failed), once per C0 and film stiffness in the
+/// rows' order, with the density scales that share it (with mass_scaling = "stiffness" every k at
+/// one C0 has the same film: it has no inertia).
 struct FilmLimit {
-  double c0_factor, density_scale;
+  double c0_factor;
+  std::vector<double> density_scales;
   nlohmann::json film;
+  [[nodiscard]] std::string density_scale_list() const;  ///< "1, 10, 20"
 };
 std::vector<FilmLimit> film_limits(const std::vector<StudyRow>& rows, const nlohmann::json& reference_by_run);
 

@@ -127,6 +127,33 @@ TEST(SphStudy, DensityScaleFitToTheRealLiquid) {
   EXPECT_THROW(fit_density_scale({10.0, 10.0}, {0.13, 0.14}), std::invalid_argument);
 }
 
+// The compressible film has no inertia: runs at one C0 and several k at the film's stiffness
+// share one film (their stiffnesses equal to rounding), listed once with their k; another C0 or
+// a stiffer film (C0 kept) is a film of its own.
+TEST(SphStudy, FilmLimitsOncePerFilm) {
+  std::vector<StudyRow> rows;
+  nlohmann::json by_run;
+  auto add = [&](double c0, double k, double stiffness) {
+    StudyRow row;
+    row.c0_factor = c0;
+    row.density_scale = k;
+    row.folder = "runs/run_" + std::to_string(rows.size());
+    rows.push_back(row);
+    by_run["run_" + std::to_string(rows.size() - 1)]["compressible_film"] = {{"stiffness", stiffness}};
+  };
+  add(600.0, 20.0, 2.1e6);
+  add(600.0, 10.0, 2.1e6 * (1.0 + 1e-14));
+  add(600.0, 10.0, 2.1e6);  // another spacing of the same series
+  add(600.0, 30.0, 2.1e7);
+  add(1200.0, 10.0, 2.1e6);
+  const std::vector<FilmLimit> limits = film_limits(rows, by_run);
+  ASSERT_EQ(limits.size(), 3u);
+  EXPECT_EQ(limits[0].density_scales, (std::vector<double>{10.0, 20.0}));
+  EXPECT_EQ(limits[0].density_scale_list(), "10, 20");
+  EXPECT_EQ(limits[1].density_scales, (std::vector<double>{30.0}));
+  EXPECT_EQ(limits[2].c0_factor, 1200.0);
+}
+
 }  // namespace
 
 namespace {
