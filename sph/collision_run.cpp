@@ -20,6 +20,7 @@
 #include "sph/collision_walls.hpp"
 #include "sph/crosscheck.hpp"
 #include "sph/field_frames.hpp"
+#include "sph/json_number.hpp"
 #include "sph/tait.hpp"
 #include "sph/flow_sections.hpp"
 #include "src/collision_model.hpp"
@@ -307,8 +308,6 @@ std::string advance_collision(const SphRun& run, const std::filesystem::path& fo
   out.separating_at_end = separating;
   return "end_time";
 }
-
-nlohmann::json number_or_null(double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); }
 
 /// The summary (summary.json) of a finished run.
 template <int D>

@@ -7,9 +7,9 @@
 /// pair). At Re << 1, then, e is linear in k,
 ///   e(k) = e1 + s (k - 1),
 /// and runs at two or more k > 1, far cheaper than the real liquid (the viscous step grows k-fold),
-/// give e at k = 1 and what a chosen k costs in e, s (k - 1). Least squares over the runs; with
-/// three runs or more also the quadratic e1 + s (k - 1) + q (k - 1)^2. The uncertainty is the
-/// largest of the linear e1's standard error, its distance from the quadratic's e1, and 0.002: the
+/// give e at k = 1 (a run at k = 1 itself, where there is one, is a point of the fit) and what a chosen k costs in e, s
+/// (k - 1). Least squares over the runs; with three runs or more also the quadratic e1 + s (k - 1) + q (k - 1)^2. The
+/// uncertainty is the largest of the linear e1's standard error, its distance from the quadratic's e1, and 0.002: the
 /// largest distance measured between this fit over k = 10, 20, 30 and runs of the real liquid
 /// (the seed's pair at C0 = 600 v0: 1.4e-4 at 10 and 15 um, 1.0e-3 at 28 um and 1.9e-3 at 20 um,
 /// where e rises less from k = 1 to 10 than the line says, so the fit overstates k's effect there).

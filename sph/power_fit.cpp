@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Dense>
 
@@ -14,6 +15,9 @@ double PowerFit::value_at(double x) const {
 }
 
 PowerFit fit_powers(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& powers) {
+  if (x.size() != y.size() || x.size() < powers.size() || powers.empty()) {
+    throw std::invalid_argument("fit_powers: as many x as y, and at least as many points as powers (one or more)");
+  }
   const auto n = static_cast<Eigen::Index>(x.size()), m = static_cast<Eigen::Index>(powers.size());
   Eigen::MatrixXd A(n, m);
   Eigen::VectorXd b(n);

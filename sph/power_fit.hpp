@@ -14,7 +14,8 @@ struct PowerFit {
   [[nodiscard]] double value_at(double x) const;
 };
 
-/// By column-pivoted QR (Eigen); x and y of the same length, at least as many points as powers.
+/// By column-pivoted QR (Eigen); x and y of the same length, at least as many points as powers
+/// (std::invalid_argument otherwise).
 PowerFit fit_powers(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& powers);
 
 }  // namespace pendular::sph

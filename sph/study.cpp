@@ -18,6 +18,7 @@
 #include "src/io/gnuplot.hpp"
 #include "src/io/metadata.hpp"
 #include "src/io/row_table.hpp"
+#include "sph/json_number.hpp"
 #include "sph/power_fit.hpp"
 
 namespace pendular::sph {
@@ -83,11 +84,19 @@ double estimated_work(const SphRun& r) {
   return r.particles * std::min(4.0 * crossing, r.end_time) / dt;
 }
 
-/// The fit of e against k (density_scale_fit.hpp) at each (spacing, C0) with rebounds at two k or more.
-std::vector<DensityScaleFit> fit_density_scales(const std::vector<StudyRow>& rows) {
+/// What k > 1 kept in a study's [sph] settings; a study written before the key kept C0.
+std::string mass_scaling_of(const nlohmann::json& sph_settings) {
+  return sph_settings.value("mass_scaling", std::string("sound-speed"));
+}
+
+/// The fit of e against k (density_scale_fit.hpp) at each (spacing, C0) with rebounds at two k or
+/// more, k = 1 among them if run; none unless k kept the film's stiffness (with C0 kept, k also
+/// makes the film k times stiffer, and e is not linear in k).
+std::vector<DensityScaleFit> fit_density_scales(const std::vector<StudyRow>& rows, bool stiffness_kept) {
+  if (!stiffness_kept) return {};
   std::map<std::pair<double, double>, std::map<double, double>> by_k;  // (spacing, C0) -> k -> e
   for (const StudyRow& r : rows) {
-    if (r.outcome == "rebound") by_k[{r.spacing, r.c0_factor}].emplace(r.density_scale, r.e);
+    if (r.outcome == "rebound" && std::isfinite(r.e)) by_k[{r.spacing, r.c0_factor}].emplace(r.density_scale, r.e);
   }
   std::vector<DensityScaleFit> out;
   for (const auto& [key, runs] : by_k) {
@@ -106,7 +115,6 @@ std::vector<DensityScaleFit> fit_density_scales(const std::vector<StudyRow>& row
 }
 
 nlohmann::json density_scale_fit_json(const DensityScaleFit& f) {
-  auto number_or_null = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
   return {{"spacing", f.spacing},
           {"c0_factor", f.c0_factor},
           {"density_scales", f.density_scales},
@@ -210,12 +218,11 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
        << fmt::format("set terminal pngcairo size 900,{}\n", 600 + 24 * entries)
        << "set encoding utf8\nset output 'sph_e.png'\n"
           "set xlabel 'SPH particle spacing [µm]'\nset ylabel 'coefficient of restitution e'\nset key below left Left "
-          "reverse height 1.5\n"
+          "reverse height 1.5 maxcols 1\n"
           "set xrange [-1:*]\nset yrange [-0.02:*]\n";
     std::string plot = "plot ";
     // what k > 1 kept (runs made before the key kept C0)
-    const std::string kept =
-        ctx.sph_json.value("mass_scaling", std::string("sound-speed")) == "stiffness" ? "ρ0C0² kept" : "C0 kept";
+    const std::string kept = mass_scaling_of(ctx.sph_json) == "stiffness" ? "ρ0C0² kept" : "C0 kept";
     for (const Extrapolation& x : r.extrapolations) {
       // the headline fit, drawn where e >= 0, and the extrapolated e (clipped at 0) with its sigma
       const auto headline =
@@ -338,7 +345,7 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
 /// The summary, study.csv/h5/json and the plots of a study's rows.
 void finish_study(const std::filesystem::path& folder, StudyResult& result, const StudyContext& ctx) {
   result.extrapolations = extrapolate_series(result.rows);
-  result.density_scale_fits = fit_density_scales(result.rows);
+  result.density_scale_fits = fit_density_scales(result.rows, mass_scaling_of(ctx.sph_json) == "stiffness");
   // the summary: runs, the headline extrapolation, every series' fits, the reference on the matched models
   nlohmann::json& s = result.summary;
   s = nlohmann::json::object();
@@ -356,34 +363,31 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
   s["peak_pressure_max"] = peak_max;
   s["runs"] = nlohmann::json::array();
   for (const StudyRow& r : result.rows) {
-    s["runs"].push_back(
-        {{"spacing", r.spacing},
-         {"c0_factor", r.c0_factor},
-         {"density_scale", r.density_scale},
-         {"e", std::isnan(r.e) ? nlohmann::json() : nlohmann::json(r.e)},
-         {"outcome", r.outcome},
-         {"peak_pressure", r.peak_pressure},
-         {"peak_pressure_gap", r.peak_pressure_gap},
-         {"peak_centre_pressure",
-          std::isnan(r.peak_centre_pressure) ? nlohmann::json() : nlohmann::json(r.peak_centre_pressure)},
-         {"closest_gap", r.closest_gap},
-         {"particles", r.particles},
-         {"steps", r.steps},
-         {"wall_s", r.wall_s},
-         {"folder", r.folder}});
+    s["runs"].push_back({{"spacing", r.spacing},
+                         {"c0_factor", r.c0_factor},
+                         {"density_scale", r.density_scale},
+                         {"e", number_or_null(r.e)},
+                         {"outcome", r.outcome},
+                         {"peak_pressure", r.peak_pressure},
+                         {"peak_pressure_gap", r.peak_pressure_gap},
+                         {"peak_centre_pressure", number_or_null(r.peak_centre_pressure)},
+                         {"closest_gap", r.closest_gap},
+                         {"particles", r.particles},
+                         {"steps", r.steps},
+                         {"wall_s", r.wall_s},
+                         {"folder", r.folder}});
   }
   s["extrapolations"] = nlohmann::json::array();
   for (const Extrapolation& x : result.extrapolations) {
     nlohmann::json fits = nlohmann::json::array();
     for (const ExtrapolationFit& f : x.fits) fits.push_back(fit_json(f));
-    s["extrapolations"].push_back(
-        {{"c0_factor", x.c0_factor},
-         {"density_scale", x.density_scale},
-         {"e0", x.e0},
-         {"spacing_at_zero", std::isnan(x.spacing_at_zero) ? nlohmann::json() : nlohmann::json(x.spacing_at_zero)},
-         {"sigma", x.sigma},
-         {"from_fit", x.headline},
-         {"fits", fits}});
+    s["extrapolations"].push_back({{"c0_factor", x.c0_factor},
+                                   {"density_scale", x.density_scale},
+                                   {"e0", x.e0},
+                                   {"spacing_at_zero", number_or_null(x.spacing_at_zero)},
+                                   {"sigma", x.sigma},
+                                   {"from_fit", x.headline},
+                                   {"fits", fits}});
   }
   s["extrapolation_rule"] =
       "per (C0, k) series of rebounds: e0 of the first-order fit on all points if defensible (rms residual at most "
@@ -394,7 +398,8 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
   for (const DensityScaleFit& f : result.density_scale_fits)
     s["density_scale_fits"].push_back(density_scale_fit_json(f));
   s["density_scale_rule"] =
-      "per (spacing, C0) with rebounds at two k or more: e linear in k (the fluid's inertia, first order in the film's "
+      "per (spacing, C0) with rebounds at two k or more (k = 1 among them if run; only where k kept the film's "
+      "stiffness, mass_scaling = stiffness): e linear in k (the fluid's inertia, first order in the film's "
       "Reynolds number), e = e1 + slope (k - 1) by least squares, e1 the real liquid's; sigma = max(e1's standard "
       "error, its distance from the quadratic fit's e1 (three k or more; with two, linearity is assumed), 0.002 (the "
       "largest distance measured between this fit over k = 10, 20, 30 and runs at k = 1))";
@@ -404,8 +409,7 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
     s["e_extrapolated"] = std::max(0.0, h->e0);
     s["e_extrapolated_unclipped"] = h->e0;
     s["e_extrapolated_sigma"] = h->sigma;
-    s["e_vanishes_below_spacing"] =
-        std::isnan(h->spacing_at_zero) ? nlohmann::json() : nlohmann::json(h->spacing_at_zero);
+    s["e_vanishes_below_spacing"] = number_or_null(h->spacing_at_zero);
     s["e_extrapolated_series"] = {{"c0_factor", h->c0_factor}, {"density_scale", h->density_scale}};
   } else {
     s["e_extrapolated"] = nullptr;
@@ -599,9 +603,14 @@ std::vector<FilmLimit> film_limits(const std::vector<StudyRow>& rows, const nloh
     const std::string name = std::filesystem::path(row.folder).filename().string();
     if (!reference_by_run.contains(name) || !reference_by_run[name].contains("compressible_film")) continue;
     const nlohmann::json& f = reference_by_run[name]["compressible_film"];
-    // the same film to rounding (rho k (C0 / sqrt k)^2 at every k)
+    // the same film to rounding (rho k (C0 / sqrt k)^2 at every k); a failed one per (C0, k)
     const auto same = std::find_if(out.begin(), out.end(), [&](const FilmLimit& l) {
-      return l.c0_factor == row.c0_factor && std::abs(stiffness(l.film) - stiffness(f)) <= 1e-9 * stiffness(f);
+      if (l.c0_factor != row.c0_factor) return false;
+      if (std::isnan(stiffness(f)) || std::isnan(stiffness(l.film))) {
+        return std::isnan(stiffness(f)) && std::isnan(stiffness(l.film)) &&
+               l.density_scales.front() == row.density_scale;
+      }
+      return std::abs(stiffness(l.film) - stiffness(f)) <= 1e-9 * stiffness(f);
     });
     if (same == out.end()) {
       out.push_back({row.c0_factor, {row.density_scale}, f});

@@ -549,9 +549,10 @@ TEST(Cli, SphSlowPartingIsAgglomerated) {
 
 // The time step and the mass scaling do not set e. The seed pair at 28 um with the real liquid
 // (k = 1, where the viscous limit sets the step): halving the viscous factor moves e by 2e-4
-// (0.43667 / 0.43647 at 0.08 / 0.05; 0.125, the plain Morris operator's limit, gave 0.4241, and 0.10
-// leaked at 20 um, so the key stops at 0.09); the fluid ten times denser at the film's stiffness
-// (k = 10, C0 / sqrt(10)) gives 0.43774; at C0 itself (the film ten times stiffer) 0.43409.
+// (0.43667 / 0.43647 at 0.08 / 0.05 before the floor on the viscous term's K, 0.43655 at 0.08 with
+// it; 0.125, the plain Morris operator's limit, gave 0.4241, and 0.10 leaked at 20 um, so the key
+// stops at 0.09); the fluid ten times denser at the film's stiffness (k = 10, C0 / sqrt(10)) gives
+// 0.43781 (0.43774 before the floor); at C0 itself (the film ten times stiffer) 0.43409 (before).
 // sph-study's fit of e against k carries denser runs to the real liquid.
 TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_k").string();
@@ -598,6 +599,15 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   EXPECT_TRUE(fits[0]["linearity_checked"].get<bool>());
   EXPECT_GT(fits[0]["slope"].get<double>(), 0.0);  // the denser fluid's inertia raises e
   EXPECT_LE(std::abs(fits[0]["e_at_real_density"].get<double>() - real_liquid), fits[0]["sigma"].get<double>());
+  // with C0 kept k also stiffens the film: e is not linear in k, and there is no fit
+  std::filesystem::remove_all(folder);
+  const Result kept = run(std::string("sph-study ") + PENDULAR_SOURCE_DIR +
+                              "/cases/sph-seed.toml --v0 0.205 --quiet --json --spacings 28e-6 --density-scales "
+                              "10,20 --set sph.mass_scaling=sound-speed --set sph.threads=1 --out " +
+                              folder,
+                          false);
+  ASSERT_EQ(kept.status, 0) << kept.out;
+  EXPECT_TRUE(nlohmann::json::parse(kept.out)["density_scale_fits"].empty());
 }
 
 // The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse

@@ -116,9 +116,12 @@ TEST(SphStudy, DensityScaleFitToTheRealLiquid) {
   EXPECT_EQ(a.density_scales, (std::vector<double>{10.0, 20.0, 30.0}));
   EXPECT_NEAR(a.e.front(), linear[1], 0.0);
   const DensityScaleFit b = fit_density_scale(k, curved);
-  EXPECT_GT(std::abs(b.e_at_real_density - 0.128), 1e-3);  // the line misses the curvature
+  // the line through k - 1 = 9, 19, 29 misses the curvature by 1e-5 times the intercept of the
+  // least-squares line of x^2, 1283/3 - 38 * 19 = -294.33
+  const double miss = 1e-5 * (1283.0 / 3.0 - 38.0 * 19.0);
+  EXPECT_NEAR(b.e_at_real_density, 0.128 + miss, 1e-10);
   EXPECT_NEAR(b.quadratic_e_at_real_density, 0.128, 1e-10);
-  EXPECT_GE(b.sigma, std::abs(b.e_at_real_density - 0.128) - 1e-12);  // and sigma says by how much
+  EXPECT_NEAR(b.sigma, -miss, 1e-10);  // above the floor: the quadratic's distance says by how much
   const DensityScaleFit two = fit_density_scale({10.0, 20.0}, {linear[1], linear[2]});
   EXPECT_NEAR(two.e_at_real_density, 0.128, 1e-12);
   EXPECT_EQ(two.sigma, density_scale_fit_floor);
@@ -146,8 +149,17 @@ TEST(SphStudy, FilmLimitsOncePerFilm) {
   add(600.0, 10.0, 2.1e6);  // another spacing of the same series
   add(600.0, 30.0, 2.1e7);
   add(1200.0, 10.0, 2.1e6);
+  // a film that failed has no stiffness: once per (C0, k), however many spacings
+  for (int spacing = 0; spacing < 2; ++spacing) {
+    add(300.0, 10.0, 0.0);
+    by_run["run_" + std::to_string(rows.size() - 1)]["compressible_film"] = {{"error", "CVode failed"}};
+  }
+  add(300.0, 20.0, 0.0);
+  by_run["run_" + std::to_string(rows.size() - 1)]["compressible_film"] = {{"error", "CVode failed"}};
   const std::vector<FilmLimit> limits = film_limits(rows, by_run);
-  ASSERT_EQ(limits.size(), 3u);
+  ASSERT_EQ(limits.size(), 5u);
+  EXPECT_EQ(limits[3].density_scales, (std::vector<double>{10.0}));
+  EXPECT_EQ(limits[4].density_scales, (std::vector<double>{20.0}));
   EXPECT_EQ(limits[0].density_scales, (std::vector<double>{10.0, 20.0}));
   EXPECT_EQ(limits[0].density_scale_list(), "10, 20");
   EXPECT_EQ(limits[1].density_scales, (std::vector<double>{30.0}));
