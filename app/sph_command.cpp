@@ -125,10 +125,16 @@ void print_run(const sph::CollisionRunResult& r, const std::string& folder, bool
     fmt::print("e = {} ({}), peak film pressure {:.4g} MPa at a gap of {:.4g} um, closest gap {:.4g} um\n", e,
                sph::collision_outcome(c), 1e-6 * c.peak_pressure, 1e6 * c.peak_pressure_gap, 1e6 * c.closest_gap);
     if (r.summary.contains("reference")) {
+      // a reference without an e (the compressible film reaching contact, a failed reference) says why
       for (const auto& [name, ref] : r.summary["reference"].items()) {
-        if (ref.contains("e"))
+        if (ref.contains("e") && ref["e"].is_number()) {
           fmt::print("  reference, {}: e = {:.4f} ({})\n", name, ref["e"].get<double>(),
-                     ref["outcome"].get<std::string>());
+                     ref.value("outcome", std::string("?")));
+        } else if (ref.contains("outcome")) {
+          fmt::print("  reference, {}: {}, no e\n", name, ref["outcome"].get<std::string>());
+        } else if (ref.contains("error")) {
+          fmt::print("  reference, {}: failed: {}\n", name, ref["error"].get<std::string>());
+        }
       }
     }
     fmt::print("results in {}/ (body.csv, body.h5, summary.json, particles.pvd, sph.png)\n", folder);

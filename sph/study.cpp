@@ -401,8 +401,8 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
       "per (spacing, C0) with rebounds at two k or more (k = 1 among them if run; only where k kept the film's "
       "stiffness, mass_scaling = stiffness): e linear in k (the fluid's inertia, first order in the film's "
       "Reynolds number), e = e1 + slope (k - 1) by least squares, e1 the real liquid's; sigma = max(e1's standard "
-      "error, its distance from the quadratic fit's e1 (three k or more; with two, linearity is assumed), 0.002 (the "
-      "largest distance measured between this fit over k = 10, 20, 30 and runs at k = 1))";
+      "error, its distance from the quadratic fit's e1 (three k or more; with two, linearity is assumed), 0.0025 (the "
+      "largest distance measured between this fit and runs at k = 1, 2.1e-3, rounded up))";
   if (const Extrapolation* best = headline(result.extrapolations)) {
     const Extrapolation* h = best;
     // e >= 0: a fit that extrapolates below zero says the converged SPH agglomerates

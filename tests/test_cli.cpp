@@ -479,6 +479,21 @@ TEST(Cli, SphCollisionGivesE) {
   EXPECT_NE(keep.out.find("inside the sphere"), std::string::npos) << keep.out;
 }
 
+// The text summary says why a matched reference has no e: at v0 = 1 m/s (St = 15) the
+// compressible film cannot stop the pair and reaches the contact gap (the film has no contact
+// law). The text printer once read that reference's null e as a number and failed the run.
+TEST(Cli, SphTextSaysWhyAReferenceHasNoE) {
+  const std::string folder = (std::filesystem::temp_directory_path() / "pendular_cli_sph_no_e").string();
+  std::filesystem::remove_all(folder);
+  const Result r =
+      run(std::string("sph ") + PENDULAR_SOURCE_DIR +
+          "/cases/sph-seed.toml --v0 1 --quiet --set sph.spacing=28e-6 --set sph.threads=1 --out " + folder);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("reference, compressible_film: contact, no e"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("e = "), std::string::npos) << r.out;  // the SPH's own e is printed
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(folder) / "summary.json"));
+}
+
 // A film that stops the pair before contact (v0 = 0.02 m/s, St = 0.3: the rigid film stops it at a
 // gap of 93.5 um, 3.3 spacings): the approach creeps on ever slower, and the run ends in arrest
 // (below 1e-3 v0 for a tenth of a film crossing), agglomerated, long before the default end time
@@ -583,7 +598,7 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   for (const auto* j : {&scaled, &stiffer}) EXPECT_LT((*j)["peak_pressure_gap"].get<double>(), 2.0 * 28e-6);
   EXPECT_GT(stiffer["peak_exit_pressure"].get<double>(), stiffer["peak_pressure"].get<double>());
   // runs at k = 10, 20, 30 carried to the real liquid by e linear in k: its e within the fit's
-  // stated uncertainty (0.43551 +- 0.002 against 0.43655 here: the line overstates k's effect at
+  // stated uncertainty (0.43551 +- 0.0025 against 0.43655 here: the line overstates k's effect at
   // this coarse spacing; at 10 and 15 um it is within 1.4e-4, docs/sph.md)
   std::filesystem::remove_all(folder);
   const Result study = run(std::string("sph-study ") + PENDULAR_SOURCE_DIR +
