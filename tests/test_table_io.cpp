@@ -44,6 +44,17 @@ TEST(TableIO, Hdf5RoundTripWithUnits) {
   EXPECT_EQ(back.columns[0].unit, "-");
 }
 
+// A study's metadata passes the 64 KiB that an HDF5 attribute may hold in the original file
+// format (71 kB for 18 SPH runs with their matched references): written and read back whole.
+TEST(TableIO, Hdf5KeepsMetadataBeyond64KiB) {
+  const auto path = (std::filesystem::temp_directory_path() / "pendular_table_large.h5").string();
+  io::Table t = sample();
+  for (int i = 0; i < 2000; ++i) t.metadata["runs"].push_back({{"name", "run_" + std::to_string(i)}, {"e", 0.1 * i}});
+  ASSERT_GT(t.metadata.dump().size(), 65536u);
+  io::write_table(path, t);
+  expect_same(t, io::read_table(path));
+}
+
 TEST(TableIO, UnknownExtensionIsBadInput) {
   EXPECT_THROW(io::write_table("/tmp/pendular_table.xlsx", sample()), InputError);
   EXPECT_FALSE(std::filesystem::exists("/tmp/pendular_table.xlsx"));
