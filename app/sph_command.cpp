@@ -102,6 +102,10 @@ void print_study(const sph::StudyResult& r, const std::string& folder, bool json
     for (std::size_t i = 0; i < f.density_scales.size(); ++i) {
       fmt::print("{} k = {:g} {:+.4f}", i ? "," : ";", f.density_scales[i], f.e[i] - f.e_at_real_density);
     }
+    if (f.reynolds_number > 1.0) {
+      fmt::print("; the film's Reynolds number at k = {:g} is {:.3g}, not << 1: e need not be linear in k",
+                 f.density_scales.back(), f.reynolds_number);
+    }
     fmt::print("\n");
   }
   print_film_limits(r);

@@ -3,8 +3,8 @@
 ///
 /// Mass scaling multiplies the fluid's density by k at its stiffness rho0 C0^2 (the sound speed
 /// C0 / sqrt k): what changes is the fluid's inertia alone, whose share of the film's force is of
-/// first order in the film's Reynolds number Re = k rho U h / mu (0.01 at k = 10 for the seed's
-/// pair). At Re << 1, then, e is linear in k,
+/// first order in the film's Reynolds number Re = k rho v0 h0 / mu (0.11 at k = 10 for the seed's
+/// pair, falling as the gap closes). At Re << 1, then, e is linear in k,
 ///   e(k) = e1 + s (k - 1),
 /// and runs at two or more k > 1, far cheaper than the real liquid (the viscous step grows
 /// k-fold), give e at k = 1 (a run at k = 1 itself, where there is one, is a point of the fit) and
@@ -31,6 +31,8 @@ struct DensityScaleFit {
   /// max(the linear e1's standard error, |quadratic e1 - linear e1| with three runs or more, 0.0025)
   double sigma = 0.0;
   double quadratic_e_at_real_density = std::numeric_limits<double>::quiet_NaN();  ///< NaN with two runs
+  /// k rho v0 h0 / mu of the densest run: the fit assumes it well below one (NaN: not known)
+  double reynolds_number = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The floor of sigma: how far this fit was measured from the real liquid's e.

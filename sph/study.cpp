@@ -92,7 +92,9 @@ std::string mass_scaling_of(const nlohmann::json& sph_settings) {
 /// The fit of e against k (density_scale_fit.hpp) at each (spacing, C0) with rebounds at two k or
 /// more, k = 1 among them if run; none unless k kept the film's stiffness (with C0 kept, k also
 /// makes the film k times stiffer, and e is not linear in k).
-std::vector<DensityScaleFit> fit_density_scales(const std::vector<StudyRow>& rows, bool stiffness_kept) {
+/// reynolds_per_k: rho v0 h0 / mu of the real liquid, the film's Reynolds number at k = 1.
+std::vector<DensityScaleFit> fit_density_scales(const std::vector<StudyRow>& rows, bool stiffness_kept,
+                                                double reynolds_per_k) {
   if (!stiffness_kept) return {};
   std::map<std::pair<double, double>, std::map<double, double>> by_k;  // (spacing, C0) -> k -> e
   for (const StudyRow& r : rows) {
@@ -109,6 +111,7 @@ std::vector<DensityScaleFit> fit_density_scales(const std::vector<StudyRow>& row
     DensityScaleFit f = fit_density_scale(k, e);
     f.spacing = key.first;
     f.c0_factor = key.second;
+    f.reynolds_number = reynolds_per_k * f.density_scales.back();
     out.push_back(std::move(f));
   }
   return out;
@@ -124,7 +127,8 @@ nlohmann::json density_scale_fit_json(const DensityScaleFit& f) {
           {"rms_residual", f.rms_residual},
           {"sigma", f.sigma},
           {"linearity_checked", f.e.size() >= 3},
-          {"quadratic_e_at_real_density", number_or_null(f.quadratic_e_at_real_density)}};
+          {"quadratic_e_at_real_density", number_or_null(f.quadratic_e_at_real_density)},
+          {"reynolds_number_at_largest_k", number_or_null(f.reynolds_number)}};
 }
 
 /// The extrapolation of each (C0, k) series with two or more rebounds.
@@ -345,7 +349,12 @@ void write_plots(const std::filesystem::path& folder, const StudyResult& r, cons
 /// The summary, study.csv/h5/json and the plots of a study's rows.
 void finish_study(const std::filesystem::path& folder, StudyResult& result, const StudyContext& ctx) {
   result.extrapolations = extrapolate_series(result.rows);
-  result.density_scale_fits = fit_density_scales(result.rows, mass_scaling_of(ctx.sph_json) == "stiffness");
+  const nlohmann::json& liquid = ctx.case_json.value("liquid", nlohmann::json::object());
+  const double reynolds_per_k = liquid.value("density", std::numeric_limits<double>::quiet_NaN()) * ctx.v0 *
+                                ctx.film_thickness /
+                                liquid.value("viscosity", std::numeric_limits<double>::quiet_NaN());
+  result.density_scale_fits =
+      fit_density_scales(result.rows, mass_scaling_of(ctx.sph_json) == "stiffness", reynolds_per_k);
   // the summary: runs, the headline extrapolation, every series' fits, the reference on the matched models
   nlohmann::json& s = result.summary;
   s = nlohmann::json::object();
@@ -400,7 +409,8 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
   s["density_scale_rule"] =
       "per (spacing, C0) with rebounds at two k or more (k = 1 among them if run; only where k kept the film's "
       "stiffness, mass_scaling = stiffness): e linear in k (the fluid's inertia, first order in the film's "
-      "Reynolds number), e = e1 + slope (k - 1) by least squares, e1 the real liquid's; sigma = max(e1's standard "
+      "Reynolds number k rho v0 h0 / mu, which it assumes well below one), e = e1 + slope (k - 1) by least squares, e1 "
+      "the real liquid's; sigma = max(e1's standard "
       "error, its distance from the quadratic fit's e1 (three k or more; with two, linearity is assumed), 0.0025 (the "
       "largest distance measured between this fit and runs at k = 1, 2.1e-3, rounded up))";
   if (const Extrapolation* best = headline(result.extrapolations)) {

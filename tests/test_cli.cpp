@@ -613,6 +613,8 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   EXPECT_NEAR(fits[0]["e"][0].get<double>(), scaled["e"].get<double>(), 1e-12);  // the same run as above
   EXPECT_TRUE(fits[0]["linearity_checked"].get<bool>());
   EXPECT_GT(fits[0]["slope"].get<double>(), 0.0);  // the denser fluid's inertia raises e
+  // the film's Reynolds number k rho v0 h0 / mu at k = 30, well below one (the fit's assumption)
+  EXPECT_NEAR(fits[0]["reynolds_number_at_largest_k"].get<double>(), 30.0 * 970.0 * 0.205 * 168e-6 / 3.0, 1e-12);
   EXPECT_LE(std::abs(fits[0]["e_at_real_density"].get<double>() - real_liquid), fits[0]["sigma"].get<double>());
   // with C0 kept k also stiffens the film: e is not linear in k, and there is no fit
   std::filesystem::remove_all(folder);

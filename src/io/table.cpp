@@ -137,9 +137,13 @@ std::string read_string_attribute(hid_t object, const std::string& name) {
 void write_hdf5(const std::filesystem::path& path, const Table& t) {
   // the 1.8 file format or later: an attribute may pass 64 KiB (a study's metadata with the matched
   // references of many runs does), kept in the object's dense attribute storage
+  // (whose root group's header would then hold its times, unless told not to: the same table is
+  // the same bytes)
   Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate");
   check_h5(H5Pset_libver_bounds(access, H5F_LIBVER_V18, H5F_LIBVER_LATEST), "H5Pset_libver_bounds");
-  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access), H5Fclose, "H5Fcreate");
+  Handle creation(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "H5Pcreate");
+  check_h5(H5Pset_obj_track_times(creation, false), "H5Pset_obj_track_times");
+  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation, access), H5Fclose, "H5Fcreate");
   write_string_attribute(file, "metadata", t.metadata.dump());
   for (const auto& [key, value] : t.metadata.items()) {
     if (!value.is_object() && !value.is_array()) write_string_attribute(file, key, scalar_text(value));
