@@ -784,7 +784,9 @@ StudyResult rows_from_runs(const std::filesystem::path& folder, StudyContext& ct
 
 StudyResult reanalyse_study(const std::filesystem::path& folder) {
   const std::filesystem::path csv = folder / "study.csv", json = folder / "study.json";
-  if (!std::filesystem::is_regular_file(csv) && std::filesystem::is_directory(folder / "runs")) {
+  // a study that did not finish, or whose finish failed after study.csv: from its runs' summaries
+  const bool finished = std::filesystem::is_regular_file(csv) && std::filesystem::is_regular_file(json);
+  if (!finished && std::filesystem::is_directory(folder / "runs")) {
     StudyContext ctx;
     StudyResult result = rows_from_runs(folder, ctx);
     ctx.glass_transition_pressure = ctx.case_json.at("model").at("glass_transition_pressure");

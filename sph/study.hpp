@@ -123,7 +123,8 @@ StudyResult run_study(std::vector<SphRun> plans, const std::filesystem::path& fo
 
 /// The analysis of a study already run into `folder` again, from its study.csv, study.json and
 /// runs/ (the extrapolation, summary and plots as run_study makes them now), without rerunning;
-/// a study that did not finish (no study.csv) from the summary.json of each run that did.
+/// a study that did not finish (no study.csv, or no study.json beside it) from the summary.json of
+/// each run that did.
 /// InputError names what is missing or unreadable.
 StudyResult reanalyse_study(const std::filesystem::path& folder);
 

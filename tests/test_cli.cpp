@@ -751,6 +751,11 @@ TEST(Cli, SphStudy) {
   EXPECT_EQ(j2["e_extrapolated"], j["e_extrapolated"]);
   EXPECT_EQ(j2["e_extrapolated_sigma"], j["e_extrapolated_sigma"]);
   EXPECT_EQ(j2["runs"].size(), 2u);
+  // a finish that failed after study.csv (no study.json): the runs' own summaries give the same
+  std::filesystem::remove(std::filesystem::path(folder) / "study.json");
+  const Result from_runs = run("sph-study --reanalyse " + folder + " --json", false);
+  ASSERT_EQ(from_runs.status, 0) << from_runs.out;
+  EXPECT_EQ(nlohmann::json::parse(from_runs.out)["e_extrapolated"], j["e_extrapolated"]);
   EXPECT_EQ(run("sph-study --reanalyse " + folder + "_missing").status, 2);
   const std::string bad_folder = folder + "_bad";
   std::filesystem::remove_all(bad_folder);
