@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+#include <map>
 #include <stdexcept>
 
 #include "sph/power_fit.hpp"
@@ -13,19 +13,18 @@ DensityScaleFit fit_density_scale(const std::vector<double>& density_scales, con
   if (density_scales.size() != e.size() || density_scales.size() < 2) {
     throw std::invalid_argument("fit_density_scale: two or more runs, as many k as values of e");
   }
-  std::vector<std::size_t> order(e.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return density_scales[a] < density_scales[b]; });
-  DensityScaleFit fit;
-  std::vector<double> above_one;  // k - 1
-  for (std::size_t i : order) {
-    if (!fit.density_scales.empty() && density_scales[i] == fit.density_scales.back()) {
+  std::map<double, double> by_k;  // ascending in k
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (!by_k.emplace(density_scales[i], e[i]).second) {
       throw std::invalid_argument("fit_density_scale: the density scales must differ");
     }
-    fit.density_scales.push_back(density_scales[i]);
-    fit.e.push_back(e[i]);
-    above_one.push_back(density_scales[i] - 1.0);
+  }
+  DensityScaleFit fit;
+  std::vector<double> above_one;  // k - 1
+  for (const auto& [k, value] : by_k) {
+    fit.density_scales.push_back(k);
+    fit.e.push_back(value);
+    above_one.push_back(k - 1.0);
   }
   const PowerFit line = fit_powers(above_one, fit.e, {0.0, 1.0});
   fit.e_at_real_density = line.coefficients[0];

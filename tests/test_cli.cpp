@@ -600,14 +600,16 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   // runs at k = 10, 20, 30 carried to the real liquid by e linear in k: its e within the fit's
   // stated uncertainty (0.43551 +- 0.0025 against 0.43655 here: the line overstates k's effect at
   // this coarse spacing; at 10 and 15 um it is within 1.4e-4, docs/sph.md)
-  std::filesystem::remove_all(folder);
-  const Result study = run(std::string("sph-study ") + PENDULAR_SOURCE_DIR +
-                               "/cases/sph-seed.toml --v0 0.205 --quiet --json --spacings 28e-6 --density-scales "
-                               "10,20,30 --set sph.threads=1 --out " +
-                               folder,
-                           false);
-  ASSERT_EQ(study.status, 0) << study.out;
-  const auto fits = nlohmann::json::parse(study.out)["density_scale_fits"];
+  auto study_at_28um = [&](const std::string& args) {
+    std::filesystem::remove_all(folder);
+    const Result r = run(std::string("sph-study ") + PENDULAR_SOURCE_DIR +
+                             "/cases/sph-seed.toml --v0 0.205 --quiet --json --spacings 28e-6 --set sph.threads=1 " +
+                             args + " --out " + folder,
+                         false);
+    EXPECT_EQ(r.status, 0) << r.out;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto fits = study_at_28um("--density-scales 10,20,30")["density_scale_fits"];
   ASSERT_EQ(fits.size(), 1u);
   EXPECT_EQ(fits[0]["density_scales"], nlohmann::json::array({10.0, 20.0, 30.0}));
   EXPECT_NEAR(fits[0]["e"][0].get<double>(), scaled["e"].get<double>(), 1e-12);  // the same run as above
@@ -617,14 +619,7 @@ TEST(Cli, SphDensityScaleAndViscousStepLeaveEUnchanged) {
   EXPECT_NEAR(fits[0]["reynolds_number_at_largest_k"].get<double>(), 30.0 * 970.0 * 0.205 * 168e-6 / 3.0, 1e-12);
   EXPECT_LE(std::abs(fits[0]["e_at_real_density"].get<double>() - real_liquid), fits[0]["sigma"].get<double>());
   // with C0 kept k also stiffens the film: e is not linear in k, and there is no fit
-  std::filesystem::remove_all(folder);
-  const Result kept = run(std::string("sph-study ") + PENDULAR_SOURCE_DIR +
-                              "/cases/sph-seed.toml --v0 0.205 --quiet --json --spacings 28e-6 --density-scales "
-                              "10,20 --set sph.mass_scaling=sound-speed --set sph.threads=1 --out " +
-                              folder,
-                          false);
-  ASSERT_EQ(kept.status, 0) << kept.out;
-  EXPECT_TRUE(nlohmann::json::parse(kept.out)["density_scale_fits"].empty());
+  EXPECT_TRUE(study_at_28um("--density-scales 10,20 --set sph.mass_scaling=sound-speed")["density_scale_fits"].empty());
 }
 
 // The 3D rough pair through the collision, both alignments, on a small domain (0.45 mm) at a coarse
