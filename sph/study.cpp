@@ -438,13 +438,15 @@ void finish_study(const std::filesystem::path& folder, StudyResult& result, cons
       s["reference_run"] = name;
     }
   }
-  io::write_table((folder / "study.csv").string(), io::row_table(result.rows, study_schema(), s));
-  io::write_table((folder / "study.h5").string(), io::row_table(result.rows, study_schema(), s));
-  {
-    io::AtomicFile f(folder / "study.json");
-    std::ofstream(f.temp()) << s.dump(2) << '\n';
-    f.commit();
-  }
+  // the three appear together or not at all (a failure writing one leaves none of them)
+  const io::Table table = io::row_table(result.rows, study_schema(), s);
+  io::AtomicFile csv(folder / "study.csv"), h5(folder / "study.h5"), json(folder / "study.json");
+  io::write_table(csv, table);
+  io::write_table(h5, table);
+  std::ofstream(json.temp()) << s.dump(2) << '\n';
+  csv.commit();
+  h5.commit();
+  json.commit();
   write_plots(folder, result, ctx);
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "pendular/errors.hpp"
+#include "src/io/atomic_file.hpp"
 #include "src/io/table.hpp"
 
 using namespace pendular;
@@ -63,6 +64,32 @@ TEST(TableIO, UnknownExtensionIsBadInput) {
 TEST(TableIO, MissingFolderIsBadInputAndWritesNothing) {
   EXPECT_THROW(io::write_table("/tmp/pendular-no-such-dir/t.csv", sample()), InputError);
   EXPECT_FALSE(std::filesystem::exists("/tmp/pendular-no-such-dir"));
+}
+
+// Files that must appear together (a study's CSV, HDF5 and JSON) are written first and committed
+// last: when a later one fails, none of them is there.
+TEST(TableIO, FilesWrittenTogetherAppearOnlyWhenCommitted) {
+  const auto dir = std::filesystem::temp_directory_path() / "pendular_table_together";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    io::AtomicFile csv(dir / "t.csv"), h5(dir / "t.h5");
+    io::write_table(csv, sample());
+    io::write_table(h5, sample());
+    // the third file fails here: neither table is committed
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+  {
+    io::AtomicFile csv(dir / "t.csv"), h5(dir / "t.h5");
+    io::write_table(csv, sample());
+    io::write_table(h5, sample());
+    EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
+    csv.commit();
+    h5.commit();
+  }
+  expect_same(sample(), io::read_table((dir / "t.csv").string()));
+  expect_same(sample(), io::read_table((dir / "t.h5").string()));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(TableIO, HostileTextRoundTripsThroughCsvAndHdf5) {

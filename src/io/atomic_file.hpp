@@ -29,6 +29,7 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   [[nodiscard]] const std::filesystem::path& temp() const noexcept { return temp_; }
+  [[nodiscard]] const std::filesystem::path& final_path() const noexcept { return final_; }
   /// Renames the temporary file onto the final path.
   void commit();
 

@@ -221,13 +221,17 @@ TableFormat table_format(const std::string& path) {
   throw InputError(fmt::format("--out = \"{}\" has no known extension; allowed: .csv, .h5, .hdf5", path));
 }
 
-void write_table(const std::string& path, const Table& table) {
-  const TableFormat format = table_format(path);
-  AtomicFile file(path);
-  if (format == TableFormat::csv)
+void write_table(AtomicFile& file, const Table& table) {
+  if (table_format(file.final_path().string()) == TableFormat::csv)
     write_csv(file.temp(), table);
   else
     write_hdf5(file.temp(), table);
+}
+
+void write_table(const std::string& path, const Table& table) {
+  table_format(path);  // an unknown extension is refused before any file is made
+  AtomicFile file(path);
+  write_table(file, table);
   file.commit();
 }
 

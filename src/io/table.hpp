@@ -30,6 +30,11 @@ TableFormat table_format(const std::string& path);
 /// Writes the whole table or nothing (temporary file, then rename).
 void write_table(const std::string& path, const Table& table);
 
+class AtomicFile;
+/// Writes the table into `file`'s temporary file, in the format of its final path, and leaves
+/// the commit to the caller: files that must appear together are committed together.
+void write_table(AtomicFile& file, const Table& table);
+
 /// Reads a table written by write_table (for tests and round trips).
 Table read_table(const std::string& path);
 
